@@ -1,0 +1,109 @@
+"""The interface every body backend offers the master: muscle lengths in, tensions out, one step."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from pathlib import Path
+
+import numpy as np
+
+from body.model import BodyModel, load_model
+from body.paths import MusclePaths, PathState
+
+
+class Body(ABC):
+    """A skeleton with muscle paths. Backends supply kinematics, wrench application and a step."""
+
+    engine: str
+
+    def __init__(self, model: BodyModel):
+        self.model = model
+        self.paths = MusclePaths(model)
+        self.bone_names = [b.name for b in model.bones]
+        self.muscle_names = self.paths.names
+        self._state: PathState | None = None
+
+    @property
+    def dofs(self) -> int:
+        return self.model.dofs
+
+    @property
+    def n_muscles(self) -> int:
+        return self.paths.n_muscles
+
+    # backend hooks --------------------------------------------------------------------------
+    @abstractmethod
+    def kinematics(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Bone rotations (B,3,3), origins (B,3), origin velocities (B,3), angular velocities (B,3)."""
+
+    @abstractmethod
+    def _apply_and_advance(self, force: np.ndarray, torque: np.ndarray, h: float) -> None:
+        """Apply per-bone world forces/torques (about bone origins) for one step of h seconds."""
+
+    @abstractmethod
+    def reset(self) -> None:
+        """Back to the model's initial pose, at rest."""
+
+    @abstractmethod
+    def positions(self) -> np.ndarray:
+        """Generalised coordinates."""
+
+    # shared ------------------------------------------------------------------------------------
+    def path_state(self) -> PathState:
+        if self._state is None:
+            self._state = self.paths.evaluate(*self.kinematics())
+        return self._state
+
+    def muscle_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Path lengths (m) and lengthening speeds (m/s) of every muscle, now."""
+        s = self.path_state()
+        return s.length, s.speed
+
+    def step(self, tension: np.ndarray, h: float) -> None:
+        """Pull every muscle with its tension (N) for one step."""
+        force, torque = self.paths.wrench(np.asarray(tension, dtype=float), self.path_state())
+        self._apply_and_advance(force, torque, h)
+        self._state = None
+
+    def bone_poses(self) -> tuple[np.ndarray, np.ndarray]:
+        """Bone origins (B,3) and rotations as quaternions xyzw (B,4), for drawing."""
+        R, p, _, _ = self.kinematics()
+        return p, _quat_xyzw(R)
+
+    def finite(self) -> bool:
+        return bool(np.all(np.isfinite(self.positions())))
+
+
+def _quat_xyzw(R: np.ndarray) -> np.ndarray:
+    """Rotation matrices (N,3,3) to unit quaternions (N,4), x y z w, branch-free enough for drawing."""
+    q = np.empty((len(R), 4))
+    for n, m in enumerate(R):
+        t = np.trace(m)
+        if t > 0:
+            s = 2.0 * np.sqrt(t + 1.0)
+            q[n] = [(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s]
+        else:
+            i = int(np.argmax(np.diag(m)))
+            j, k = (i + 1) % 3, (i + 2) % 3
+            s = 2.0 * np.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
+            v = np.empty(4)
+            v[i] = 0.25 * s
+            v[j] = (m[j, i] + m[i, j]) / s
+            v[k] = (m[k, i] + m[i, k]) / s
+            v[3] = (m[k, j] - m[j, k]) / s
+            q[n] = v
+    return q
+
+
+def load_body(model_path: Path, engine: str = "dart") -> Body:
+    """Read a model file and build it in the named engine ('dart' or 'pymunk')."""
+    model = load_model(Path(model_path))
+    if engine == "dart":
+        from body.dart_body import DartBody
+
+        return DartBody(model)
+    if engine == "pymunk":
+        from body.pymunk_body import PymunkBody
+
+        return PymunkBody(model, source=Path(model_path))
+    raise ValueError(f"unknown body engine {engine!r}: expected 'dart' or 'pymunk'")

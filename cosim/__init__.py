@@ -1,0 +1,4 @@
+"""Orchestration: scenarios, the co-simulation master, the zenoh bus, the CLI.
+
+Kept import-light: `import cosim` pulls in neither zenoh nor DART.
+"""
