@@ -1,0 +1,115 @@
+"""Every constant of the reaching learner in one validated place.
+
+Defaults are the values of Diamond & Holland (2014), sections 2.3-2.4. Where the paper gives no
+value, the field description states the choice made and why, so a scenario can override it
+knowingly.
+"""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+
+class LearnerConfig(BaseModel):
+    """Constants of the paper's learner. The physics step is not here: the caller passes it."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    # --- action shape -------------------------------------------------------------------------
+    n_stages: int = Field(2, ge=1, le=8, description="Sequential co-activation stages per action (paper: 2, reach then slow/hold).")
+    n_waypoints: int = Field(4, ge=1, le=16, description="Waypoints of the driving signal per stage (paper: 4).")
+
+    # --- timing -------------------------------------------------------------------------------
+    control_tick_s: float = Field(0.1, gt=0, description="Control and state-assessment granularity (paper: 100 ms).")
+    trial_max_s: float = Field(3.0, gt=0, description="Longest trial; it also ends early on a strike (paper: 3 s).")
+    filter_cutoff_hz: float = Field(
+        2.0,
+        gt=0,
+        description=(
+            "Cut-off f of the low-pass filter phi (paper gives none). 2 Hz (tau = 80 ms) sits well "
+            "below the 5 Hz Nyquist rate of the 100 ms zero-order-hold command, so the staircase "
+            "steps are smoothed, while its lag stays under one control tick, small against "
+            "movements lasting seconds."
+        ),
+    )
+
+    # --- parameter bounds ---------------------------------------------------------------------
+    duration_min_s: float = Field(0.1, gt=0, description="Shortest stage duration T (paper gives none): one control tick, shorter cannot be expressed.")
+    duration_max_s: float = Field(3.0, gt=0, description="Longest stage duration T (paper gives none): the trial length, longer can never be played out.")
+    gain_min: float = Field(0.05, gt=0, description="Smallest gain g (paper: g > 0). Keeps g strictly positive after arithmetic.")
+    gain_max: float = Field(
+        2.0,
+        gt=0,
+        description="Largest gain g (paper gives none). Above 1 a stage can saturate the voltage clip; 2 allows that without letting mutation creep grow g unboundedly.",
+    )
+    open_interval_eps: float = Field(1e-6, ge=1e-9, lt=0.01, description="Margin keeping w, v_k in (-1, 1) and t_k in (0, 1) open after arithmetic.")
+
+    # --- store and seeds ----------------------------------------------------------------------
+    store_max: int = Field(100, ge=1, description="Most SARs kept, pruned by lowest Q (paper: N = 100).")
+    n_seed_designed: int = Field(10, ge=1, description="Hand-designed initial actions (paper: 10).")
+    n_seed_variations: int = Field(20, ge=0, description="Variations of the designed actions by gain change and time stretching (paper: 20).")
+    seed_gain_range: tuple[float, float] = Field(
+        (0.7, 1.4),
+        description="Gain factor range for seed variations (paper gives none): +-30-40 % reaches nearer and further, with a bias to the outer zone the paper emphasises.",
+    )
+    seed_stretch_range: tuple[float, float] = Field(
+        (0.75, 1.33),
+        description="Time-stretch factor range for seed variations (paper gives none): about a quarter slower or faster, log-symmetric.",
+    )
+
+    # --- exploration --------------------------------------------------------------------------
+    mutation_k: float = Field(0.05, ge=0, lt=1, description="Mutation scale k: each parameter x (1 + k n), n ~ N(0,1) clipped to [-1,1] (paper: k ~ 0.05).")
+
+    # --- reward -------------------------------------------------------------------------------
+    v_fast: float = Field(0.5, gt=0, description="Hand speed above which a strike counts as uniformly fast (paper: 0.5 m/s).")
+    kappa: float = Field(
+        30.0,
+        gt=0,
+        description=(
+            "Strike reward scale kappa (paper gives none). A 3 s trial has 30 control ticks, each "
+            "worth at most 1 zonal point, so kappa = 30 makes a fast strike worth the best possible "
+            "hover and a slow touch (2 kappa) worth twice that: contact always dominates."
+        ),
+    )
+    zonal_radius_m: float = Field(0.2, gt=0, description="Radius r of the zonal reward sphere around the target (paper: 20 cm).")
+    strike_speed_min: float = Field(0.1, ge=0, description="Contact faster than this is a strike, otherwise a touch (paper: 0.1 m/s).")
+
+    # --- problem state ------------------------------------------------------------------------
+    target_zone_diameter_m: float = Field(
+        0.5,
+        gt=0,
+        description="d_max of the proximity p = 1 - d/d_max: the diameter of the target placement sphere (paper gives no size; 0.5 m is about one arm's workspace in front of the torso; scenarios should set theirs).",
+    )
+    target_zone_center_m: tuple[float, float, float] | None = Field(
+        None,
+        description="Centre of the target placement sphere. When set, reappraisal only moves a target to points inside the sphere (a bottle cannot be placed inside the body); when None, anywhere the hand went.",
+    )
+
+    # --- bookkeeping --------------------------------------------------------------------------
+    presentations_per_stage: int = Field(1000, ge=1, description="Presentations per reporting stage of outcome statistics (paper: six stages of 1000).")
+    failures_kept: int = Field(1000, ge=0, description="Most recent failed-trial records kept in the learner state.")
+
+    @model_validator(mode="after")
+    def _ranges_are_ordered(self) -> "LearnerConfig":
+        if self.duration_min_s >= self.duration_max_s:
+            raise ValueError("duration_min_s must be < duration_max_s")
+        if self.gain_min >= self.gain_max:
+            raise ValueError("gain_min must be < gain_max")
+        for name in ("seed_gain_range", "seed_stretch_range"):
+            lo, hi = getattr(self, name)
+            if not 0 < lo <= hi:
+                raise ValueError(f"{name} must satisfy 0 < low <= high")
+        return self
+
+    @property
+    def filter_tau_s(self) -> float:
+        """tau = 1 / (2 pi f) of the low-pass filter, seconds."""
+        import math
+
+        return 1.0 / (2.0 * math.pi * self.filter_cutoff_hz)
+
+    def filter_alpha(self, dt: float) -> float:
+        """alpha = dt / (tau + dt) for a filter applied every dt seconds."""
+        if dt <= 0:
+            raise ValueError("dt must be > 0")
+        return dt / (self.filter_tau_s + dt)

@@ -1,0 +1,357 @@
+"""The learning loop as a pure state machine: it asks for trials and digests their results.
+
+No physics here. Each presentation of a target is two trials, run by the caller::
+
+    action, contributions = learner.propose(target)              # blend of stored actions
+    r1 = run_trial(target, action)                               # caller's physics
+    learner.record(target, action, contributions, r1)            # reward, credit contributors
+    req = learner.reappraise(target, action, r1)                 # mutate + better-suited target
+    if req is not None:
+        target2, action2 = req
+        r2 = run_trial(target2, action2)
+        learner.record_reappraisal(target2, action2, r2)         # store the SAR, prune
+
+(`run_presentation` does exactly this with a callable.) While seed actions remain, `propose`
+returns the next seed with no contributors, and it is stored unmutated through the same
+reappraisal step, as the paper trials and stores its 30 seeds "by the same algorithm".
+
+Choices the paper leaves open:
+
+* Credit: contributors are credited with the reward of the first trial (the blended action at
+  the presented target, before mutation), which is the trial their weights produced.
+* Reappraisal target: if the first trial made contact, the original target is kept (a contact
+  is worth more than any zonal estimate). Otherwise each tick's hand position is a candidate
+  and the one with the highest zonal reward the trial would have earned had the target been
+  there, sum_t max(0, 1 - |h_t - c| / r), wins; earliest on ties. This prefers where the hand
+  lingered, not just passed. With `target_zone_center_m` set, only candidates inside the
+  placement sphere count. Without hand positions (or no candidate) the target is unchanged.
+* Failed trials (NaN physics, FMU error) earn reward 0, count as outcome "none" and are logged
+  with their reason. A failed first trial still credits its contributors with 0 (the blend may
+  be what broke the physics) and ends the presentation; a failed reappraisal stores nothing.
+* Outcome statistics count first trials per stage of `presentations_per_stage` presentations
+  (seed trials under "seeding"); reappraisal outcomes are counted separately. Only first trials
+  feed the running zonal mean that splits low from high zonal.
+
+The state is plain JSON data (`state_dict` / `from_state`), including the Generator's state, so a
+learner killed between presentations resumes bit-exactly from its last saved state.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+
+from .action import Action
+from .config import LearnerConfig
+from .mutation import mutate
+from .policy import blend, weights
+from .reward import OUTCOMES, Reward, ZonalMean, classify_outcome, trial_reward
+from .seeds import SeedAction, build_seed_actions, random_templates
+from .store import SARStore, atomic_write_json
+
+STATE_VERSION = 1
+Contributions = list[tuple[int, float]]
+
+
+@dataclass
+class TrialResult:
+    """What the caller's physics reports for one trial, sampled at the 100 ms control ticks."""
+
+    distances: np.ndarray  # (n_ticks,) nearest-hand centroid to target centroid, metres
+    contact_speed: float | None = None  # hand speed at contact with the target, or None
+    hand_positions: np.ndarray | None = None  # (n_ticks, 3) nearest-hand centroid, for reappraisal
+    failed: bool = False
+    failure_reason: str | None = None
+
+    def __post_init__(self) -> None:
+        self.distances = np.asarray(self.distances, dtype=float).reshape(-1)
+        if self.hand_positions is not None:
+            self.hand_positions = np.asarray(self.hand_positions, dtype=float).reshape(-1, 3)
+        if self.contact_speed is not None:
+            self.contact_speed = float(self.contact_speed)
+            if not np.isfinite(self.contact_speed):
+                self.failed, self.failure_reason = True, self.failure_reason or "non-finite contact speed"
+        if not self.failed and self.distances.size and not np.all(np.isfinite(self.distances)):
+            self.failed, self.failure_reason = True, self.failure_reason or "non-finite hand-target distance"
+
+    @classmethod
+    def failure(cls, reason: str) -> "TrialResult":
+        return cls(distances=np.zeros(0), failed=True, failure_reason=reason)
+
+
+@dataclass(frozen=True)
+class TrialRecord:
+    """The learner's digest of one trial."""
+
+    kind: str  # "proposal" or "reappraisal"
+    phase: str  # "seeding" or "learning"
+    presentation: int  # index of the presentation within its phase
+    target: tuple[float, float, float]
+    reward: Reward
+    outcome: str  # one of reward.OUTCOMES
+    failed: bool = False
+    failure_reason: str | None = None
+    sar_id: int | None = None  # the stored SAR, for a reappraisal that was kept
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "kind": self.kind,
+            "phase": self.phase,
+            "presentation": self.presentation,
+            "target": list(self.target),
+            "reward": self.reward.to_dict(),
+            "outcome": self.outcome,
+            "failed": self.failed,
+            "failure_reason": self.failure_reason,
+            "sar_id": self.sar_id,
+        }
+
+
+def best_target(
+    target: np.ndarray,
+    result: TrialResult,
+    cfg: LearnerConfig,
+) -> np.ndarray:
+    """The target the trialled action serves best, estimated from its trial (module docstring)."""
+    target = np.asarray(target, dtype=float).reshape(3)
+    if result.contact_speed is not None or result.hand_positions is None:
+        return target.copy()
+    h = result.hand_positions[np.all(np.isfinite(result.hand_positions), axis=1)]
+    cand = h
+    if cfg.target_zone_center_m is not None:
+        c = np.asarray(cfg.target_zone_center_m, dtype=float)
+        cand = cand[np.linalg.norm(cand - c, axis=1) <= cfg.target_zone_diameter_m / 2.0]
+    if cand.shape[0] == 0:
+        return target.copy()
+    d = np.linalg.norm(h[None, :, :] - cand[:, None, :], axis=2)  # (n_cand, n_ticks)
+    score = np.clip(1.0 - d / cfg.zonal_radius_m, 0.0, None).sum(axis=1)
+    return cand[int(np.argmax(score))].copy()
+
+
+def _empty_stage_stats() -> dict[str, Any]:
+    return {
+        "proposal": {o: 0 for o in OUTCOMES},
+        "reappraisal": {o: 0 for o in OUTCOMES},
+        "failed": 0,
+        "n": 0,
+        "reward_sum": 0.0,
+        "stored": 0,
+    }
+
+
+class Learner:
+    """The paper's reaching learner over `n_motors` motors; see the module docstring."""
+
+    def __init__(
+        self,
+        cfg: LearnerConfig,
+        n_motors: int,
+        seed: int,
+        seed_actions: list[SeedAction] | None = None,
+        motor_names: list[str] | None = None,
+    ) -> None:
+        if n_motors < 1:
+            raise ValueError("n_motors must be >= 1")
+        self.cfg = cfg
+        self.n_motors = n_motors
+        self.rng = np.random.default_rng(seed)
+        if seed_actions is None:
+            names = motor_names or [f"m{i}" for i in range(n_motors)]
+            tpls = random_templates(names, cfg.n_seed_designed, self.rng, cfg.n_stages)
+            seed_actions = build_seed_actions(tpls, names, cfg, self.rng)
+        for s in seed_actions:
+            if s.action.n_motors != n_motors or s.action.n_stages != cfg.n_stages or s.action.n_waypoints != cfg.n_waypoints:
+                raise ValueError(f"seed action {s.name!r} does not match n_motors/n_stages/n_waypoints")
+        self.pending_seeds: list[SeedAction] = list(seed_actions)
+        self.store = SARStore(cfg.store_max)
+        self.presentations = 0  # learning presentations completed
+        self.seed_trials = 0  # seed presentations completed
+        self.zonal = ZonalMean()
+        self.stats: dict[str, dict[str, Any]] = {}
+        self.failures: list[dict[str, Any]] = []
+
+    # --- phase ---------------------------------------------------------------------------------
+    @property
+    def seeding(self) -> bool:
+        return bool(self.pending_seeds)
+
+    @property
+    def phase(self) -> str:
+        return "seeding" if self.seeding else "learning"
+
+    def _stage_key(self) -> str:
+        if self.seeding:
+            return "seeding"
+        return f"stage_{self.presentations // self.cfg.presentations_per_stage}"
+
+    def _stage_stats(self) -> dict[str, Any]:
+        return self.stats.setdefault(self._stage_key(), _empty_stage_stats())
+
+    def _index(self) -> int:
+        return self.seed_trials if self.seeding else self.presentations
+
+    def _finish_presentation(self) -> None:
+        if self.seeding:
+            self.pending_seeds.pop(0)
+            self.seed_trials += 1
+        else:
+            self.presentations += 1
+
+    def _log_failure(self, kind: str, target: np.ndarray, reason: str | None) -> None:
+        self.failures.append({"phase": self.phase, "presentation": self._index(), "kind": kind, "target": [float(x) for x in target], "reason": reason or "unknown"})
+        if len(self.failures) > self.cfg.failures_kept:
+            del self.failures[: len(self.failures) - self.cfg.failures_kept]
+
+    # --- protocol ------------------------------------------------------------------------------
+    def propose(self, target: Any) -> tuple[Action, Contributions]:
+        """The action to trial at `target` and the stored SARs it was blended from (id, omega).
+
+        Pure: it changes no state, so proposing twice gives the same answer.
+        """
+        target = np.asarray(target, dtype=float).reshape(3)
+        if self.seeding:
+            return self.pending_seeds[0].action, []
+        if len(self.store) == 0:
+            raise RuntimeError("the store is empty: every seed trial failed")
+        omega = weights(target, self.store.targets(), self.store.q_values(), self.cfg.target_zone_diameter_m)
+        action = blend(self.store.actions(), omega, self.cfg)
+        contributions = [(i, float(w)) for i, w in zip(self.store.ids(), omega) if w > 0.0]
+        return action, contributions
+
+    def record(self, target: Any, action: Action, contributions: Contributions, result: TrialResult) -> TrialRecord:
+        """Digest the first trial: reward, outcome, credit to contributors. A failure ends the presentation."""
+        target = np.asarray(target, dtype=float).reshape(3)
+        st = self._stage_stats()
+        if result.failed:
+            reward = Reward(0.0, 0.0)
+            outcome = "none"
+        else:
+            reward = trial_reward(result.distances, result.contact_speed, self.cfg)
+            outcome = self.zonal.classify_and_update(result.contact_speed, reward.zonal, self.cfg.strike_speed_min)
+        for sar_id, omega in contributions:
+            sar = self.store.get(sar_id)
+            if sar is not None:
+                sar.credit(omega, reward.total)
+        st["proposal"][outcome] += 1
+        st["n"] += 1
+        st["reward_sum"] += reward.total
+        rec = TrialRecord("proposal", self.phase, self._index(), tuple(float(x) for x in target), reward, outcome, result.failed, result.failure_reason)
+        if result.failed:
+            st["failed"] += 1
+            self._log_failure("proposal", target, result.failure_reason)
+            self._finish_presentation()
+        return rec
+
+    def reappraise(self, target: Any, action: Action, result: TrialResult) -> tuple[np.ndarray, Action] | None:
+        """The second trial to run: (better-suited target, mutated action); None after a failure.
+
+        Seed actions are not mutated. Uses the Generator, so call it once per presentation.
+        """
+        if result.failed:
+            return None
+        new_target = best_target(np.asarray(target, dtype=float), result, self.cfg)
+        new_action = action if self.seeding else mutate(action, self.rng, self.cfg)
+        return new_target, new_action
+
+    def record_reappraisal(self, target: Any, action: Action, result: TrialResult) -> TrialRecord:
+        """Digest the second trial: store its SAR (Q = its reward), prune, end the presentation."""
+        target = np.asarray(target, dtype=float).reshape(3)
+        st = self._stage_stats()
+        sar_id = None
+        if result.failed:
+            reward, outcome = Reward(0.0, 0.0), "none"
+            st["failed"] += 1
+            self._log_failure("reappraisal", target, result.failure_reason)
+        else:
+            reward = trial_reward(result.distances, result.contact_speed, self.cfg)
+            outcome = classify_outcome(result.contact_speed, reward.zonal, self.zonal.mean, self.cfg.strike_speed_min)
+            origin = self.pending_seeds[0].origin if self.seeding else "learned"
+            meta = {"name": self.pending_seeds[0].name} if self.seeding else {}
+            sar, _ = self.store.add(target, action, reward.total, origin=origin, created=self._index(), meta=meta)
+            if sar.id in self.store:
+                sar_id = sar.id
+                st["stored"] += 1
+        st["reappraisal"][outcome] += 1
+        rec = TrialRecord("reappraisal", self.phase, self._index(), tuple(float(x) for x in target), reward, outcome, result.failed, result.failure_reason, sar_id)
+        self._finish_presentation()
+        return rec
+
+    def run_presentation(self, target: Any, run_trial: Callable[[np.ndarray, Action], TrialResult]) -> list[TrialRecord]:
+        """One whole presentation with a caller-supplied trial runner; returns its trial records."""
+        target = np.asarray(target, dtype=float).reshape(3)
+        action, contributions = self.propose(target)
+        r1 = run_trial(target, action)
+        records = [self.record(target, action, contributions, r1)]
+        req = self.reappraise(target, action, r1)
+        if req is not None:
+            t2, a2 = req
+            records.append(self.record_reappraisal(t2, a2, run_trial(t2, a2)))
+        return records
+
+    # --- reporting -----------------------------------------------------------------------------
+    def outcome_fractions(self, stage_key: str, kind: str = "proposal") -> dict[str, float]:
+        """Fraction of trials per outcome in one stage ("seeding", "stage_0", ...)."""
+        counts = self.stats.get(stage_key, _empty_stage_stats())[kind]
+        n = sum(counts.values())
+        return {o: (counts[o] / n if n else 0.0) for o in OUTCOMES}
+
+    # --- persistence ---------------------------------------------------------------------------
+    def state_dict(self) -> dict[str, Any]:
+        """Everything needed to resume bit-exactly, as JSON-compatible data."""
+        return {
+            "version": STATE_VERSION,
+            "cfg": self.cfg.model_dump(mode="json"),
+            "n_motors": self.n_motors,
+            "rng": _jsonable(self.rng.bit_generator.state),
+            "store": self.store.to_dict(),
+            "pending_seeds": [{"action": s.action.to_dict(), "origin": s.origin, "name": s.name} for s in self.pending_seeds],
+            "presentations": self.presentations,
+            "seed_trials": self.seed_trials,
+            "zonal": self.zonal.to_dict(),
+            "stats": json.loads(json.dumps(self.stats)),
+            "failures": json.loads(json.dumps(self.failures)),
+        }
+
+    @classmethod
+    def from_state(cls, state: dict[str, Any]) -> "Learner":
+        if state.get("version") != STATE_VERSION:
+            raise ValueError(f"unsupported learner state version {state.get('version')!r}")
+        self = cls.__new__(cls)
+        self.cfg = LearnerConfig.model_validate(state["cfg"])
+        self.n_motors = int(state["n_motors"])
+        rs = state["rng"]
+        bitgen = getattr(np.random, rs["bit_generator"])()
+        bitgen.state = rs
+        self.rng = np.random.Generator(bitgen)
+        self.store = SARStore.from_dict(state["store"])
+        self.pending_seeds = [SeedAction(Action.from_dict(s["action"]), s["origin"], s["name"]) for s in state["pending_seeds"]]
+        self.presentations = int(state["presentations"])
+        self.seed_trials = int(state["seed_trials"])
+        self.zonal = ZonalMean.from_dict(state["zonal"])
+        self.stats = json.loads(json.dumps(state["stats"]))
+        self.failures = list(state["failures"])
+        return self
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        atomic_write_json(path, self.state_dict())
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> "Learner":
+        with open(path, encoding="utf-8") as f:
+            return cls.from_state(json.load(f))
+
+
+def _jsonable(x: Any) -> Any:
+    if isinstance(x, dict):
+        return {k: _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    return x

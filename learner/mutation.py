@@ -1,0 +1,25 @@
+"""Exploratory parameter creep (paper eq 12): every parameter x (1 + k n), n ~ N(0, 1) clipped to [-1, 1].
+
+Multiplicative creep keeps signs (a weight never flips from winding to unwinding by mutation) and
+scales with each parameter's own size, so T, g, w and v all move by at most k of their value.
+The Generator is passed in so that a run is reproducible and resumable from its saved state.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .action import Action
+from .config import LearnerConfig
+
+
+def mutation_factors(n: int, k: float, rng: np.random.Generator) -> np.ndarray:
+    """n factors 1 + k clip(N(0,1), -1, 1), each in [1 - k, 1 + k]."""
+    return 1.0 + k * np.clip(rng.standard_normal(n), -1.0, 1.0)
+
+
+def mutate(action: Action, rng: np.random.Generator, cfg: LearnerConfig, k: float | None = None) -> Action:
+    """The action with each parameter scaled by its own factor, then brought back into range."""
+    vec = action.to_vector()
+    vec = vec * mutation_factors(vec.size, cfg.mutation_k if k is None else k, rng)
+    return Action.from_vector(vec, action.n_motors, action.n_stages, action.n_waypoints, cfg)

@@ -1,0 +1,200 @@
+"""The SAR store: state (target xyz), action, reward and credited value Q, capped and pruned by Q.
+
+Each stored SAR keeps two running sums, sum_j omega_j R_j and sum_j omega_j, so Q (paper eq 6) is
+exact however many presentations it contributed to. A new SAR starts with its own trial's reward
+as a contribution of full weight 1: Q = R until it is credited for contributions. Saving is atomic
+(temporary file, then os.replace) so a learner killed mid-write never leaves a torn store, and
+JSON floats are written with repr precision so a load gives back bit-identical numbers.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterator
+
+import numpy as np
+
+from .action import Action
+from .config import LearnerConfig
+from .policy import credited_value
+
+ORIGINS = ("designed", "variation", "learned")
+
+
+@dataclass
+class SAR:
+    """One stored state-action-reward."""
+
+    id: int
+    target: np.ndarray  # (3,) problem state: target position, metres
+    action: Action
+    reward: float  # the reward of its own (reappraisal) trial
+    reward_sum: float  # sum_j omega_j R_j, starting at `reward`
+    contribution_sum: float  # sum_j omega_j, starting at 1
+    origin: str = "learned"
+    created: int = 0  # presentation index at which it was stored
+    n_contributions: int = 0
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def q(self) -> float:
+        return credited_value(self.reward_sum, self.contribution_sum)
+
+    def credit(self, omega: float, reward: float) -> None:
+        """Add one contribution: omega is the weight this SAR had in an action that earned reward."""
+        self.reward_sum += float(omega) * float(reward)
+        self.contribution_sum += float(omega)
+        self.n_contributions += 1
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "id": self.id,
+            "target": [float(x) for x in self.target],
+            "action": self.action.to_dict(),
+            "reward": float(self.reward),
+            "reward_sum": float(self.reward_sum),
+            "contribution_sum": float(self.contribution_sum),
+            "origin": self.origin,
+            "created": self.created,
+            "n_contributions": self.n_contributions,
+            "meta": self.meta,
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> "SAR":
+        return cls(
+            id=int(d["id"]),
+            target=np.asarray(d["target"], dtype=float),
+            action=Action.from_dict(d["action"]),
+            reward=float(d["reward"]),
+            reward_sum=float(d["reward_sum"]),
+            contribution_sum=float(d["contribution_sum"]),
+            origin=str(d.get("origin", "learned")),
+            created=int(d.get("created", 0)),
+            n_contributions=int(d.get("n_contributions", 0)),
+            meta=dict(d.get("meta", {})),
+        )
+
+
+class SARStore:
+    """At most `capacity` SARs, in insertion order; `add` prunes the lowest-Q ones beyond that."""
+
+    def __init__(self, capacity: int = 100) -> None:
+        if capacity < 1:
+            raise ValueError("capacity must be >= 1")
+        self.capacity = capacity
+        self._sars: dict[int, SAR] = {}
+        self.next_id = 0
+
+    @classmethod
+    def from_config(cls, cfg: LearnerConfig) -> "SARStore":
+        return cls(cfg.store_max)
+
+    def __len__(self) -> int:
+        return len(self._sars)
+
+    def __iter__(self) -> Iterator[SAR]:
+        return iter(self._sars.values())
+
+    def __contains__(self, sar_id: int) -> bool:
+        return sar_id in self._sars
+
+    def get(self, sar_id: int) -> SAR | None:
+        return self._sars.get(sar_id)
+
+    def ids(self) -> list[int]:
+        return list(self._sars)
+
+    def targets(self) -> np.ndarray:
+        return np.array([s.target for s in self], dtype=float).reshape(-1, 3)
+
+    def q_values(self) -> np.ndarray:
+        return np.array([s.q for s in self], dtype=float)
+
+    def actions(self) -> list[Action]:
+        return [s.action for s in self]
+
+    def add(
+        self,
+        target: np.ndarray,
+        action: Action,
+        reward: float,
+        origin: str = "learned",
+        created: int = 0,
+        meta: dict[str, Any] | None = None,
+    ) -> tuple[SAR, list[SAR]]:
+        """Store a new SAR (Q = its reward), prune, and return it with the pruned SARs.
+
+        The new SAR itself is pruned if its Q is the lowest; check `new.id in store`.
+        """
+        if origin not in ORIGINS:
+            raise ValueError(f"origin must be one of {ORIGINS}")
+        sar = SAR(
+            id=self.next_id,
+            target=np.asarray(target, dtype=float).reshape(3).copy(),
+            action=action,
+            reward=float(reward),
+            reward_sum=float(reward),
+            contribution_sum=1.0,
+            origin=origin,
+            created=created,
+            meta=dict(meta or {}),
+        )
+        self.next_id += 1
+        self._sars[sar.id] = sar
+        return sar, self.prune()
+
+    def prune(self) -> list[SAR]:
+        """Drop the lowest-Q SARs until at most `capacity` remain; ties drop the oldest first."""
+        excess = len(self._sars) - self.capacity
+        if excess <= 0:
+            return []
+        ranked = sorted(self._sars.values(), key=lambda s: (s.q, s.id))
+        dropped = ranked[:excess]
+        for s in dropped:
+            del self._sars[s.id]
+        return dropped
+
+    # --- persistence --------------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        return {"capacity": self.capacity, "next_id": self.next_id, "sars": [s.to_dict() for s in self]}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> "SARStore":
+        store = cls(int(d["capacity"]))
+        store.next_id = int(d["next_id"])
+        for sd in d["sars"]:
+            sar = SAR.from_dict(sd)
+            store._sars[sar.id] = sar
+        return store
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        atomic_write_json(path, self.to_dict())
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> "SARStore":
+        with open(path, encoding="utf-8") as f:
+            return cls.from_dict(json.load(f))
+
+
+def atomic_write_json(path: str | os.PathLike[str], data: Any) -> None:
+    """Write JSON to a temporary file in the same directory, fsync, then os.replace it in place."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(data, f, allow_nan=False)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
