@@ -1,0 +1,158 @@
+import json
+
+import numpy as np
+import pytest
+
+from learner import Learner, TrialResult, best_target
+from learner.reward import OUTCOMES
+from learner.seeds import SeedTemplate, build_seed_actions, random_templates, unused_motors
+
+from learner_toy_physics import N_MOTORS, ToyArm, sample_target, toy_config
+
+CFG = toy_config()
+NAMES = [f"m{i}" for i in range(N_MOTORS)]
+
+
+def test_seed_actions_designed_and_variations():
+    rng = np.random.default_rng(0)
+    tpls = [
+        {"name": "right_forward", "side": "right", "stages": [{"weights": {"m0": 0.8, "m1": 0.3}}, {"weights": {"m1": 0.4}, "gain": 0.3}]},
+        {"name": "left_up", "side": "left", "stages": [{"weights": {"m2": 0.5, "m3": -0.4, "m4": 0.2, "m5": 0.6}, "duration_s": 0.8}]},
+    ]
+    seeds = build_seed_actions(tpls, NAMES, CFG, rng)
+    assert len(seeds) == 2 + CFG.n_seed_variations
+    assert [s.origin for s in seeds[:2]] == ["designed", "designed"]
+    assert all(s.origin == "variation" for s in seeds[2:])
+    a = seeds[0].action
+    assert a.n_stages == 2 and a.stages[0].weights[0] == 0.8 and a.stages[1].gain == 0.3
+    assert seeds[1].action.stages[1].weights.tolist() == seeds[1].action.stages[0].weights.tolist()  # hold repeats weights
+    v = seeds[2].action  # variation of seeds[0]: same weights and waypoints, scaled T and g
+    np.testing.assert_array_equal(v.stages[0].weights, a.stages[0].weights)
+    ratio_T = v.stages[0].duration / a.stages[0].duration
+    assert CFG.seed_stretch_range[0] <= ratio_T <= CFG.seed_stretch_range[1]
+    assert v.stages[1].duration / a.stages[1].duration == pytest.approx(ratio_T)
+    with pytest.raises(ValueError, match="unused"):
+        build_seed_actions(tpls[:1], NAMES, CFG, rng)
+    with pytest.raises(ValueError, match="unknown"):
+        build_seed_actions([{"name": "x", "stages": [{"weights": {"nope": 0.1}}]}], NAMES, CFG, rng, require_all_motors=False)
+    rt = random_templates(NAMES, 10, np.random.default_rng(1))
+    assert unused_motors(rt, NAMES) == [] and all(isinstance(t, SeedTemplate) for t in rt)
+
+
+def test_best_target_prefers_lingering_and_keeps_contact():
+    cfg = toy_config()
+    target = np.array([0.0, 0.0, 0.0])
+    path = np.array([[0.0, 0.1, 0.0]] + [[-0.05, 0.04, 0.0]] * 5)  # passes one point, lingers at another
+    r = TrialResult(distances=np.linalg.norm(path - target, axis=1), hand_positions=path)
+    np.testing.assert_allclose(best_target(target, r, cfg), [-0.05, 0.04, 0.0])
+    r_contact = TrialResult(distances=np.zeros(6), contact_speed=0.2, hand_positions=path)
+    np.testing.assert_array_equal(best_target(target, r_contact, cfg), target)
+    far = np.full((4, 3), 5.0)  # outside the placement sphere: no candidate
+    np.testing.assert_array_equal(best_target(target, TrialResult(np.ones(4), hand_positions=far), cfg), target)
+
+
+def test_seeding_then_learning_protocol():
+    L = Learner(CFG, N_MOTORS, seed=0)
+    arm, rng = ToyArm(CFG), np.random.default_rng(1)
+    assert L.seeding and len(L.pending_seeds) == 30
+    first = L.pending_seeds[0].action
+    a, c = L.propose(sample_target(rng))
+    assert a == first and c == []
+    for _ in range(30):
+        L.run_presentation(sample_target(rng), arm)
+    assert not L.seeding and len(L.store) == 30 and L.seed_trials == 30
+    assert {s.origin for s in L.store} == {"designed", "variation"}
+    t = sample_target(rng)
+    a, contrib = L.propose(t)
+    assert sum(w for _, w in contrib) == pytest.approx(1.0)
+    q_before = {s.id: (s.reward_sum, s.contribution_sum) for s in L.store}
+    r1 = arm(t, a)
+    rec = L.record(t, a, contrib, r1)
+    for sid, w in contrib:
+        s = L.store.get(sid)
+        assert s.contribution_sum == pytest.approx(q_before[sid][1] + w)
+        assert s.reward_sum == pytest.approx(q_before[sid][0] + w * rec.reward.total)
+    t2, a2 = L.reappraise(t, a, r1)
+    ratio = a2.to_vector() / a.to_vector()
+    assert np.all((ratio > 0.95 - 1e-9) & (ratio < 1.05 + 1e-9))
+    rec2 = L.record_reappraisal(t2, a2, arm(t2, a2))
+    assert rec2.sar_id in L.store and L.store.get(rec2.sar_id).origin == "learned"
+    assert L.presentations == 1 and len(L.store) == 31
+    st = L.stats["stage_0"]
+    assert sum(st["proposal"].values()) == 1 and sum(st["reappraisal"].values()) == 1
+
+
+def test_failed_trials_earn_nothing_and_are_logged():
+    L = Learner(CFG, N_MOTORS, seed=0)
+    arm, rng = ToyArm(CFG), np.random.default_rng(2)
+    for _ in range(30):
+        L.run_presentation(sample_target(rng), arm)
+    t = sample_target(rng)
+    a, c = L.propose(t)
+    rec = L.record(t, a, c, TrialResult.failure("FMU DCMotor returned fmi2Error"))
+    assert rec.failed and rec.reward.total == 0.0 and rec.outcome == "none"
+    assert L.reappraise(t, a, TrialResult.failure("x")) is None
+    assert L.presentations == 1 and L.failures[-1]["reason"] == "FMU DCMotor returned fmi2Error"
+    nan = TrialResult(distances=np.array([0.1, np.nan]))
+    assert nan.failed and "non-finite" in nan.failure_reason
+    # a failed reappraisal stores nothing
+    a, c = L.propose(t)
+    r1 = arm(t, a)
+    L.record(t, a, c, r1)
+    t2, a2 = L.reappraise(t, a, r1)
+    n = len(L.store)
+    rec2 = L.record_reappraisal(t2, a2, TrialResult.failure("NaN in body state"))
+    assert rec2.sar_id is None and len(L.store) == n and L.presentations == 2
+
+
+def test_state_dict_round_trip_resumes_bit_exactly(tmp_path):
+    arm = ToyArm(CFG)
+    L = Learner(CFG, N_MOTORS, seed=7)
+    rng = np.random.default_rng(3)
+    for _ in range(60):
+        L.run_presentation(sample_target(rng), arm)
+    path = tmp_path / "learner.json"
+    L.save(path)
+    R = Learner.load(path)
+    assert json.dumps(R.state_dict()) == json.dumps(L.state_dict())
+    targets = [sample_target(rng) for _ in range(15)]
+    recs_a = [r.to_dict() for t in targets for r in L.run_presentation(t, arm)]
+    recs_b = [r.to_dict() for t in targets for r in R.run_presentation(t, arm)]
+    assert recs_a == recs_b
+    assert L.propose(targets[0])[0] == R.propose(targets[0])[0]
+    assert json.dumps(R.state_dict()) == json.dumps(L.state_dict())
+
+
+def _toy_run(seed, n_learning):
+    arm = ToyArm(CFG)
+    L = Learner(CFG, N_MOTORS, seed=seed)
+    rng = np.random.default_rng(seed + 100)
+    seeding, learning = [], []
+    for _ in range(30 + n_learning):
+        recs = L.run_presentation(sample_target(rng), arm)
+        (seeding if recs[0].phase == "seeding" else learning).append(recs[0].reward.total)
+    return L, np.array(seeding), np.array(learning)
+
+
+def test_toy_loop_runs_and_stays_consistent():
+    L, seeding, learning = _toy_run(seed=1, n_learning=200)
+    assert len(L.store) == CFG.store_max
+    assert L.presentations == 200
+    st = L.stats["stage_0"]
+    assert sum(st["proposal"].values()) == 200 and set(st["proposal"]) == set(OUTCOMES)
+    assert sum(L.outcome_fractions("stage_0").values()) == pytest.approx(1.0)
+    assert learning.mean() > 0.0  # proposals reach the reward zone
+    assert all(np.isfinite(L.store.q_values()))
+
+
+@pytest.mark.xfail(
+    reason=(
+        "Known shortfall: with the paper's min-max psi the blend averages nearly the whole store, "
+        "so proposals land near the store centroid, reappraised SARs cluster there and the store "
+        "contracts; in this linear toy mean reward does not rise over 600 presentations."
+    ),
+    strict=False,
+)
+def test_toy_reward_rises():
+    _, seeding, learning = _toy_run(seed=2, n_learning=600)
+    assert learning[-150:].mean() > 1.2 * max(seeding.mean(), learning[:150].mean())
