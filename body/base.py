@@ -64,11 +64,19 @@ class Body(ABC):
         force, torque = self.paths.wrench(np.asarray(tension, dtype=float), self.path_state())
         self._apply_and_advance(force, torque, h)
         self._state = None
+        self.observe(h)
+
+    def observe(self, h: float) -> None:
+        """Called after every step: task trackers (head drift, hand-target distance) update here."""
 
     def bone_poses(self) -> tuple[np.ndarray, np.ndarray]:
         """Bone origins (B,3) and rotations as quaternions xyzw (B,4), for drawing."""
         R, p, _, _ = self.kinematics()
         return p, _quat_xyzw(R)
+
+    def metrics(self) -> dict:
+        """Task figures at the end of a run (head drift, closest approach...); none by default."""
+        return {}
 
     def finite(self) -> bool:
         return bool(np.all(np.isfinite(self.positions())))

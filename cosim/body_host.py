@@ -1,0 +1,42 @@
+"""The body as a participant: tensions in, path lengths and speeds out, one physics step each."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from body import load_body
+from cosim.errors import RunError
+from cosim.participant import LOG_FLAG, Participant
+
+
+class BodyHost(Participant):
+    name = "body"
+
+    def __init__(self, scenario):
+        self.sc = scenario
+        self.body = load_body(scenario.body.model, scenario.body.engine)
+        self.h = scenario.step
+
+    def init(self, info: dict) -> dict:
+        self.body.reset()
+        L, v = self.body.muscle_state()
+        return {"engine": self.body.engine, "dofs": self.body.dofs, "muscles": self.body.muscle_names,
+                "bones": self.body.bone_names, "L0": L.tolist(), "v0": v.tolist(),
+                "q0": self.body.positions().tolist(),
+                "shapes": [b.shape.model_dump(mode="json") | {"color": list(b.color)} for b in self.body.model.bones],
+                "path_starts": self.body.paths.starts.tolist()}
+
+    def finish(self) -> dict:
+        return self.body.metrics()
+
+    def step(self, n: int, inputs: np.ndarray, flags: int = 0) -> np.ndarray:
+        """inputs: tensions (M). Returns lengths (M), speeds (M), q, and drawing data when flagged."""
+        self.body.step(inputs, self.h)
+        if not self.body.finite():
+            raise RunError(f"body ({self.body.engine}): non-finite state at t={(n + 1) * self.h:.3f} s")
+        L, v = self.body.muscle_state()
+        parts = [L, v, self.body.positions()]
+        if flags & LOG_FLAG:
+            p, q = self.body.bone_poses()
+            parts += [p.ravel(), q.ravel(), self.body.path_state().x.ravel()]
+        return np.concatenate(parts)

@@ -1,0 +1,121 @@
+"""The `cosim` command line. Input errors: one line, exit 2. Run faults: one line, exit 1."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from cosim.errors import InputError, RunError
+
+
+def _fail(msg: str, code: int) -> None:
+    click.echo(f"cosim: error: {msg}", err=True)
+    sys.exit(code)
+
+
+def _scenario(path: str, seed: int | None):
+    from cosim.scenario import load_scenario
+
+    sc = load_scenario(Path(path))
+    return sc if seed is None else sc.model_copy(update={"seed": seed})
+
+
+def _parts(value: str | None, option: str) -> list[str] | None:
+    if value is None:
+        return None
+    parts = [p for p in value.split(",") if p]
+    for p in parts:
+        if p not in ("fmu", "body"):
+            raise click.BadParameter(f"expected a comma-separated list of fmu, body; got {p!r}", param_hint=option)
+    return parts
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+def cli() -> None:
+    """Co-simulation of muscle-driven robots: C FMUs, DART/pymunk bodies, a zenoh bus, rerun logs."""
+
+
+@cli.command()
+@click.argument("scenario", type=click.Path(dir_okay=False))
+@click.option("--out", "out", type=click.Path(file_okay=False), required=True, help="Output folder (run.rrd, summary.json).")
+@click.option("--seed", type=click.IntRange(min=0), default=None, help="Override the scenario's seed.")
+@click.option("--split", default=None, help="Participants to run in their own processes over zenoh: fmu,body.")
+@click.option("--external", default=None, help="Participants started by hand with `cosim host` (waited for).")
+@click.option("--key", default=None, help="Bus key for this run (needed with --external).")
+@click.option("--no-progress", is_flag=True, help="No progress bar.")
+def run(scenario, out, seed, split, external, key, no_progress) -> None:
+    """Run SCENARIO and write OUT/run.rrd and OUT/summary.json."""
+    from cosim.master import run as run_master
+
+    sc = _scenario(scenario, seed)
+    s = run_master(sc, Path(out), processes=_parts(split, "--split"), external=_parts(external, "--external") or [],
+                   progress=not no_progress, run_key=key)
+    click.echo(f"{sc.name}: {s['steps']} steps, {s['sim_time_s']:.3f} s simulated in {s['wall_time_s']:.2f} s "
+               f"(x{s['real_time_factor']:.1f} real time) -> {Path(out) / 'summary.json'}")
+
+
+@cli.command()
+@click.argument("role", type=click.Choice(["fmu", "body"]))
+@click.argument("scenario", type=click.Path(dir_okay=False))
+@click.option("--connect", required=True, help="The master's zenoh endpoint, e.g. tcp/127.0.0.1:7447.")
+@click.option("--key", required=True, help="The run's bus key (printed by the master).")
+@click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=None, help="Seconds of silence before giving up.")
+def host(role, scenario, connect, key, timeout) -> None:
+    """Run one participant of SCENARIO in this process, joined to the master's bus."""
+    from cosim.bus import open_session, serve
+
+    sc = _scenario(scenario, None)
+    if role == "body":
+        from cosim.body_host import BodyHost
+
+        p = BodyHost(sc)
+    else:
+        from body.model import load_model
+        from cosim.fmu_host import FmuHost
+
+        p = FmuHost(sc, [m.name for m in load_model(sc.body.model).muscles])
+    session = open_session(connect=connect)
+    try:
+        serve(p, session, key, timeout or sc.bus.timeout_s)
+    finally:
+        session.close()
+
+
+@cli.group()
+def fmus() -> None:
+    """The FMUs: build them from their C sources."""
+
+
+@fmus.command("build")
+@click.option("--out", type=click.Path(file_okay=False), default=None, help="Folder for the .fmu files (default: the cache).")
+def fmus_build(out) -> None:
+    """Compile every FMU (FMI 2.0 and 3.0) and print the path of each .fmu written."""
+    import fmus as fmus_pkg
+
+    for p in fmus_pkg.build(Path(out) if out else None):
+        click.echo(str(p))
+
+
+def main() -> None:
+    try:
+        cli.main(standalone_mode=False)
+    except InputError as e:
+        _fail(str(e), 2)
+    except click.exceptions.Exit as e:
+        sys.exit(e.exit_code)
+    except click.ClickException as e:
+        _fail(e.format_message(), 2)
+    except click.exceptions.Abort:
+        _fail("aborted", 130)
+    except RunError as e:
+        _fail(str(e), 1)
+    except KeyboardInterrupt:
+        _fail("interrupted", 130)
+    except Exception as e:  # an FMUError, a build error: still one line
+        from fmus import FMUError
+
+        if isinstance(e, FMUError) or type(e).__name__ == "BuildError":
+            _fail(str(e), 1)
+        raise

@@ -1,0 +1,118 @@
+"""Every muscle's FMU chain as one participant: drive voltages and path lengths in, tensions out.
+
+One step, Gauss-Seidel along the chain (motor -> gearbox -> cable -> body -> cable -> gearbox):
+  A. with the body's new lengths, evaluate the feed-through outputs (cable tension, the torque the
+     gearbox reflects onto the motor) from the motors' current states;
+  B. set the stateful inputs (voltage, load torque) and doStep every instance from t_n to t_n+1;
+  C. evaluate the feed-through outputs again from the new motor states: the tensions for the body.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import fmus
+from cosim.participant import Participant
+from cosim.wiring import check_wiring
+
+
+class FmuHost(Participant):
+    name = "fmu"
+
+    def __init__(self, scenario, muscles: list[str]):
+        self.sc = scenario
+        self.wiring = check_wiring(scenario, scenario.source or "scenario")
+        self.muscles = list(muscles)
+        self.slots = self.wiring.slots()
+        self.slot = {s: k for k, s in enumerate(self.slots)}
+        self.values = np.zeros((len(self.slots), len(self.muscles)))
+        self.instances: dict[str, list] = {}
+        self.h = scenario.step
+        self.n = 0
+
+    # setup ---------------------------------------------------------------------------------------
+    def _params(self, muscle: str, element: str, L0: float) -> dict[str, float]:
+        spec = self.sc.muscles
+        model = self.wiring.elements[element]
+        declared = self.wiring.variables[model]
+        params = dict(spec.parameters.get(element, {}))
+        params.update(spec.overrides.get(muscle, {}).get(element, {}))
+        if "L_rest" in declared and "L_rest" not in params:
+            if spec.rest_length == "auto":
+                k = params.get("k", declared.get("k", {}).get("start", 0.0)) or 0.0
+                params["L_rest"] = L0 + (spec.pretension_N / k if k > 0 else 0.0)
+            else:
+                params["L_rest"] = float(spec.rest_length)
+        return params
+
+    def init(self, info: dict) -> dict:
+        self.close()
+        L0 = np.asarray(info["L0"], dtype=float)
+        v0 = np.asarray(info.get("v0", np.zeros_like(L0)), dtype=float)
+        paths = {e: fmus.fmu_path(model, version=int(info.get("fmi_version", 2)))
+                 for e, model in self.wiring.elements.items()}
+        for e in self.wiring.elements:
+            self.instances[e] = [fmus.Slave(paths[e], f"{m}.{e}", self._params(m, e, L0[k]))
+                                 for k, m in enumerate(self.muscles)]
+        self._compile()
+        self.values[:] = 0.0
+        self.values[self.slot[("body", "length")]] = L0
+        self.values[self.slot[("body", "speed")]] = v0
+        for e, insts in self.instances.items():  # outputs at t = 0 (states and their start values)
+            vr, rows = self._state_reads[e]
+            for k, s in enumerate(insts):
+                self.values[rows, k] = s.get_real(vr)
+        self._evaluate()
+        self.n = 0
+        return {"slots": [f"{e}.{v}" for e, v in self.slots], "instances": sum(len(i) for i in self.instances.values())}
+
+    def _compile(self) -> None:
+        """Value references and slot rows for every visit, so a step is only array moves and calls."""
+        w, slot = self.wiring, self.slot
+        any_inst = {e: insts[0] for e, insts in self.instances.items()}
+
+        def reads(e, names):
+            return any_inst[e].vrs(list(names)), np.array([slot[(e, v)] for v in names], dtype=np.intp)
+
+        def writes(e, names):
+            return any_inst[e].vrs(list(names)), np.array([slot[w.source[(e, v)]] for v in names], dtype=np.intp)
+
+        self._visits = [(v.element, writes(v.element, v.inputs), reads(v.element, v.outputs)) for v in w.plan]
+        self._state_writes = {e: writes(e, ins) for e, ins in w.state_inputs.items()}
+        outs = {e: [v for v, d in w.variables[m].items() if d["causality"] == "output"] for e, m in w.elements.items()}
+        self._state_reads = {e: reads(e, names) for e, names in outs.items()}
+        self._to_body = np.array([slot[w.to_master[v]] for v in ("tension",)], dtype=np.intp)
+
+    # stepping -----------------------------------------------------------------------------------
+    def _evaluate(self) -> None:
+        vals = self.values
+        for e, (in_vr, in_rows), (out_vr, out_rows) in self._visits:
+            for k, s in enumerate(self.instances[e]):
+                if len(in_vr):
+                    s.set_real(in_vr, vals[in_rows, k])
+                vals[out_rows, k] = s.get_real(out_vr)
+
+    def step(self, n: int, inputs: np.ndarray, flags: int = 0) -> np.ndarray:
+        """inputs: voltages, lengths, speeds (3 x M). Returns tensions (M) then every slot (S x M)."""
+        M, vals = len(self.muscles), self.values
+        vals[self.slot[("drive", "voltage")]] = inputs[:M]
+        vals[self.slot[("body", "length")]] = inputs[M:2 * M]
+        vals[self.slot[("body", "speed")]] = inputs[2 * M:3 * M]
+        self._evaluate()
+        t = n * self.h
+        for e, insts in self.instances.items():
+            in_vr, in_rows = self._state_writes[e]
+            out_vr, out_rows = self._state_reads[e]
+            for k, s in enumerate(insts):
+                s.set_real(in_vr, vals[in_rows, k])
+                s.do_step(t, self.h)
+                vals[out_rows, k] = s.get_real(out_vr)
+        self._evaluate()
+        self.n = n + 1
+        return np.concatenate([vals[self._to_body].ravel(), vals.ravel()])
+
+    def close(self) -> None:
+        for insts in self.instances.values():
+            for s in insts:
+                s.close()
+        self.instances = {}

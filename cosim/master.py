@@ -1,0 +1,187 @@
+"""The co-simulation master: integer time base, fixed communication step, Gauss-Seidel coupling.
+
+Per step n (t = n · step): the FMU host takes the drive voltages and the body's path lengths and
+speeds at t_n, steps every chain to t_n+1 and returns the tensions; the body takes them and steps
+to t_n+1. Each participant gets one batched message per step, in process or over zenoh.
+Observers (the rerun log, the summary) see every step; nothing they wrote is lost if a run stops.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import subprocess
+import sys
+import time
+import uuid
+from contextlib import ExitStack
+from pathlib import Path
+
+import numpy as np
+
+from cosim.drive import voltage_table
+from cosim.errors import RunError
+from cosim.participant import LOG_FLAG, Local
+
+
+def free_endpoint(endpoint: str) -> str:
+    """Resolve a `:0` port to a free one, so parallel runs and tests don't collide."""
+    host, port = endpoint[4:].rsplit(":", 1)
+    if port != "0":
+        return endpoint
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind((host.strip("[]"), 0))
+        return f"tcp/{host}:{s.getsockname()[1]}"
+
+
+def write_json(path: Path, data: dict) -> None:
+    """Atomically: a reader sees the old file or the new one, never half of one."""
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")
+    os.replace(tmp, path)
+
+
+def make_participants(scenario, stack: ExitStack, processes: list[str], external: list[str], endpoint: str,
+                      run_key: str):
+    """Body and FMU host, each in this process or in its own (spawned here, or started by hand)."""
+    from body.model import load_model
+
+    muscles = [m.name for m in load_model(scenario.body.model).muscles]
+    remote = set(processes) | set(external)
+    out = {}
+    session = None
+    if remote:
+        from cosim.bus import Remote, open_session
+
+        session = open_session(listen=endpoint)
+        stack.callback(session.close)
+    for name in ("body", "fmu"):
+        if name not in remote:
+            if name == "body":
+                from cosim.body_host import BodyHost
+
+                p = BodyHost(scenario)
+            else:
+                from cosim.fmu_host import FmuHost
+
+                p = FmuHost(scenario, muscles)
+            out[name] = Local(p)
+            stack.callback(p.close)
+            continue
+        proc = None
+        if name in processes:
+            cmd = [sys.executable, "-m", "cosim", "host", name, str(scenario.source), "--connect", endpoint,
+                   "--key", run_key, "--timeout", str(scenario.bus.timeout_s)]
+            proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL)
+            stack.callback(_reap, proc)
+        r = Remote(session, run_key, name, scenario.bus.timeout_s, endpoint)
+        r.wait(proc)
+        stack.callback(r.close)
+        out[name] = r
+    return out["body"], out["fmu"], muscles
+
+
+def _reap(proc: subprocess.Popen) -> None:
+    try:
+        proc.wait(timeout=5)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
+def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external: list[str] = (),
+        progress: bool = True, rrd: bool | None = None, run_key: str | None = None) -> dict:
+    """Run a scripted scenario; write out_dir/summary.json (and run.rrd). Returns the summary."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    processes = list(scenario.bus.processes if processes is None else processes)
+    endpoint = free_endpoint(scenario.bus.endpoint)
+    run_key = run_key or f"{scenario.name}-{uuid.uuid4().hex[:8]}"
+    h, N = scenario.step, scenario.n_steps
+    summary: dict = {"scenario": scenario.name, "seed": scenario.seed, "status": "running", "steps": 0,
+                     "step_s": h, "sim_time_s": 0.0, "wall_time_s": 0.0, "real_time_factor": 0.0,
+                     "processes": {"fmu": "fmu" in processes or "fmu" in external,
+                                   "body": "body" in processes or "body" in external}}
+    t_start = time.perf_counter()
+    logger = None
+    with ExitStack() as stack:
+        try:
+            body, fmu, muscles = make_participants(scenario, stack, processes, list(external), endpoint, run_key)
+            M = len(muscles)
+            info = body.init({})
+            summary["body"] = {"engine": info["engine"], "dofs": info["dofs"], "muscles": M,
+                               "model": Path(scenario.body.model).name}
+            fmu_info = fmu.init({"L0": info["L0"], "v0": info["v0"]})
+            slots = fmu_info["slots"]
+            S = len(slots)
+            summary["fmu_instances"] = fmu_info["instances"]
+            if scenario.logging.rrd if rrd is None else rrd:
+                from cosim.rrdlog import RrdLogger
+
+                logger = RrdLogger(out_dir / "run.rrd", scenario, info, slots)
+                stack.callback(logger.close)
+            volts = voltage_table(scenario, muscles)
+            L, v = np.array(info["L0"]), np.array(info["v0"])
+            q_min = q_max = np.array(info["q0"])
+            T_max = np.zeros(M)
+            B, P = len(info["bones"]), info["path_starts"][-1]
+            dec = scenario.logging.decimation
+            bar = _bar(N, scenario.name, progress)
+            stack.callback(bar.close)
+            t_loop = time.perf_counter()
+            for n in range(N):
+                fmu_out = fmu.step(n, np.concatenate([volts[n], L, v]))
+                T = fmu_out[:M]
+                draw = logger is not None and (n + 1) % dec == 0
+                b = body.step(n, T, LOG_FLAG if draw else 0)
+                L, v, q = b[:M], b[M:2 * M], b[2 * M:2 * M + info["dofs"]]
+                q_min, q_max, T_max = np.minimum(q_min, q), np.maximum(q_max, q), np.maximum(T_max, T)
+                summary["steps"] = n + 1
+                if logger is not None:
+                    drawing = None
+                    if draw:
+                        o = 2 * M + info["dofs"]
+                        drawing = (b[o:o + 3 * B].reshape(B, 3), b[o + 3 * B:o + 7 * B].reshape(B, 4),
+                                   b[o + 7 * B:o + 7 * B + 3 * P].reshape(P, 3))
+                    slot_vals = fmu_out[M:].reshape(S, M)
+                    logger.on_step((n + 1) * h, slot_vals, drawing, T)
+                if n % 50 == 0:
+                    bar.update(min(50, N - n))
+            summary["metrics"] = body.finish()
+            summary["status"] = "completed"
+            summary["loop_wall_time_s"] = time.perf_counter() - t_loop
+        except KeyboardInterrupt:
+            summary["status"] = "interrupted"
+            raise
+        except RunError as e:
+            summary["status"], summary["error"] = "failed", str(e)
+            raise
+        except Exception as e:
+            from fmus import FMUError
+
+            if isinstance(e, FMUError):
+                summary["status"], summary["error"] = "failed", str(e)
+                raise RunError(str(e)) from None
+            raise
+        finally:
+            summary["sim_time_s"] = summary["steps"] * h
+            summary["wall_time_s"] = time.perf_counter() - t_start
+            loop = summary.get("loop_wall_time_s", summary["wall_time_s"])
+            summary["real_time_factor"] = summary["sim_time_s"] / loop if loop > 0 else 0.0
+            if "body" in summary and summary["steps"]:
+                summary["joints"] = {"q_min": q_min.tolist(), "q_max": q_max.tolist(), "q_final": q.tolist()}
+                summary["muscle_peak_tension_N"] = dict(zip(muscles, T_max.tolist()))
+            parts = locals().get("body"), locals().get("fmu")
+            summary["participant_wall_time_s"] = {p.name: getattr(p, "wall_s", 0.0) for p in parts if p is not None
+                                                  and hasattr(p, "name")}
+            if logger is not None:
+                summary["rrd"] = "run.rrd"
+            write_json(out_dir / "summary.json", summary)
+    return summary
+
+
+def _bar(total: int, name: str, enabled: bool):
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=name, unit="step", disable=not enabled, leave=False, mininterval=0.5)

@@ -1,0 +1,182 @@
+"""The scenario file: what to simulate, how long, with which muscles, drives, logs and bus.
+
+Relative paths in a scenario are relative to the scenario file. A body model may also be named
+by the stem of a file in the `body/models` folder of the package (e.g. `forearm`).
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
+
+from cosim import yamlio
+from cosim.errors import InputError
+
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+
+MODELS_DIR = Path(__file__).resolve().parent.parent / "body" / "models"
+
+#: Which FMU each element of a muscle is, and how the elements, the body and the drive connect.
+DEFAULT_CHAIN = {"motor": "DCMotor", "gearbox": "Gearbox", "cable": "ElasticCable"}
+DEFAULT_CONNECTIONS = [
+    "drive.voltage -> motor.V",
+    "gearbox.tau_m -> motor.tau_load",
+    "motor.omega -> gearbox.omega_m",
+    "motor.theta -> gearbox.theta_m",
+    "cable.tau_s -> gearbox.tau_s",
+    "gearbox.theta_s -> cable.theta_s",
+    "gearbox.omega_s -> cable.omega_s",
+    "body.length -> cable.L_path",
+    "body.speed -> cable.v_path",
+    "cable.T -> body.tension",
+]
+#: What the master itself offers to and takes from the FMU chain, per muscle.
+MASTER_OUTPUTS = {"drive": ("voltage",), "body": ("length", "speed")}
+MASTER_INPUTS = {"body": ("tension",)}
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def _resolve(value: str, info: ValidationInfo) -> Path:
+    base = Path(info.context["file"]).parent if info.context and "file" in info.context else Path.cwd()
+    p = Path(value)
+    if not p.suffix and not p.is_absolute() and (MODELS_DIR / f"{value}.yaml").is_file():
+        return MODELS_DIR / f"{value}.yaml"
+    p = p if p.is_absolute() else (base / p)
+    if not p.is_file():
+        raise ValueError(f"expected an existing model file, got '{value}' (not found)")
+    return p.resolve()
+
+
+class BodySpec(Strict):
+    engine: Literal["dart", "pymunk"] = "dart"
+    model: Path
+
+    @field_validator("model", mode="before")
+    @classmethod
+    def _model(cls, v, info: ValidationInfo):
+        if not isinstance(v, str) or not v:
+            raise ValueError(f"expected a model file path or name, got {v!r}")
+        return _resolve(v, info)
+
+
+class Waveform(Strict):
+    """A piecewise-linear voltage (V) over time (s), held at its last value after the last point."""
+
+    t: list[Annotated[float, Field(ge=0, allow_inf_nan=False)]] = Field(min_length=1)
+    V: list[Finite] = Field(min_length=1)
+
+    @model_validator(mode="after")
+    def _shape(self):
+        if len(self.t) != len(self.V):
+            raise ValueError(f"expected t and V of the same length, got {len(self.t)} and {len(self.V)}")
+        if any(b <= a for a, b in zip(self.t, self.t[1:])):
+            raise ValueError("expected strictly increasing times t")
+        return self
+
+
+class DriveSpec(Strict):
+    supply_V: Positive = 12.0
+    waveforms: dict[str, Waveform] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _range(self):
+        for name, w in self.waveforms.items():
+            for k, v in enumerate(w.V):
+                if abs(v) > self.supply_V:
+                    raise ValueError(f"waveforms.{name}.V[{k}]: expected |V| <= supply_V = {self.supply_V}, got {v}")
+        return self
+
+
+Params = dict[str, Finite]
+
+
+class MuscleSpec(Strict):
+    chain: dict[str, str] = Field(default_factory=lambda: dict(DEFAULT_CHAIN))
+    connections: list[str] = Field(default_factory=lambda: list(DEFAULT_CONNECTIONS))
+    parameters: dict[str, Params] = Field(default_factory=dict)
+    overrides: dict[str, dict[str, Params]] = Field(default_factory=dict)
+    rest_length: Literal["auto"] | Positive = "auto"
+    pretension_N: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
+
+    @field_validator("connections")
+    @classmethod
+    def _conn_form(cls, conns: list[str]):
+        for k, c in enumerate(conns):
+            if not re.fullmatch(r"\s*\w+\.\w+\s*->\s*\w+\.\w+\s*", c):
+                raise ValueError(f"connections[{k}]: expected 'element.variable -> element.variable', got {c!r}")
+        return conns
+
+
+class LoggingSpec(Strict):
+    rrd: bool = True
+    decimation: Annotated[int, Field(ge=1)] = 5
+    signals: list[Literal["V", "i", "omega", "T", "L", "delta", "theta_s"]] = Field(
+        default_factory=lambda: ["V", "i", "omega", "T", "L"])
+
+
+class BusSpec(Strict):
+    endpoint: str = "tcp/127.0.0.1:0"
+    processes: list[Literal["fmu", "body"]] = Field(default_factory=list)
+    timeout_s: Positive = 10.0
+
+    @field_validator("endpoint")
+    @classmethod
+    def _endpoint(cls, v: str):
+        if not re.fullmatch(r"tcp/[\w.\-\[\]:]+:\d{1,5}", v):
+            raise ValueError(f"expected a zenoh endpoint like 'tcp/127.0.0.1:7447', got {v!r}")
+        return v
+
+
+class Scenario(Strict):
+    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_\-]+$")
+    step: Positive = 0.003
+    duration: Positive
+    seed: Annotated[int, Field(ge=0)] = 0
+    body: BodySpec
+    muscles: MuscleSpec = Field(default_factory=MuscleSpec)
+    drive: DriveSpec = Field(default_factory=DriveSpec)
+    logging: LoggingSpec = Field(default_factory=LoggingSpec)
+    bus: BusSpec = Field(default_factory=BusSpec)
+    source: Path | None = Field(default=None, exclude=True)
+
+    @property
+    def n_steps(self) -> int:
+        """Whole communication steps in the duration (integer time base: t = n · step)."""
+        return int(round(self.duration / self.step))
+
+    @model_validator(mode="after")
+    def _steps(self):
+        if self.step > self.duration:
+            raise ValueError(f"step: expected step <= duration ({self.duration} s), got {self.step}")
+        if abs(self.n_steps * self.step - self.duration) > 1e-9 * max(1.0, self.duration):
+            raise ValueError(f"duration: expected a whole number of steps of {self.step} s, got {self.duration}")
+        return self
+
+
+def load_scenario(path: Path) -> Scenario:
+    """Read, check and cross-check a scenario (muscle names against the body model, FMU variables)."""
+    path = Path(path)
+    sc = yamlio.load(path, Scenario)
+    sc = sc.model_copy(update={"source": path.resolve()})
+    from body.model import load_model
+    from cosim.wiring import check_wiring
+
+    model = load_model(sc.body.model)
+    muscles = [m.name for m in model.muscles]
+    if not muscles:
+        raise InputError(sc.body.model, "muscles", "expected at least one muscle in the body model")
+    for name in sc.drive.waveforms:
+        if name not in muscles:
+            raise InputError(path, f"drive.waveforms.{name}", f"expected a muscle of model '{model.name}' ({', '.join(muscles)})")
+    for name in sc.muscles.overrides:
+        if name not in muscles:
+            raise InputError(path, f"muscles.overrides.{name}", f"expected a muscle of model '{model.name}' ({', '.join(muscles)})")
+    check_wiring(sc, path)
+    return sc

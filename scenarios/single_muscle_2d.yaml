@@ -1,0 +1,24 @@
+# The pymunk twin of single_muscle.yaml: the same model file in 2D. One muscle lifts a forearm against gravity: it rises, holds, and is lowered by back-driving.
+name: single_muscle_2d
+step: 0.003          # s, the communication step
+duration: 5.4        # s
+seed: 0
+body:
+  engine: pymunk
+  model: forearm     # body/models/forearm.yaml
+muscles:
+  parameters:
+    gearbox: {N: 53, eta: 0.6}
+    cable: {k: 1000, c: 5}
+  rest_length: auto  # cable just taut at the start
+  pretension_N: 2.0
+drive:
+  supply_V: 12
+  waveforms:
+    flexor:          # rise for ~1 s, hold, then let the load back-drive it down
+      t: [0.0, 0.2, 1.3, 1.5, 3.3, 3.5, 5.4]
+      V: [0.0, 6.0, 6.0, 0.45, 0.45, 0.0, 0.0]
+logging:
+  decimation: 5
+bus:
+  timeout_s: 10
