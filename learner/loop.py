@@ -32,6 +32,13 @@ Choices the paper leaves open:
   (seed trials under "seeding"); reappraisal outcomes are counted separately. Only first trials
   feed the running zonal mean that splits low from high zonal.
 
+Known behaviour (tests/learner, linear toy arm): the paper's min-max psi spreads weight over
+nearly the whole store, so blended proposals land near the store's centroid; reappraised SARs
+are then paired with central targets and, starting at Q = their own (high) reward, crowd out the
+seeds, so the stored targets contract towards the zone centre. In the toy the mean reward per
+presentation stays flat (about that of the seeds) instead of rising; sharpening proximity, e.g.
+psi(p^8 Q), doubles early reward but still decays as the store contracts. Not yet resolved.
+
 The state is plain JSON data (`state_dict` / `from_state`), including the Generator's state, so a
 learner killed between presentations resumes bit-exactly from its last saved state.
 """
