@@ -1,1 +1,500 @@
+"""A lean ctypes importer for FMI 2.0 / 3.0 co-simulation FMUs.
 
+fmpy is used only at setup (reading modelDescription.xml); the hot path
+(``set_real`` / ``do_step`` / ``get_real``) calls the shared library directly through
+ctypes with preset argument types and numpy buffers.
+
+    with Slave(fmu_path("DCMotor"), "biceps.motor", {"R": 1.0}) as motor:
+        vin, vout = motor.vrs(["V", "tau_load"]), motor.vrs(["i", "omega"])
+        motor.set_real(vin, [12.0, 0.0])
+        motor.do_step(0.0, 0.003)
+        i, omega = motor.get_real(vout)
+
+Any status other than OK (and FMI 2 Warning) raises :class:`FMUError`.
+"""
+
+from __future__ import annotations
+
+import atexit
+import ctypes
+import os
+import shutil
+import sys
+import tempfile
+import threading
+import zipfile
+from collections import deque
+from ctypes import (CFUNCTYPE, POINTER, Structure, byref, c_bool, c_char_p, c_double, c_int,
+                    c_size_t, c_uint32, c_void_p)
+from pathlib import Path
+from typing import Iterable, Mapping
+
+import numpy as np
+
+STATUS_NAMES = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
+
+
+class FMUError(RuntimeError):
+    """An FMU call returned a non-OK status, or an FMU file is unusable.
+
+    Attributes: ``instance`` (instance name or None), ``model`` (model name or None),
+    ``function`` (FMI function or None), ``time`` (simulation time or None),
+    ``status`` (FMI status code or None), ``message`` (the FMU's log or the problem),
+    ``path`` (the .fmu file, for file problems).
+    """
+
+    def __init__(self, message: str, *, instance: str | None = None, model: str | None = None,
+                 function: str | None = None, time: float | None = None,
+                 status: int | None = None, path: str | os.PathLike | None = None):
+        self.instance = instance
+        self.model = model
+        self.function = function
+        self.time = time
+        self.status = status
+        self.message = message
+        self.path = None if path is None else str(path)
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        if self.instance is None and self.function is None:
+            return self.message
+        head = f"FMU '{self.instance}'"
+        if self.model:
+            head += f" ({self.model})"
+        if self.function:
+            head += f" {self.function}"
+        if self.time is not None:
+            head += f" at t={self.time:.6g} s"
+        return f"{head}: {self.message}"
+
+    def __reduce__(self):  # picklable across processes
+        return (_rebuild_error, (self.message, self.instance, self.model, self.function,
+                                 self.time, self.status, self.path))
+
+
+def _rebuild_error(message, instance, model, function, time, status, path):
+    return FMUError(message, instance=instance, model=model, function=function, time=time,
+                    status=status, path=path)
+
+
+# ------------------------------------------------------------------ unpacking and loading
+
+_lock = threading.Lock()
+_extracted: dict[tuple[str, int, int], tuple[Path, object]] = {}
+_libraries: dict[str, ctypes.CDLL] = {}
+_tmp_root: list[Path] = []
+
+
+def _cleanup() -> None:
+    for d in _tmp_root:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+atexit.register(_cleanup)
+
+
+def _platform_dirs(version: int) -> list[str]:
+    from .build import platform_dir
+
+    return [platform_dir(version)]
+
+
+def _unpack(fmu: Path) -> tuple[Path, object]:
+    """Extract an FMU once per (path, mtime, size) in this process; read its description."""
+    try:
+        st = fmu.stat()
+    except OSError as e:
+        raise FMUError(f"FMU file {fmu}: cannot be read ({e.strerror or e})", path=fmu) from e
+    key = (str(fmu.resolve()), st.st_mtime_ns, st.st_size)
+    with _lock:
+        hit = _extracted.get(key)
+        if hit:
+            return hit
+        if not _tmp_root:
+            _tmp_root.append(Path(tempfile.mkdtemp(prefix="cosim-fmus-")))
+        target = Path(tempfile.mkdtemp(prefix=fmu.stem + "-", dir=_tmp_root[0]))
+        try:
+            with zipfile.ZipFile(fmu) as zf:
+                bad = zf.testzip()
+                if bad is not None:
+                    raise FMUError(f"FMU file {fmu}: corrupt member {bad!r} in the zip archive",
+                                   path=fmu)
+                names = zf.namelist()
+                if "modelDescription.xml" not in names:
+                    raise FMUError(f"FMU file {fmu}: no modelDescription.xml in the archive",
+                                   path=fmu)
+                zf.extractall(target)
+        except zipfile.BadZipFile as e:
+            shutil.rmtree(target, ignore_errors=True)
+            raise FMUError(f"FMU file {fmu}: not a valid FMU (bad zip file: {e})", path=fmu) from e
+        except FMUError:
+            shutil.rmtree(target, ignore_errors=True)
+            raise
+        try:
+            from fmpy import read_model_description
+
+            md = read_model_description(str(target), validate=False)
+        except Exception as e:
+            shutil.rmtree(target, ignore_errors=True)
+            raise FMUError(f"FMU file {fmu}: unreadable modelDescription.xml ({e})", path=fmu) from e
+        _extracted[key] = (target, md)
+        return target, md
+
+
+def _load_library(fmu: Path, root: Path, md) -> ctypes.CDLL:
+    version = 2 if md.fmiVersion.startswith("2") else 3
+    if md.coSimulation is None:
+        raise FMUError(f"FMU file {fmu}: not a co-simulation FMU", path=fmu)
+    ident = md.coSimulation.modelIdentifier
+    suffix = ".dylib" if sys.platform == "darwin" else ".so"
+    plat = _platform_dirs(version)[0]
+    lib = root / "binaries" / plat / (ident + suffix)
+    if not lib.is_file():
+        have = sorted(p.name for p in (root / "binaries").glob("*")) if (root / "binaries").is_dir() else []
+        raise FMUError(
+            f"FMU file {fmu}: no binary for this platform: binaries/{plat}/{ident}{suffix} "
+            f"is missing (platforms in the FMU: {', '.join(have) or 'none'})", path=fmu)
+    key = str(lib)
+    with _lock:
+        if key not in _libraries:
+            try:
+                _libraries[key] = ctypes.CDLL(key)
+            except OSError as e:
+                raise FMUError(f"FMU file {fmu}: cannot load binaries/{plat}/{ident}{suffix}: {e}",
+                               path=fmu) from e
+        return _libraries[key]
+
+
+# ------------------------------------------------------------------ FMI 2 callback types
+
+_fmi2Logger = CFUNCTYPE(None, c_void_p, c_char_p, c_int, c_char_p, c_char_p)
+_fmi3Logger = CFUNCTYPE(None, c_void_p, c_int, c_char_p, c_char_p)
+
+
+class _fmi2Callbacks(Structure):
+    _fields_ = [("logger", _fmi2Logger), ("allocateMemory", c_void_p),
+                ("freeMemory", c_void_p), ("stepFinished", c_void_p),
+                ("componentEnvironment", c_void_p)]
+
+
+_libc = ctypes.CDLL(None)
+_CALLOC = ctypes.cast(_libc.calloc, c_void_p).value
+_FREE = ctypes.cast(_libc.free, c_void_p).value
+
+_U32P = POINTER(c_uint32)
+_DBLP = POINTER(c_double)
+
+
+def _bind(lib: ctypes.CDLL, name: str, restype, argtypes):
+    try:
+        f = getattr(lib, name)
+    except AttributeError:
+        return None
+    f.restype = restype
+    f.argtypes = argtypes
+    return f
+
+
+# ------------------------------------------------------------------ Slave
+
+
+class Slave:
+    """One instance of a co-simulation FMU, driven through ctypes.
+
+    ``Slave(fmu_path, instance_name, params)`` unpacks the FMU (once per file per process),
+    loads its binary, instantiates it, sets ``params`` (name -> value; parameters or input
+    start values) and initializes it (start time 0).
+    """
+
+    def __init__(self, fmu_path: str | os.PathLike, instance_name: str,
+                 params: Mapping[str, float] | None = None):
+        self.fmu_path = Path(fmu_path)
+        self._name = str(instance_name)
+        self._params = dict(params or {})
+        self._inst = None
+        self._time = 0.0
+        self._log: deque[tuple[int, str]] = deque(maxlen=64)
+        self._nlog = 0
+        self._reported = 0
+
+        root, md = _unpack(self.fmu_path)
+        self._md = md
+        self.model_name = md.modelName
+        self.fmi_version = 2 if md.fmiVersion.startswith("2") else 3
+        self._lib = _load_library(self.fmu_path, root, md)
+        self._root = root
+        self._vars: dict[str, tuple[int, str, str | None]] = {}
+        for v in md.modelVariables:
+            if v.type in ("Real", "Float64"):
+                self._vars[v.name] = (int(v.valueReference), v.causality, v.unit)
+        # preallocated transfer buffers, large enough for every variable once
+        self._nbuf = len(self._vars) + 1
+        self._vbuf = np.zeros(self._nbuf)
+        self._obuf = np.zeros(self._nbuf)
+        self._vbuf_addr = self._vbuf.ctypes.data
+        self._obuf_addr = self._obuf.ctypes.data
+        self._vr_cache: dict[int, tuple[np.ndarray, int, int]] = {}
+        self._vr_keep = None
+        self._bind_functions()
+        self._instantiate()
+        try:
+            self._apply_params()
+            self._initialize()
+        except BaseException:
+            self._free()
+            raise
+
+    # ---- setup ----
+
+    def _bind_functions(self) -> None:
+        lib = self._lib
+        v = self.fmi_version
+        p = "fmi2" if v == 2 else "fmi3"
+        missing = [n for n in ("Instantiate" if v == 2 else "InstantiateCoSimulation",
+                               "DoStep", "Reset", "Terminate", "FreeInstance",
+                               "EnterInitializationMode", "ExitInitializationMode")
+                   if not hasattr(lib, p + n)]
+        if missing:
+            raise FMUError(f"FMU file {self.fmu_path}: the binary does not export "
+                           f"{', '.join(p + n for n in missing)}", path=self.fmu_path)
+        if v == 2:
+            self._f_inst = _bind(lib, "fmi2Instantiate", c_void_p,
+                                 [c_char_p, c_int, c_char_p, c_char_p, POINTER(_fmi2Callbacks),
+                                  c_int, c_int])
+            self._f_setup = _bind(lib, "fmi2SetupExperiment", c_int,
+                                  [c_void_p, c_int, c_double, c_double, c_int, c_double])
+            self._f_enter = _bind(lib, "fmi2EnterInitializationMode", c_int, [c_void_p])
+            self._f_get = _bind(lib, "fmi2GetReal", c_int, [c_void_p, c_void_p, c_size_t, c_void_p])
+            self._f_set = _bind(lib, "fmi2SetReal", c_int, [c_void_p, c_void_p, c_size_t, c_void_p])
+            self._f_step = _bind(lib, "fmi2DoStep", c_int, [c_void_p, c_double, c_double, c_int])
+        else:
+            self._f_inst = _bind(lib, "fmi3InstantiateCoSimulation", c_void_p,
+                                 [c_char_p, c_char_p, c_char_p, c_bool, c_bool, c_bool, c_bool,
+                                  c_void_p, c_size_t, c_void_p, _fmi3Logger, c_void_p])
+            self._f_enter = _bind(lib, "fmi3EnterInitializationMode", c_int,
+                                  [c_void_p, c_bool, c_double, c_double, c_bool, c_double])
+            self._f_get = _bind(lib, "fmi3GetFloat64", c_int,
+                                [c_void_p, c_void_p, c_size_t, c_void_p, c_size_t])
+            self._f_set = _bind(lib, "fmi3SetFloat64", c_int,
+                                [c_void_p, c_void_p, c_size_t, c_void_p, c_size_t])
+            self._f_step = _bind(lib, "fmi3DoStep", c_int,
+                                 [c_void_p, c_double, c_double, c_bool, c_void_p, c_void_p,
+                                  c_void_p, c_void_p])
+            self._evt, self._term, self._early = c_bool(), c_bool(), c_bool()
+            self._last = c_double()
+            self._step_refs = (byref(self._evt), byref(self._term), byref(self._early),
+                               byref(self._last))
+        self._f_exit = _bind(lib, p + "ExitInitializationMode", c_int, [c_void_p])
+        self._f_term = _bind(lib, p + "Terminate", c_int, [c_void_p])
+        self._f_reset = _bind(lib, p + "Reset", c_int, [c_void_p])
+        self._f_free = _bind(lib, p + "FreeInstance", None, [c_void_p])
+
+    def _on_log(self, status: int, message: bytes | None) -> None:
+        self._nlog += 1
+        text = (message or b"").decode("utf-8", "replace")
+        self._log.append((self._nlog, f"[{STATUS_NAMES.get(status, status)}] {text}"
+                          if status not in (3, 4) else text))
+
+    def _instantiate(self) -> None:
+        name = self._name.encode()
+        if self.fmi_version == 2:
+            def log2(env, inst, status, category, message):
+                self._on_log(status, message)
+            self._logger = _fmi2Logger(log2)
+            self._callbacks = _fmi2Callbacks(self._logger, _CALLOC, _FREE, None, None)
+            uri = (self._root / "resources").as_uri().encode()
+            inst = self._f_inst(name, 1, self._md.guid.encode(), uri, byref(self._callbacks),
+                                0, 0)
+            fn = "fmi2Instantiate"
+        else:
+            def log3(env, status, category, message):
+                self._on_log(status, message)
+            self._logger = _fmi3Logger(log3)
+            res = (str(self._root / "resources") + os.sep).encode()
+            inst = self._f_inst(name, self._md.instantiationToken.encode(), res, False, False,
+                                False, False, None, 0, None, self._logger, None)
+            fn = "fmi3InstantiateCoSimulation"
+        if not inst:
+            raise self._error(fn, 3, "instantiation failed")
+        self._inst = inst
+
+    def _apply_params(self) -> None:
+        if not self._params:
+            return
+        names = list(self._params)
+        bad = [n for n in names if n not in self._vars
+               or self._vars[n][1] not in ("parameter", "input")]
+        if bad:
+            known = sorted(n for n, (_, c, _) in self._vars.items() if c == "parameter")
+            raise FMUError(f"no parameter or input named {', '.join(map(repr, bad))}; "
+                           f"parameters are {', '.join(known)}",
+                           instance=self._name, model=self.model_name, function="set parameters")
+        self.set_real(self.vrs(names), np.array([float(self._params[n]) for n in names]))
+
+    def _initialize(self) -> None:
+        inst = self._inst
+        if self.fmi_version == 2:
+            self._check(self._f_setup(inst, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")
+            self._check(self._f_enter(inst), "fmi2EnterInitializationMode")
+            self._check(self._f_exit(inst), "fmi2ExitInitializationMode")
+        else:
+            self._check(self._f_enter(inst, False, 0.0, 0.0, False, 0.0),
+                        "fmi3EnterInitializationMode")
+            self._check(self._f_exit(inst), "fmi3ExitInitializationMode")
+        self._time = 0.0
+
+    # ---- errors ----
+
+    def _error(self, function: str, status: int, fallback: str | None = None) -> FMUError:
+        msgs = [m for k, m in self._log if k > self._reported]
+        self._reported = self._nlog
+        msg = " | ".join(msgs) if msgs else (fallback or f"returned {STATUS_NAMES.get(status, status)}")
+        return FMUError(msg, instance=self._name, model=self.model_name, function=function,
+                        time=self._time, status=status)
+
+    def _check(self, status: int, function: str) -> None:
+        if status > 1:  # Warning (1) is not an error
+            raise self._error(function, status)
+
+    def _fn(self, what: str) -> str:
+        return ("fmi2" if self.fmi_version == 2 else "fmi3") + what
+
+    # ---- public API ----
+
+    @property
+    def name(self) -> str:
+        """The instance name."""
+        return self._name
+
+    @property
+    def time(self) -> float:
+        """The current communication point."""
+        return self._time
+
+    @property
+    def variables(self) -> dict[str, tuple[int, str, str | None]]:
+        """name -> (value reference, causality, unit) of every real variable."""
+        return dict(self._vars)
+
+    def vr(self, name: str) -> int:
+        try:
+            return self._vars[name][0]
+        except KeyError:
+            raise KeyError(f"{self.model_name} has no variable {name!r}; it has "
+                           f"{', '.join(self._vars)}") from None
+
+    def vrs(self, names: Iterable[str]) -> np.ndarray:
+        """Value references of ``names`` as a read-only uint32 array (reuse it: calls with
+        the same array object skip the conversion)."""
+        a = np.array([self.vr(n) for n in names], dtype=np.uint32)
+        a.flags.writeable = False
+        return a
+
+    def _vr_address(self, vrs) -> tuple[int, int]:
+        """(address, length) of a uint32 value-reference array.  Arrays made by vrs() and
+        reused are looked up by identity (kept alive in the cache, so ids stay unique)."""
+        hit = self._vr_cache.get(id(vrs))
+        if hit is not None and hit[0] is vrs:
+            return hit[1], hit[2]
+        arr = np.ascontiguousarray(vrs, dtype=np.uint32)
+        if arr.ndim != 1:
+            arr = arr.ravel()
+        if arr is vrs and not arr.flags.writeable:
+            if len(self._vr_cache) > 256:
+                self._vr_cache.clear()
+            self._vr_cache[id(vrs)] = (vrs, arr.ctypes.data, arr.size)
+        else:
+            self._vr_keep = arr  # alive during the call
+        return arr.ctypes.data, arr.size
+
+    def set_real(self, vrs, values) -> None:
+        """Set real variables (inputs; parameters only before initialization ends)."""
+        addr, n = self._vr_address(vrs)
+        if n <= self._nbuf:
+            try:
+                self._vbuf[:n] = values
+            except ValueError:
+                raise ValueError(f"set_real: {n} value references but "
+                                 f"{np.size(values)} values") from None
+            vaddr = self._vbuf_addr
+        else:
+            v = np.ascontiguousarray(values, dtype=np.float64)
+            if v.size != n:
+                raise ValueError(f"set_real: {n} value references but {v.size} values")
+            vaddr = v.ctypes.data
+        if self.fmi_version == 2:
+            st = self._f_set(self._inst, addr, n, vaddr)
+        else:
+            st = self._f_set(self._inst, addr, n, vaddr, n)
+        if st:
+            self._check(st, self._fn("SetReal" if self.fmi_version == 2 else "SetFloat64"))
+
+    def get_real(self, vrs) -> np.ndarray:
+        """Values of real variables, as a new float64 array."""
+        addr, n = self._vr_address(vrs)
+        if n <= self._nbuf:
+            out = None
+            oaddr = self._obuf_addr
+        else:
+            out = np.empty(n)
+            oaddr = out.ctypes.data
+        if self.fmi_version == 2:
+            st = self._f_get(self._inst, addr, n, oaddr)
+        else:
+            st = self._f_get(self._inst, addr, n, oaddr, n)
+        if st:
+            self._check(st, self._fn("GetReal" if self.fmi_version == 2 else "GetFloat64"))
+        return self._obuf[:n].copy() if out is None else out
+
+    def do_step(self, t: float, h: float) -> None:
+        if self.fmi_version == 2:
+            st = self._f_step(self._inst, t, h, 1)
+        else:
+            st = self._f_step(self._inst, t, h, True, *self._step_refs)
+        if st > 1:
+            self._time = t
+            raise self._error(self._fn("DoStep"), st)
+        self._time = t + h
+
+    def reset(self) -> None:
+        """fmiReset, re-apply the parameters given at construction, initialize again."""
+        self._require_open()
+        self._check(self._f_reset(self._inst), self._fn("Reset"))
+        self._time = 0.0
+        self._apply_params()
+        self._initialize()
+
+    def close(self) -> None:
+        """Terminate and free the instance (idempotent)."""
+        if self._inst is None:
+            return
+        try:
+            self._f_term(self._inst)  # may fail in the Error state; freeing is what matters
+        finally:
+            self._free()
+
+    def _free(self) -> None:
+        if self._inst is not None:
+            self._f_free(self._inst)
+            self._inst = None
+
+    def _require_open(self) -> None:
+        if self._inst is None:
+            raise FMUError("the instance is closed", instance=self._name, model=self.model_name,
+                           function="reset")
+
+    def __enter__(self) -> "Slave":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    def __repr__(self) -> str:
+        return (f"Slave({self._name!r}, {self.model_name}, FMI {self.fmi_version}, "
+                f"t={self._time:g})")
