@@ -121,6 +121,7 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
 
                 logger = RrdLogger(out_dir / "run.rrd", scenario, info, slots)
                 stack.callback(logger.close)
+            write_json(out_dir / "summary.json", summary)  # a valid summary from the first step on
             volts = voltage_table(scenario, muscles)
             L, v = np.array(info["L0"]), np.array(info["v0"])
             q_min = q_max = np.array(info["q0"])

@@ -129,7 +129,8 @@ def _plan(chain, variables, source, path) -> list[Visit]:
         if not ready:
             loop = ", ".join(f"{e}.{v}" for e, v in pending)
             raise InputError(path, "muscles.connections", f"expected no algebraic loop, got one through {loop}")
-        n = ready[0]
+        same = [r for r in ready if order and r[0] == order[-1][0]]
+        n = (same or ready)[0]  # stay on the same element while we can: fewer calls per step
         order.append(n)
         done.add(n)
         pending.remove(n)

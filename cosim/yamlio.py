@@ -65,13 +65,16 @@ def validation_error(path: Path, err: ValidationError) -> InputError:
         shown = repr(val)
         if len(shown) > 60:
             shown = shown[:57] + "..."
+        msg = re.sub(r"^Input should (be )?", "", msg)
         msg = f"expected {msg[0].lower()}{msg[1:]}" if not msg.lower().startswith(("expected", "value error")) else msg
         msg = msg.replace("Value error, ", "")
         if kind not in ("value_error",):
             msg += f", got {shown}"
     m = re.match(r"^([A-Za-z_][\w\[\]\.]*): (.*)$", msg)
-    if m and (not loc or m.group(1).startswith(loc)):
-        loc, msg = m.group(1), m.group(2)
+    if m:  # a validator that names the field itself, relative to where it runs
+        sub = m.group(1)
+        loc = sub if not loc or sub.startswith(loc) else f"{loc}.{sub}"
+        msg = m.group(2)
     if len(err.errors()) > 1:
         msg += f" (and {len(err.errors()) - 1} more problem(s))"
     return InputError(path, loc, msg)

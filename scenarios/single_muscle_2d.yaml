@@ -15,9 +15,9 @@ muscles:
 drive:
   supply_V: 12
   waveforms:
-    flexor:          # rise for ~1 s, hold, then let the load back-drive it down
-      t: [0.0, 0.2, 1.3, 1.5, 3.3, 3.5, 5.4]
-      V: [0.0, 6.0, 6.0, 0.45, 0.45, 0.0, 0.0]
+    flexor:          # rise for ~1 s, hold on a small voltage, then unwind to lower it
+      t: [0.0, 0.1, 1.2, 1.4, 3.0, 3.2, 4.4, 4.6, 5.4]
+      V: [0.0, 12.0, 12.0, 0.3, 0.3, -6.0, -6.0, 0.0, 0.0]
 logging:
   decimation: 5
 bus:

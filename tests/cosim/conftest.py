@@ -1,0 +1,39 @@
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIOS = ROOT / "scenarios"
+
+
+@pytest.fixture
+def scenario_file(tmp_path):
+    """Write a variant of a shipped scenario (dotted keys override) and return its path."""
+
+    def make(base: str = "single_muscle", name: str = "variant.yaml", **changes):
+        data = yaml.safe_load((SCENARIOS / f"{base}.yaml").read_text())
+        data["body"]["model"] = str(ROOT / "body" / "models" / f"{data['body']['model']}.yaml")
+        for dotted, value in changes.items():
+            node = data
+            *parents, last = dotted.split("__")
+            for p in parents:
+                node = node.setdefault(p, {})
+            if value is None:
+                node.pop(last, None)
+            else:
+                node[last] = value
+        path = tmp_path / name
+        path.write_text(yaml.safe_dump(data))
+        return path
+
+    return make
+
+
+def cosim(*args, timeout=120):
+    """Run the CLI as a user would; returns (exit code, stdout, stderr)."""
+    p = subprocess.run([sys.executable, "-m", "cosim", *map(str, args)], capture_output=True, text=True,
+                       timeout=timeout, stdin=subprocess.DEVNULL)
+    return p.returncode, p.stdout, p.stderr
