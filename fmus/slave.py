@@ -346,6 +346,8 @@ class Slave:
     # ---- errors ----
 
     def _error(self, function: str, status: int, fallback: str | None = None) -> FMUError:
+        if self._inst is None and fallback is None:
+            fallback = "the instance is closed"
         msgs = [m for k, m in self._log if k > self._reported]
         self._reported = self._nlog
         msg = " | ".join(msgs) if msgs else (fallback or f"returned {STATUS_NAMES.get(status, status)}")
@@ -408,7 +410,9 @@ class Slave:
         return arr.ctypes.data, arr.size
 
     def set_real(self, vrs, values) -> None:
-        """Set real variables (inputs; parameters only before initialization ends)."""
+        """Set real variables (inputs; parameters only before initialization ends).
+        ``values`` is anything numpy converts to float64 of the same length (a scalar is
+        broadcast)."""
         addr, n = self._vr_address(vrs)
         if n <= self._nbuf:
             try:

@@ -252,3 +252,41 @@ def test_sources_rebuild_warning_free(fmu_file, tmp_path, name, version):
                        cwd=tmp_path / "sources", capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert r.stderr == ""
+
+
+def test_warning_status_is_not_an_error(slave):
+    s = slave("Gearbox", 2)
+    s._check(1, "fmi2DoStep")  # fmi2Warning passes
+    for status in (2, 3, 4):
+        with pytest.raises(FMUError) as e:
+            s._check(status, "fmi2DoStep")
+        assert e.value.status == status
+
+
+def test_many_slaves_created_and_dropped(fmu_file):
+    for k in range(300):
+        s = Slave(fmu_file("ElasticCable", 2 + k % 2), f"c{k}")
+        s.do_step(0.0, 0.003)
+        if k % 3 == 0:
+            s.close()
+        del s
+
+
+def test_closed_slave_raises(fmu_file):
+    s = Slave(fmu_file("Gearbox", 3), "g")
+    s.close()
+    s.close()  # idempotent
+    with pytest.raises(FMUError, match="closed"):
+        s.do_step(0.0, 0.003)
+    with pytest.raises(FMUError, match="closed"):
+        s.reset()
+
+
+def test_fmu_error_pickles():
+    import pickle
+
+    e = FMUError("boom", instance="biceps.motor", model="DCMotor", function="fmi2DoStep",
+                 time=0.123, status=3)
+    assert str(e) == "FMU 'biceps.motor' (DCMotor) fmi2DoStep at t=0.123 s: boom"
+    e2 = pickle.loads(pickle.dumps(e))
+    assert str(e2) == str(e) and e2.status == 3 and isinstance(e2, RuntimeError)
