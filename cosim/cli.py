@@ -7,7 +7,7 @@ from pathlib import Path
 
 import click
 
-from cosim.errors import InputError, RunError
+from cosim.errors import InputError, RunError, Terminated
 
 
 def _fail(msg: str, code: int) -> None:
@@ -98,7 +98,19 @@ def fmus_build(out) -> None:
         click.echo(str(p))
 
 
+_got_sigterm = False
+
+
+def _on_sigterm(signum, frame):
+    global _got_sigterm
+    _got_sigterm = True
+    raise Terminated()
+
+
 def main() -> None:
+    import signal
+
+    signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         cli.main(standalone_mode=False)
     except InputError as e:
@@ -107,12 +119,14 @@ def main() -> None:
         sys.exit(e.exit_code)
     except click.ClickException as e:
         _fail(e.format_message(), 2)
-    except click.exceptions.Abort:
-        _fail("aborted", 130)
+    except click.exceptions.Abort:  # click turns Ctrl-C (and our Terminated) into Abort
+        _fail("terminated (SIGTERM)", 143) if _got_sigterm else _fail("interrupted (SIGINT)", 130)
     except RunError as e:
         _fail(str(e), 1)
+    except Terminated:
+        _fail("terminated (SIGTERM)", 143)
     except KeyboardInterrupt:
-        _fail("interrupted", 130)
+        _fail("interrupted (SIGINT)", 130)
     except Exception as e:  # an FMUError, a build error: still one line
         from fmus import FMUError
 

@@ -14,3 +14,7 @@ class InputError(Exception):
 
 class RunError(Exception):
     """A run stopped by a fault of one of its parts (an FMU status, NaN physics, a lost peer)."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C so every `finally` writes what it has; exit code 143."""

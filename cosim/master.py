@@ -152,8 +152,8 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
             summary["metrics"] = body.finish()
             summary["status"] = "completed"
             summary["loop_wall_time_s"] = time.perf_counter() - t_loop
-        except KeyboardInterrupt:
-            summary["status"] = "interrupted"
+        except KeyboardInterrupt as e:
+            summary["status"] = "terminated" if type(e).__name__ == "Terminated" else "interrupted"
             raise
         except RunError as e:
             summary["status"], summary["error"] = "failed", str(e)

@@ -70,7 +70,7 @@ def test_missing_peer_is_a_clear_error(scenario_file, tmp_path):
 
 def test_peer_vanishing_mid_run_is_a_clear_error(scenario_file, tmp_path):
     endpoint = free_endpoint("tcp/127.0.0.1:0")
-    path = scenario_file(duration=60.0, bus__timeout_s=2.0, bus__endpoint=endpoint, logging__rrd=False)
+    path = scenario_file(duration=60.0, bus__timeout_s=2.0, bus__endpoint=endpoint)
     master = subprocess.Popen([sys.executable, "-m", "cosim", "run", str(path), "--out", str(tmp_path),
                                "--external", "fmu", "--key", "vanish", "--no-progress"],
                               stderr=subprocess.PIPE, text=True)
@@ -88,6 +88,9 @@ def test_peer_vanishing_mid_run_is_a_clear_error(scenario_file, tmp_path):
     assert "participant 'fmu' did not answer step" in err and "Traceback" not in err
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["status"] == "failed" and s["steps"] > 0
+    verify = subprocess.run([sys.executable, "-m", "rerun", "rrd", "verify", str(tmp_path / "run.rrd")],
+                            capture_output=True, text=True)
+    assert verify.returncode == 0, verify.stderr  # what was logged before the fault is still readable
 
 
 def test_fmu_error_mid_run_names_instance_and_time(scenario_file, tmp_path):
@@ -101,7 +104,34 @@ def test_fmu_error_mid_run_names_instance_and_time(scenario_file, tmp_path):
     assert s["status"] == "failed" and "flexor.motor" in s["error"]
 
 
+def test_fmus_build_prints_every_fmu(tmp_path):
+    code, out, err = cosim("fmus", "build", "--out", tmp_path)
+    assert code == 0, err
+    paths = out.split()
+    assert len(paths) == 6 and all(p.endswith(".fmu") for p in paths)
+    assert {p.split("/")[-1] for p in paths} >= {"DCMotor.fmu", "Gearbox.fmu", "ElasticCable.fmu"}
+
+
 def test_invalid_parameter_fails_initialisation(scenario_file, tmp_path):
     path = scenario_file(muscles__parameters={"motor": {"R": -1.0}}, logging__rrd=False)
     code, out, err = cosim("run", path, "--out", tmp_path, "--no-progress")
     assert code == 1 and "flexor.motor" in err and "R" in err and len(err.strip().splitlines()) == 1, err
+
+
+@pytest.mark.parametrize("sig,code,status", [(2, 130, "interrupted"), (15, 143, "terminated")])
+def test_signals_stop_cleanly(sig, code, status, scenario_file, tmp_path):
+    path = scenario_file(duration=120.0)
+    p = subprocess.Popen([sys.executable, "-m", "cosim", "run", str(path), "--out", str(tmp_path), "--no-progress"],
+                         stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while not (tmp_path / "summary.json").exists() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    time.sleep(1.0)
+    p.send_signal(sig)
+    err = p.communicate(timeout=30)[1]
+    assert p.returncode == code and "Traceback" not in err, err
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["status"] == status and s["steps"] > 0
+    verify = subprocess.run([sys.executable, "-m", "rerun", "rrd", "verify", str(tmp_path / "run.rrd")],
+                            capture_output=True, text=True)
+    assert verify.returncode == 0, verify.stderr
