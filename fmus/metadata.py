@@ -105,7 +105,7 @@ def describe(name: str) -> dict[str, dict[str, Any]]:
     """Variables of a model, without building it.
 
     Returns ``{variable name: {"vr", "causality", "variability", "unit", "start",
-    "description"}}`` in value-reference order; ``start`` is None for outputs
+    "description"}}`` (outputs also ``"depends_on"``: the inputs they feed through) in value-reference order; ``start`` is None for outputs
     (they are calculated).
     """
     out: dict[str, dict[str, Any]] = {}
@@ -118,4 +118,6 @@ def describe(name: str) -> dict[str, dict[str, Any]]:
             "start": v.get("start"),
             "description": v["description"],
         }
+        if v["causality"] == "output":
+            out[v["name"]]["depends_on"] = list(v.get("depends_on", []))
     return out
