@@ -290,3 +290,30 @@ def test_fmu_error_pickles():
     assert str(e) == "FMU 'biceps.motor' (DCMotor) fmi2DoStep at t=0.123 s: boom"
     e2 = pickle.loads(pickle.dumps(e))
     assert str(e2) == str(e) and e2.status == 3 and isinstance(e2, RuntimeError)
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_fmpy_rebuilds_from_sources(fmu_file, tmp_path, monkeypatch, version):
+    """Another tool (FMPy, through cmake) rebuilds the binary from sources/ alone."""
+    import os
+    import sys
+    from pathlib import Path
+
+    monkeypatch.setenv("PATH", str(Path(sys.executable).parent) + os.pathsep + os.environ["PATH"])
+    if shutil.which("cmake") is None:
+        pytest.skip("no cmake")
+    from fmpy.build import build_platform_binary
+
+    d = tmp_path / "DCMotor"
+    with zipfile.ZipFile(fmu_file("DCMotor", version)) as zf:
+        for item in zf.infolist():
+            if not item.filename.startswith("binaries/"):
+                zf.extract(item, d)
+    (tmp_path / "build").mkdir()
+    build_platform_binary(d.resolve(), build_dir=tmp_path / "build")
+    r = fmpy.simulate_fmu(str(d), stop_time=0.03, output_interval=0.003, start_values={"V": 12.0})
+    with Slave(fmu_file("DCMotor", version), "ours") as s:
+        s.set_real(s.vrs(["V"]), [12.0])
+        for k in range(10):
+            s.do_step(k * 0.003, 0.003)
+        assert r[-1]["omega"] == pytest.approx(s.get_real(s.vrs(["omega"]))[0], rel=1e-12)
