@@ -105,8 +105,8 @@ def describe(name: str) -> dict[str, dict[str, Any]]:
     """Variables of a model, without building it.
 
     Returns ``{variable name: {"vr", "causality", "variability", "unit", "start",
-    "description"}}`` (outputs also ``"depends_on"``: the inputs they feed through) in value-reference order; ``start`` is None for outputs
-    (they are calculated).
+    "description"}}`` in value-reference order; ``start`` is None for outputs (they are
+    calculated), and outputs also carry ``"depends_on"``: the inputs they feed through.
     """
     out: dict[str, dict[str, Any]] = {}
     for v in _cached(name)["variables"]:

@@ -75,6 +75,7 @@ def test_describe_without_building():
     assert d["R"] == {"vr": 8, "causality": "parameter", "variability": "fixed", "unit": "Ohm",
                       "start": 0.8, "description": "Armature resistance"}
     assert d["omega"]["causality"] == "output" and d["omega"]["start"] is None
+    assert d["omega"]["depends_on"] == [] and d["P_elec"]["depends_on"] == ["V"]
     g, c = fmus.describe("Gearbox"), fmus.describe("ElasticCable")
     assert (g["N"]["start"], g["eta"]["start"], g["P_eps"]["start"]) == (53.0, 0.6, 1e-3)
     assert {k: c[k]["start"] for k in ("r_s", "L_rest", "k", "c")} == \
