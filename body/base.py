@@ -103,13 +103,16 @@ def _quat_xyzw(R: np.ndarray) -> np.ndarray:
     return q
 
 
-def load_body(model_path: Path, engine: str = "dart") -> Body:
-    """Read a model file and build it in the named engine ('dart' or 'pymunk')."""
+def load_body(model_path: Path, engine: str = "dart", target=None, seed: int = 0) -> Body:
+    """Read a model file and build it in the named engine ('dart' or 'pymunk'); a target
+    (body.model.Target, DART only) is placed by the seed."""
     model = load_model(Path(model_path))
     if engine == "dart":
         from body.dart_body import DartBody
 
-        return DartBody(model)
+        return DartBody(model, target=target, seed=seed)
+    if target is not None:
+        raise ValueError("a target needs the 'dart' body engine")
     if engine == "pymunk":
         from body.pymunk_body import PymunkBody
 

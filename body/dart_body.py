@@ -2,6 +2,12 @@
 
 Muscle forces enter as one external force and torque per bone (cleared by DART every step).
 Joint friction is DART's Coulomb friction, limits are enforced by its constraint solver.
+
+Collisions use DART's own detector (FCL in dartpy 6.20 silently turns capsules into spheres).
+Only bones marked `collide` get collision geometry; self-collision is on, with every parent/child
+pair and the model's `no_collide` pairs filtered out (overlapping bones would give NaN states).
+An optional target (a bottle on a static base) lives in its own skeletons; the task tracker
+(body.task) reads head drift, hand-target distance and hand-bottle contacts after every step.
 """
 
 from __future__ import annotations
@@ -10,7 +16,7 @@ import dartpy as dart
 import numpy as np
 
 from body.base import Body
-from body.model import Bone, BodyModel, rpy_matrix
+from body.model import Bone, BodyModel, Target, rpy_matrix
 
 def _shape(bone: Bone):
     s = bone.shape
@@ -35,19 +41,60 @@ def _shape_rotation(axis: str) -> np.ndarray:
 class DartBody(Body):
     engine = "dart"
 
-    def __init__(self, model: BodyModel):
+    def __init__(self, model: BodyModel, target: Target | None = None, seed: int = 0):
         super().__init__(model)
         self.world = dart.simulation.World()
         self.world.setGravity(np.array(model.gravity, dtype=float))
+        solver = self.world.getConstraintSolver()
+        solver.setCollisionDetector(dart.collision.DARTCollisionDetector())
         self.skel = dart.dynamics.Skeleton(model.name)
         self.nodes: list = []
         self.joints: list = []
         for bone in model.bones:
             self._add(bone)
-        self.skel.setSelfCollisionCheck(False)
+        self.skel.setSelfCollisionCheck(True)
+        self.skel.setAdjacentBodyCheck(False)
+        self._filter = dart.collision.BodyNodeCollisionFilter()
+        for a, b in model.no_collide:
+            self._filter.addBodyNodePairToBlackList(self.nodes[self.bone_names.index(a)], self.nodes[self.bone_names.index(b)])
+        solver.getCollisionOption().collisionFilter = self._filter
         self.world.addSkeleton(self.skel)
+        self.target_spec = target
+        self.bottle = None
+        if target is not None:
+            self._add_target(target, target.place(seed))
         self._q0 = self.skel.getPositions().copy()
         self._time_step = None
+        from body.task import Tracker
+
+        self.tracker = Tracker(self)
+
+    def _add_target(self, t: Target, center: np.ndarray) -> None:
+        """A static base (box welded to the world) with a free bottle standing on it, centred at `center`."""
+        base = dart.dynamics.Skeleton("target_base")
+        _, bn = base.createWeldJointAndBodyNodePair()
+        bn.setName("target_base")
+        top = center[2] - t.height / 2
+        sn = bn.createShapeNode(dart.dynamics.BoxShape(np.array(t.base_size, dtype=float)))
+        sn.setName("target_base/shape")
+        sn.setRelativeTransform(dart.math.Isometry3(np.eye(3), np.array([center[0], center[1], top - t.base_size[2] / 2])))
+        for aspect in (sn.createVisualAspect, sn.createCollisionAspect, sn.createDynamicsAspect):
+            aspect()
+        bottle = dart.dynamics.Skeleton("target")
+        joint, node = bottle.createFreeJointAndBodyNodePair()
+        node.setName("target")
+        i_across = t.mass * (3 * t.radius**2 + t.height**2) / 12
+        node.setInertia(dart.dynamics.Inertia(t.mass, np.zeros(3), np.diag([i_across, i_across, 0.5 * t.mass * t.radius**2])))
+        sn = node.createShapeNode(dart.dynamics.CylinderShape(t.radius, t.height))
+        sn.setName("target/shape")
+        for aspect in (sn.createVisualAspect, sn.createCollisionAspect, sn.createDynamicsAspect):
+            aspect()
+        joint.setTransform(dart.math.Isometry3(np.eye(3), np.asarray(center, dtype=float)))
+        self.world.addSkeleton(base)
+        self.world.addSkeleton(bottle)
+        self.bottle = bottle
+        self.target_center = np.asarray(center, dtype=float)
+        self._bottle_q0 = bottle.getPositions().copy()
 
     def _add(self, bone: Bone) -> None:
         j = bone.joint
@@ -78,6 +125,7 @@ class DartBody(Body):
         moments = np.diag(bone.moments())
         node.setInertia(dart.dynamics.Inertia(bone.mass, np.array(bone.com, dtype=float), moments))
         sn = node.createShapeNode(_shape(bone))
+        sn.setName(f"{bone.name}/shape")
         sn.setRelativeTransform(dart.math.Isometry3(_shape_rotation(bone.shape.axis), np.array(bone.shape.center, dtype=float)))
         sn.createVisualAspect()
         if bone.collide:
@@ -111,8 +159,38 @@ class DartBody(Body):
         self.skel.setPositions(self._q0)
         self.skel.setVelocities(np.zeros(self.skel.getNumDofs()))
         self.skel.clearExternalForces()
+        if self.bottle is not None:
+            self.bottle.setPositions(self._bottle_q0)
+            self.bottle.setVelocities(np.zeros(6))
         self.world.setTime(0.0)
         self._state = None
+        self.tracker.reset()
+
+    def observe(self, h: float) -> None:
+        self.tracker.observe(self.world.getTime())
+
+    def metrics(self) -> dict:
+        return self.tracker.metrics()
+
+    def target_position(self) -> np.ndarray | None:
+        if self.bottle is None:
+            return None
+        return np.asarray(self.bottle.getBodyNode(0).getWorldTransform().translation())
+
+    def contacts(self) -> list[tuple[str, str]]:
+        """Pairs of body-node names in contact after the last step."""
+        out = []
+        for c in self.world.getLastCollisionResult().getContacts():
+            a = c.collisionObject1.getShapeFrame().getName().split("/")[0]
+            b = c.collisionObject2.getShapeFrame().getName().split("/")[0]
+            out.append((a, b))
+        return out
+
+    def bone_velocity(self, i: int) -> np.ndarray:
+        return np.asarray(self.nodes[i].getCOMLinearVelocity())
+
+    def bone_com(self, i: int) -> np.ndarray:
+        return np.asarray(self.nodes[i].getCOM())
 
     def positions(self):
         return np.asarray(self.skel.getPositions())

@@ -100,16 +100,62 @@ class Bone(Strict):
         return tuple(along if a == s.axis else across for a in "xyz")
 
 
-class PathPoint(Strict):
-    """A point the cable passes: its origin, a via point (pulley) or its insertion."""
+class Wrap(Strict):
+    """A wrap surface fixed to a bone: a sphere, or an infinite cylinder along `axis` (bone frame)."""
 
     bone: str = Field(min_length=1)
-    at: Vec3
+    type: Literal["sphere", "cylinder"]
+    center: Vec3
+    radius: Positive
+    axis: Vec3 | None = None
+
+    @model_validator(mode="after")
+    def _axis(self):
+        if self.type == "cylinder":
+            if self.axis is None:
+                raise ValueError("a cylinder wrap needs 'axis'")
+            if math.hypot(*self.axis) < 1e-9:
+                raise ValueError("expected a non-zero axis")
+        elif self.axis is not None:
+            raise ValueError("a sphere wrap takes no 'axis'")
+        return self
+
+
+class PathPoint(Strict):
+    """A point the cable passes (origin, via point/pulley, insertion: `bone` + `at`), or a `wrap`
+    surface it wraps around when the straight line between its neighbours would cut through it."""
+
+    bone: str | None = Field(default=None, min_length=1)
+    at: Vec3 | None = None
+    wrap: Wrap | None = None
+
+    @model_validator(mode="after")
+    def _kind(self):
+        if self.wrap is None and (self.bone is None or self.at is None):
+            raise ValueError("expected a point {bone, at} or a {wrap: {bone, type, center, radius}}")
+        if self.wrap is not None and (self.bone is not None or self.at is not None):
+            raise ValueError("expected either a point {bone, at} or a wrap, not both")
+        return self
 
 
 class Muscle(Strict):
     name: str = Field(min_length=1)
     path: list[PathPoint] = Field(min_length=2)
+
+    @field_validator("path")
+    @classmethod
+    def _wraps_between_points(cls, path: list[PathPoint]):
+        for k, p in enumerate(path):
+            if p.wrap is not None and (k == 0 or k == len(path) - 1 or path[k - 1].wrap is not None):
+                raise ValueError(f"path[{k}]: a wrap must sit between two points (not first, last or after a wrap)")
+        return path
+
+
+class Task(Strict):
+    """Bones the task trackers watch: the head (drift) and the hands (reach, strikes)."""
+
+    head: str | None = None
+    hands: list[str] = Field(default_factory=list)
 
 
 class BodyModel(Strict):
@@ -117,6 +163,9 @@ class BodyModel(Strict):
     gravity: Vec3 = (0.0, 0.0, -9.81)
     bones: list[Bone] = Field(min_length=1)
     muscles: list[Muscle] = Field(default_factory=list)
+    task: Task = Field(default_factory=Task)
+    #: Pairs of bones that may not collide with each other (parents and children never do).
+    no_collide: list[tuple[str, str]] = Field(default_factory=list)
 
     @field_validator("bones")
     @classmethod
@@ -139,8 +188,13 @@ class BodyModel(Strict):
                 raise ValueError(f"muscles[{i}].name: duplicate muscle name '{m.name}'")
             seen.add(m.name)
             for k, p in enumerate(m.path):
-                if p.bone not in names:
-                    raise ValueError(f"muscles[{i}].path[{k}].bone: expected one of the bones, got '{p.bone}'")
+                field, bone = (f"path[{k}].bone", p.bone) if p.wrap is None else (f"path[{k}].wrap.bone", p.wrap.bone)
+                if bone not in names:
+                    raise ValueError(f"muscles[{i}].{field}: expected one of the bones, got '{bone}'")
+        for field, bone in [("task.head", self.task.head)] + [(f"task.hands[{k}]", h) for k, h in enumerate(self.task.hands)] \
+                + [(f"no_collide[{k}]", b) for k, pair in enumerate(self.no_collide) for b in pair]:
+            if bone is not None and bone not in names:
+                raise ValueError(f"{field}: expected one of the bones, got '{bone}'")
         return self
 
     @property
@@ -165,3 +219,61 @@ def rpy_matrix(rpy) -> "np.ndarray":
     return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
                      [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
                      [-sp, cp * sr, cp * cr]])
+
+
+def axis_angle_matrix(v) -> "np.ndarray":
+    """Rotation of |v| radians about v (the exponential map DART's ball joints use as positions)."""
+    import numpy as np
+
+    v = np.asarray(v, dtype=float)
+    th = float(np.linalg.norm(v))
+    if th < 1e-12:
+        return np.eye(3)
+    k = v / th
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * K @ K
+
+
+def rest_kinematics(model: BodyModel):
+    """Bone rotations (B,3,3), origins (B,3) and zero velocities in the initial pose (joints at q0),
+    without a physics engine: for rest lengths at scenario load and for checking backends."""
+    import numpy as np
+
+    B = len(model.bones)
+    R, p = np.zeros((B, 3, 3)), np.zeros((B, 3))
+    index = {}
+    for i, bone in enumerate(model.bones):
+        j = bone.joint
+        Rp, pp = (np.eye(3), np.zeros(3)) if bone.parent == "world" else (R[index[bone.parent]], p[index[bone.parent]])
+        q = np.atleast_1d(np.asarray(j.q0, dtype=float))
+        Rj = np.eye(3)
+        if j.type == "revolute":
+            axis = np.asarray(j.axis, dtype=float)
+            Rj = axis_angle_matrix(axis / np.linalg.norm(axis) * q[0])
+        elif j.type == "ball":
+            Rj = axis_angle_matrix(np.broadcast_to(q, (3,)))
+        R[i] = Rp @ rpy_matrix(j.rpy) @ Rj
+        p[i] = pp + Rp @ np.asarray(j.origin, dtype=float)
+        index[bone.name] = i
+    return R, p, np.zeros((B, 3)), np.zeros((B, 3))
+
+
+class Target(Strict):
+    """The bottle to strike: a free cylinder standing on a small static base (a box welded to the
+    world), its centre drawn by the scenario's seed uniformly in a ball (world frame)."""
+
+    zone_center: Vec3
+    zone_radius: Positive
+    mass: Positive = 0.2
+    radius: Positive = 0.035
+    height: Positive = 0.20
+    base_size: tuple[Positive, Positive, Positive] = (0.10, 0.10, 0.02)
+
+    def place(self, seed: int) -> "np.ndarray":
+        """The bottle's centre for this seed: uniform in the zone."""
+        import numpy as np
+
+        rng = np.random.default_rng(seed)
+        d = rng.normal(size=3)
+        d /= np.linalg.norm(d)
+        return np.asarray(self.zone_center) + d * self.zone_radius * rng.uniform() ** (1 / 3)

@@ -1,10 +1,24 @@
-"""Muscle path geometry, vectorised over every point of every muscle.
+"""Muscle path geometry, vectorised over every point, segment and wrap of every muscle.
 
-A path is a chain of points fixed to bones (origin, via points, insertion). Its length is the sum
-of its straight segments; its lengthening speed is Σ (v_b − v_a)·û from the points' velocities
-(rigid-body kinematics, not a finite difference); the tension T pulls each segment's end points
-toward each other, +T û on the first and −T û on the second, summed per bone into one force and
-one torque about the bone's origin so a backend applies two vectors per bone, not one per point.
+A path is a chain of points fixed to bones (origin, via points, insertion) with, between two of
+them, optional wrap surfaces (spheres, cylinders) fixed to bones. Each wrap adds two *tangent
+nodes* to the chain, recomputed every evaluation; the path is then straight segments between
+consecutive nodes plus, per wrap, an arc between its two tangent nodes.
+
+Wrapping (as MuJoCo/OpenSim): if the straight line between the wrap's neighbours A, B would cut
+the circle (a cylinder seen along its axis, or the great circle of a sphere in the plane through
+A, B and its centre), the cable runs A -> tangent T1, along the surface (a great-circle arc, or a
+helix on a cylinder) to T2, then T2 -> B, around the side the straight line passed on (the short
+way). Otherwise the wrap is inactive and its tangent nodes sit on A: zero-length, no force.
+The length is continuous as a wrap engages (the arc shrinks to nothing at tangency).
+
+The wrapped length is the shortest (geodesic) path, so by the envelope theorem its first-order
+change is that of the tangent nodes moved rigidly with the wrap's bone, the arc being rigid.
+Hence, exactly: lengthening speed = Σ over straight segments of (v_b − v_a)·û, with tangent
+nodes' velocities those of the wrap bone's material point there; and the tension pulls each
+straight segment's ends toward each other (+T û on the first node, −T û on the second), which
+puts −T û1 at T1 and +T û2 at T2 on the wrap's bone (their resultant is the surface's load).
+Per-node forces are summed per bone into one force and one torque about the bone's origin.
 """
 
 from __future__ import annotations
@@ -15,66 +29,183 @@ import numpy as np
 
 from body.model import BodyModel
 
+ARC_SAMPLES = 8  # drawing samples per wrap, tangent points included
+
 
 @dataclass
 class PathState:
-    x: np.ndarray  # (P, 3) world positions of the points
-    r: np.ndarray  # (P, 3) from each point's bone origin to the point
-    u: np.ndarray  # (S, 3) unit vector of each segment, first point to second
+    x: np.ndarray  # (N, 3) world positions of the nodes (points and tangent nodes)
+    r: np.ndarray  # (N, 3) from each node's bone origin to the node
+    u: np.ndarray  # (S, 3) unit vector of each straight segment (zero if of zero length)
     length: np.ndarray  # (M,) path lengths
     speed: np.ndarray  # (M,) lengthening speeds
+    active: np.ndarray  # (W,) which wraps are engaged
+    arc: tuple  # per-wrap frame for drawing: centre, e1, e2, n, radius, theta1, phi, h1, h2
+
+
+def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    n = np.sqrt(np.einsum("...i,...i->...", v, v))
+    return v / np.maximum(n, 1e-15)[..., None], n
 
 
 class MusclePaths:
     def __init__(self, model: BodyModel):
         bones = [b.name for b in model.bones]
-        bone, local, seg_a, seg_m, starts = [], [], [], [], []
+        node_bone, node_local, fixed, starts, seg_a, seg_m = [], [], [], [], [], []
+        w_bone, w_center, w_axis, w_radius, w_cyl, w_node, w_muscle = [], [], [], [], [], [], []
         for m_i, m in enumerate(model.muscles):
-            starts.append(len(bone))
+            starts.append(len(node_bone))
             for k, p in enumerate(m.path):
-                if k:
-                    seg_a.append(len(bone) - 1)
+                if k:  # a straight segment from the previous node (a point, or a wrap's T2) to this entry's first
+                    seg_a.append(len(node_bone) - 1)
                     seg_m.append(m_i)
-                bone.append(bones.index(p.bone))
-                local.append(p.at)
+                if p.wrap is None:
+                    fixed.append(len(node_bone))
+                    node_bone.append(bones.index(p.bone))
+                    node_local.append(p.at)
+                    continue
+                w = p.wrap
+                w_node.append(len(node_bone))  # T1; T2 follows; A before, B after
+                w_bone.append(bones.index(w.bone))
+                w_center.append(w.center)
+                w_axis.append(w.axis or (0.0, 0.0, 1.0))
+                w_radius.append(w.radius)
+                w_cyl.append(w.type == "cylinder")
+                w_muscle.append(m_i)
+                node_bone += [bones.index(w.bone)] * 2
+                node_local += [(0.0, 0.0, 0.0)] * 2
         self.names = [m.name for m in model.muscles]
         self.n_bones = len(bones)
-        self.bone = np.array(bone, dtype=np.intp)
-        self.local = np.array(local, dtype=float).reshape(-1, 3)
+        self.bone = np.array(node_bone, dtype=np.intp)
+        self.fixed = np.array(fixed, dtype=np.intp)
+        self.local = np.array(node_local, dtype=float).reshape(-1, 3)[self.fixed]
+        self.starts = np.array(starts + [len(node_bone)], dtype=np.intp)
+        t1 = np.array(w_node, dtype=np.intp)
+        self.w_t1, self.w_t2, self.w_a, self.w_b = t1, t1 + 1, t1 - 1, t1 + 2
+        self.w_bone = np.array(w_bone, dtype=np.intp)
+        self.w_center = np.array(w_center, dtype=float).reshape(-1, 3)
+        self.w_axis = _unit(np.array(w_axis, dtype=float).reshape(-1, 3))[0]
+        self.w_radius = np.array(w_radius, dtype=float)
+        self.w_cyl = np.array(w_cyl, dtype=bool)
+        self.w_muscle = np.array(w_muscle, dtype=np.intp)
+        # straight segments: between consecutive nodes; a wrap's (T1, T2) pair is its arc, not one
         self.seg_a = np.array(seg_a, dtype=np.intp)
         self.seg_b = self.seg_a + 1
         self.seg_muscle = np.array(seg_m, dtype=np.intp)
-        self.starts = np.array(starts + [len(bone)], dtype=np.intp)
+        # drawing layout: each wrap's two tangent nodes become ARC_SAMPLES points
+        extra = np.zeros(len(node_bone) + 1, dtype=np.intp)
+        extra[self.w_t2 + 1] = ARC_SAMPLES - 2
+        self.draw_index = np.arange(len(node_bone)) + np.cumsum(extra)[:-1]  # node -> drawing slot
+        self.draw_starts = self.starts + np.cumsum(extra)[self.starts]
+        self.n_draw = int(self.draw_starts[-1])
 
     @property
     def n_muscles(self) -> int:
         return len(self.names)
 
+    @property
+    def n_wraps(self) -> int:
+        return len(self.w_radius)
+
     def evaluate(self, R: np.ndarray, p: np.ndarray, v: np.ndarray, w: np.ndarray) -> PathState:
         """Lengths and speeds from bone rotations R (B,3,3), origins p, origin velocities v, spins w."""
         b = self.bone
-        r = np.einsum("pij,pj->pi", R[b], self.local)
-        x = r + p[b]
+        x = np.empty((len(b), 3))
+        x[self.fixed] = np.einsum("pij,pj->pi", R[b[self.fixed]], self.local) + p[b[self.fixed]]
+        arc_len, active, arc = self._wrap(R, p, x)
+        r = x - p[b]
         xd = v[b] + np.cross(w[b], r)
+        off = ~active
+        for t in (self.w_t1, self.w_t2):  # inactive wraps: tangent nodes ride on A
+            xd[t[off]] = xd[self.w_a[off]]
         d = x[self.seg_b] - x[self.seg_a]
-        seg_len = np.sqrt(np.einsum("si,si->s", d, d))
-        u = d / np.maximum(seg_len, 1e-12)[:, None]
+        u, seg_len = _unit(d)
         seg_rate = np.einsum("si,si->s", xd[self.seg_b] - xd[self.seg_a], u)
         m = self.n_muscles
-        return PathState(x, r, u, np.bincount(self.seg_muscle, seg_len, m), np.bincount(self.seg_muscle, seg_rate, m))
+        length = np.bincount(self.seg_muscle, seg_len, m) + np.bincount(self.w_muscle, arc_len, m)
+        return PathState(x, r, u, length, np.bincount(self.seg_muscle, seg_rate, m), active, arc)
+
+    def _wrap(self, R, p, x):
+        """Tangent nodes of every wrap written into x; returns arc lengths, active mask, arc frames."""
+        W = self.n_wraps
+        if W == 0:
+            z = np.zeros(0)
+            return z, np.zeros(0, dtype=bool), ()
+        Rw = R[self.w_bone]
+        C = np.einsum("wij,wj->wi", Rw, self.w_center) + p[self.w_bone]
+        A, B = x[self.w_a], x[self.w_b]
+        a, b = A - C, B - C
+        ax = np.einsum("wij,wj->wi", Rw, self.w_axis)
+        # plane normal: the cylinder's axis, or the normal of the plane through A, B and a sphere's centre
+        n_sph, s_norm = _unit(np.cross(a, b))
+        fallback = _unit(np.cross(a, np.where(np.abs(a[:, :1]) < 0.9, [[1.0, 0, 0]], [[0, 1.0, 0]])))[0]
+        n_sph = np.where((s_norm > 1e-12)[:, None], n_sph, fallback)
+        n = np.where(self.w_cyl[:, None], ax, n_sph)
+        ha, hb = np.einsum("wi,wi->w", a, n), np.einsum("wi,wi->w", b, n)
+        a2, b2 = a - ha[:, None] * n, b - hb[:, None] * n
+        z = np.einsum("wi,wi->w", np.cross(a2, b2), n)
+        n = np.where((z < 0)[:, None], -n, n)  # orient the plane so the path turns counter-clockwise
+        ha, hb = np.where(z < 0, -ha, ha), np.where(z < 0, -hb, hb)
+        e1, da = _unit(a2)
+        e2 = np.cross(n, e1)
+        db = np.sqrt(np.einsum("wi,wi->w", b2, b2))
+        delta = np.arctan2(np.abs(z), np.einsum("wi,wi->w", a2, b2))  # angle A -> B about n, in [0, pi]
+        rad = self.w_radius
+        outside = (da > rad) & (db > rad)
+        ca, cb = np.clip(rad / np.maximum(da, 1e-15), -1, 1), np.clip(rad / np.maximum(db, 1e-15), -1, 1)
+        al, bl = np.arccos(ca), np.arccos(cb)
+        phi = delta - al - bl
+        active = outside & (phi > 0)
+        phi = np.where(active, phi, 0.0)
+        la = np.sqrt(np.maximum(da * da - rad * rad, 0))
+        lb = np.sqrt(np.maximum(db * db - rad * rad, 0))
+        L2 = np.maximum(la + rad * phi + lb, 1e-15)
+        dh = hb - ha
+        h1, h2 = ha + dh * la / L2, ha + dh * (la + rad * phi) / L2
+        th1, th2 = al, al + phi
+
+        def on_surface(th, h):
+            return C + rad[:, None] * (np.cos(th)[:, None] * e1 + np.sin(th)[:, None] * e2) + h[:, None] * n
+
+        on = active[:, None]
+        x[self.w_t1] = np.where(on, on_surface(th1, h1), A)
+        x[self.w_t2] = np.where(on, on_surface(th2, h2), A)
+        arc_len = np.where(active, np.hypot(rad * phi, h2 - h1), 0.0)
+        return arc_len, active, (C, e1, e2, n, rad, th1, phi, h1, h2)
 
     def wrench(self, tension: np.ndarray, s: PathState) -> tuple[np.ndarray, np.ndarray]:
         """Per-bone world force (B,3) and torque about the bone origin (B,3) from muscle tensions."""
-        f = tension[self.seg_muscle][:, None] * s.u
+        f = np.maximum(tension, 0.0)[self.seg_muscle][:, None] * s.u
         fp = np.zeros_like(s.x)
         np.add.at(fp, self.seg_a, f)
         np.add.at(fp, self.seg_b, -f)
+        off = ~s.active
+        if off.any():  # an inactive wrap's tangent nodes carry A's force (they sit on A, not on the wrap bone)
+            a = self.w_a[off]
+            np.add.at(fp, a, fp[self.w_t1[off]] + fp[self.w_t2[off]])
+            fp[self.w_t1[off]] = 0.0
+            fp[self.w_t2[off]] = 0.0
         force = np.zeros((self.n_bones, 3))
         torque = np.zeros((self.n_bones, 3))
         np.add.at(force, self.bone, fp)
         np.add.at(torque, self.bone, np.cross(s.r, fp))
         return force, torque
 
+    def draw_points(self, s: PathState) -> np.ndarray:
+        """(n_draw, 3) polyline points of every muscle, each wrap's arc sampled; split by draw_starts."""
+        out = np.empty((self.n_draw, 3))
+        out[self.draw_index] = s.x
+        if self.n_wraps:
+            C, e1, e2, n, rad, th1, phi, h1, h2 = s.arc
+            f = np.linspace(0.0, 1.0, ARC_SAMPLES)[None, :]
+            th, h = th1[:, None] + phi[:, None] * f, h1[:, None] + (h2 - h1)[:, None] * f
+            pts = (C[:, None] + rad[:, None, None] * (np.cos(th)[..., None] * e1[:, None] + np.sin(th)[..., None] * e2[:, None])
+                   + h[..., None] * n[:, None])
+            pts = np.where(s.active[:, None, None], pts, s.x[self.w_a][:, None])
+            out[self.draw_index[self.w_t1][:, None] + np.arange(ARC_SAMPLES)] = pts
+        return out
+
     def polylines(self, s: PathState) -> list[np.ndarray]:
-        """Each muscle's points in the world, for drawing."""
-        return [s.x[a:b] for a, b in zip(self.starts[:-1], self.starts[1:])]
+        """Each muscle's points in the world, arcs sampled, for drawing."""
+        x = self.draw_points(s)
+        return [x[a:b] for a, b in zip(self.draw_starts[:-1], self.draw_starts[1:])]

@@ -14,7 +14,8 @@ class BodyHost(Participant):
 
     def __init__(self, scenario):
         self.sc = scenario
-        self.body = load_body(scenario.body.model, scenario.body.engine)
+        self.body = load_body(scenario.body.model, scenario.body.engine, target=scenario.body.target,
+                              seed=scenario.seed)
         self.h = scenario.step
 
     def init(self, info: dict) -> dict:
@@ -24,7 +25,7 @@ class BodyHost(Participant):
                 "bones": self.body.bone_names, "L0": L.tolist(), "v0": v.tolist(),
                 "q0": self.body.positions().tolist(),
                 "shapes": [b.shape.model_dump(mode="json") | {"color": list(b.color)} for b in self.body.model.bones],
-                "path_starts": self.body.paths.starts.tolist()}
+                "path_starts": self.body.paths.draw_starts.tolist()}  # muscle polylines, wrap arcs sampled
 
     def finish(self) -> dict:
         return self.body.metrics()
@@ -38,5 +39,5 @@ class BodyHost(Participant):
         parts = [L, v, self.body.positions()]
         if flags & LOG_FLAG:
             p, q = self.body.bone_poses()
-            parts += [p.ravel(), q.ravel(), self.body.path_state().x.ravel()]
+            parts += [p.ravel(), q.ravel(), self.body.paths.draw_points(self.body.path_state()).ravel()]
         return np.concatenate(parts)

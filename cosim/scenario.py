@@ -12,6 +12,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
+from body.model import Target
 from cosim import yamlio
 from cosim.errors import InputError
 
@@ -57,6 +58,11 @@ def _resolve(value: str, info: ValidationInfo) -> Path:
 class BodySpec(Strict):
     engine: Literal["dart", "pymunk"] = "dart"
     model: Path
+    #: A bottle on a static base, placed by the scenario's seed (DART only).
+    target: Target | None = None
+    #: Per-muscle cable pretension (N) in the initial pose: sets that cable's L_rest to
+    #: L0 - T/k (L0 the path length in the model's initial pose, k the cable stiffness).
+    pretension_N: dict[str, Annotated[float, Field(ge=0, allow_inf_nan=False)]] = Field(default_factory=dict)
 
     @field_validator("model", mode="before")
     @classmethod
@@ -178,5 +184,33 @@ def load_scenario(path: Path) -> Scenario:
     for name in sc.muscles.overrides:
         if name not in muscles:
             raise InputError(path, f"muscles.overrides.{name}", f"expected a muscle of model '{model.name}' ({', '.join(muscles)})")
-    check_wiring(sc, path)
+    for name in sc.body.pretension_N:
+        if name not in muscles:
+            raise InputError(path, f"body.pretension_N.{name}", f"expected a muscle of model '{model.name}' ({', '.join(muscles)})")
+    if sc.body.target is not None and sc.body.engine != "dart":
+        raise InputError(path, "body.target", "expected engine 'dart' for a target")
+    wiring = check_wiring(sc, path)
+    if sc.body.pretension_N:
+        sc = _pretension_overrides(sc, model, wiring, path)
     return sc
+
+
+def _pretension_overrides(sc: Scenario, model, wiring, path: Path) -> Scenario:
+    """Turn body.pretension_N into per-muscle cable L_rest overrides (rest lengths from the model's pose)."""
+    from body.model import rest_kinematics
+    from body.paths import MusclePaths
+
+    paths = MusclePaths(model)
+    L0 = dict(zip(paths.names, paths.evaluate(*rest_kinematics(model)).length))
+    cable = [e for e, m in wiring.elements.items() if "L_rest" in wiring.variables[m]]
+    if len(cable) != 1:
+        raise InputError(path, "body.pretension_N", "expected exactly one chain element with an L_rest parameter")
+    e = cable[0]
+    overrides = {m: {el: dict(p) for el, p in o.items()} for m, o in sc.muscles.overrides.items()}
+    for name, T in sc.body.pretension_N.items():
+        params = overrides.setdefault(name, {}).setdefault(e, {})
+        if "L_rest" in params:
+            raise InputError(path, f"muscles.overrides.{name}.{e}.L_rest", "expected either L_rest or body.pretension_N, not both")
+        k = params.get("k", sc.muscles.parameters.get(e, {}).get("k", wiring.variables[wiring.elements[e]]["k"]["start"]))
+        params["L_rest"] = float(L0[name] - T / k)
+    return sc.model_copy(update={"muscles": sc.muscles.model_copy(update={"overrides": overrides})})

@@ -1,0 +1,61 @@
+"""Task trackers, updated after every body step: head drift, hand-target distance, strikes.
+
+- `head_drift_m`: the largest distance of the head bone's centre of mass from where it started.
+- `min_hand_target_distance_m`: the closest any hand's centre of mass came to the bottle's centre.
+- `contact`: the first contact between a hand and the bottle: {time_s, hand, speed_m_s} (the
+  hand's centre-of-mass speed then), or null. `strike` tells strike (> 0.1 m/s) from touch.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+STRIKE_SPEED = 0.1  # m/s: faster than this at contact is a strike, slower a touch
+
+
+class Tracker:
+    def __init__(self, body):
+        self.body = body
+        task = body.model.task
+        self.head = None if task.head is None else body.bone_names.index(task.head)
+        self.hands = [body.bone_names.index(h) for h in task.hands]
+        self.reset()
+
+    def reset(self) -> None:
+        b = self.body
+        self.head0 = None if self.head is None else b.bone_com(self.head).copy()
+        self.drift = 0.0
+        self.min_dist = np.inf
+        self.contact = None
+        self.t_end = 0.0
+        self.observe(0.0, contacts=False)
+
+    def observe(self, t: float, contacts: bool = True) -> None:
+        b = self.body
+        self.t_end = t
+        if self.head is not None:
+            self.drift = max(self.drift, float(np.linalg.norm(b.bone_com(self.head) - self.head0)))
+        target = b.target_position()
+        if target is None or not self.hands:
+            return
+        for h in self.hands:
+            self.min_dist = min(self.min_dist, float(np.linalg.norm(b.bone_com(h) - target)))
+        if contacts and self.contact is None:
+            names = {b.bone_names[h] for h in self.hands}
+            for a, c in b.contacts():
+                hand = a if a in names and c == "target" else c if c in names and a == "target" else None
+                if hand is not None:
+                    speed = float(np.linalg.norm(b.bone_velocity(b.bone_names.index(hand))))
+                    self.contact = {"time_s": round(t, 6), "hand": hand, "speed_m_s": speed,
+                                    "strike": speed > STRIKE_SPEED}
+                    break
+
+    def metrics(self) -> dict:
+        out: dict = {}
+        if self.head is not None:
+            out["head_drift_m"] = self.drift
+        if self.body.target_position() is not None and self.hands:
+            out["min_hand_target_distance_m"] = self.min_dist
+            out["contact"] = self.contact
+            out["target_center_m"] = [float(v) for v in self.body.target_center]
+        return out
