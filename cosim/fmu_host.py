@@ -5,6 +5,10 @@ One step, Gauss-Seidel along the chain (motor -> gearbox -> cable -> body -> cab
      gearbox reflects onto the motor) from the motors' current states;
   B. set the stateful inputs (voltage, load torque) and doStep every instance from t_n to t_n+1;
   C. evaluate the feed-through outputs again from the new motor states: the tensions for the body.
+
+With ``compiled=True`` (the default) A-C are one C call over every muscle (fmus.batch, the same
+calls in the same order, so bit-identical); ``compiled=False`` keeps the Python loop below as the
+reference.
 """
 
 from __future__ import annotations
@@ -19,8 +23,10 @@ from cosim.wiring import check_wiring
 class FmuHost(Participant):
     name = "fmu"
 
-    def __init__(self, scenario, muscles: list[str]):
+    def __init__(self, scenario, muscles: list[str], compiled: bool = True):
         self.sc = scenario
+        self.compiled = bool(compiled)
+        self._batch = None
         self.wiring = check_wiring(scenario, scenario.source or "scenario")
         self.muscles = list(muscles)
         self.slots = self.wiring.slots()
@@ -82,6 +88,17 @@ class FmuHost(Participant):
         outs = {e: [v for v, d in w.variables[m].items() if d["causality"] == "output"] for e, m in w.elements.items()}
         self._state_reads = {e: reads(e, names) for e, names in outs.items()}
         self._to_body = np.array([slot[w.to_master[v]] for v in ("tension",)], dtype=np.intp)
+        self._batch = None
+        if self.compiled:
+            from fmus.batch import BatchStepper
+
+            order = list(self.instances)
+            self._batch = BatchStepper(
+                [self.instances[e] for e in order],
+                [(order.index(e), ins, outs) for e, ins, outs in self._visits],
+                [self._state_writes[e] for e in order], [self._state_reads[e] for e in order],
+                len(self.muscles))
+            self._values_addr = self._batch._check_values(self.values)
 
     # stepping -----------------------------------------------------------------------------------
     def _evaluate(self) -> None:
@@ -98,8 +115,12 @@ class FmuHost(Participant):
         vals[self.slot[("drive", "voltage")]] = inputs[:M]
         vals[self.slot[("body", "length")]] = inputs[M:2 * M]
         vals[self.slot[("body", "speed")]] = inputs[2 * M:3 * M]
-        self._evaluate()
         t = n * self.h
+        if self._batch is not None:
+            self._batch.step(vals, t, self.h, self._values_addr)
+            self.n = n + 1
+            return np.concatenate([vals[self._to_body].ravel(), vals.ravel()])
+        self._evaluate()
         for e, insts in self.instances.items():
             in_vr, in_rows = self._state_writes[e]
             out_vr, out_rows = self._state_reads[e]
@@ -112,6 +133,7 @@ class FmuHost(Participant):
         return np.concatenate([vals[self._to_body].ravel(), vals.ravel()])
 
     def close(self) -> None:
+        self._batch = None
         for insts in self.instances.values():
             for s in insts:
                 s.close()

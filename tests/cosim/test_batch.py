@@ -1,0 +1,88 @@
+"""The FMU host's compiled step (fmus.batch) against its Python loop: bit-identical, same errors."""
+
+import numpy as np
+import pytest
+
+import fmus
+from cosim.fmu_host import FmuHost
+from cosim.scenario import load_scenario
+
+MUSCLES = ["flexor", "extensor", "m2", "m3", "m4"]
+
+
+def _inputs(n, M, h):
+    """Voltages that switch sign, path lengths and speeds that move, different per muscle."""
+    t = n * h
+    k = np.arange(M)
+    V = 12.0 * np.sin(2 * np.pi * (1.5 + 0.3 * k) * t) + 2.0 * k
+    L = 0.30 + 0.01 * k + 0.004 * np.sin(2 * np.pi * (0.7 + 0.1 * k) * t)
+    v = 0.004 * 2 * np.pi * (0.7 + 0.1 * k) * np.cos(2 * np.pi * (0.7 + 0.1 * k) * t)
+    return np.concatenate([V, L, v])
+
+
+def _scenario(scenario_file, overrides):
+    """The single-muscle scenario with per-muscle overrides for the fake muscle names (the
+    scenario check only knows the body's muscles; FmuHost takes any list of names)."""
+    sc = load_scenario(scenario_file(logging__rrd=False))
+    return sc.model_copy(update={"muscles": sc.muscles.model_copy(update={"overrides": overrides})})
+
+
+def _host(sc, compiled, fmi_version=2):
+    host = FmuHost(sc, MUSCLES, compiled=compiled)
+    L0 = 0.30 + 0.01 * np.arange(len(MUSCLES))
+    host.init({"L0": list(L0), "fmi_version": fmi_version})
+    return host
+
+
+@pytest.mark.parametrize("fmi_version", [2, 3])
+def test_compiled_and_python_steps_are_bit_identical(scenario_file, fmi_version):
+    sc = _scenario(scenario_file, {"m3": {"cable": {"k": 2500.0}, "motor": {"R": 1.5}}})
+    a, b = _host(sc, True, fmi_version), _host(sc, False, fmi_version)
+    assert a._batch is not None and b._batch is None
+    try:
+        np.testing.assert_array_equal(a.values, b.values)
+        M = len(MUSCLES)
+        for n in range(400):
+            u = _inputs(n, M, sc.step)
+            ya, yb = a.step(n, u), b.step(n, u)
+            assert ya.tobytes() == yb.tobytes(), f"step {n}: compiled and Python paths differ"
+        assert np.all(np.isfinite(a.values)) and np.abs(a.values).max() > 0
+        # tensions moved: the comparison is not between two constant tables
+        assert np.ptp(a.values[a._to_body]) > 0
+    finally:
+        a.close()
+        b.close()
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_fmu_error_mid_run_names_the_instance(scenario_file, compiled):
+    """h_int = one whole 3 ms step: RK4 blows up within a few steps, doStep fails on m3's motor."""
+    sc = _scenario(scenario_file, {"m3": {"motor": {"h_int": 0.003}}})
+    host = _host(sc, compiled)
+    try:
+        with pytest.raises(fmus.FMUError) as info:
+            for n in range(400):
+                host.step(n, _inputs(n, len(MUSCLES), sc.step))
+        e = info.value
+        assert e.instance == "m3.motor" and e.function == "fmi2DoStep" and e.status is not None and e.status > 1
+        assert "m3.motor" in str(e)
+        assert e.time == pytest.approx((host.n) * sc.step)  # failed stepping from t_n (n = last good + 1)
+    finally:
+        host.close()
+
+
+def test_fmu_error_text_is_the_same_on_both_paths(scenario_file):
+    sc = _scenario(scenario_file, {"m3": {"motor": {"h_int": 0.003}}})
+    texts, steps = [], []
+    for compiled in (True, False):
+        host = _host(sc, compiled)
+        try:
+            with pytest.raises(fmus.FMUError) as info:
+                for n in range(400):
+                    host.step(n, _inputs(n, len(MUSCLES), sc.step))
+            texts.append(str(info.value))
+            steps.append(n)
+        finally:
+            host.close()
+    assert texts[0] == texts[1]
+    assert steps[0] == steps[1]
