@@ -23,7 +23,7 @@ class PymunkBody(Body):
 
     def __init__(self, model: BodyModel, source: Path | str = "model"):
         super().__init__(model)
-        self._check_planar(model, source)
+        self.check_planar(model, source)
         self.space = pymunk.Space()
         self.space.gravity = (model.gravity[0], model.gravity[2])
         self.bodies: list[pymunk.Body] = []
@@ -78,7 +78,8 @@ class PymunkBody(Body):
         self._init = [(b.position, b.angle) for b in self.bodies]
 
     @staticmethod
-    def _check_planar(model: BodyModel, source) -> None:
+    def check_planar(model: BodyModel, source) -> None:
+        """Refuse (as bad input) what a planar engine cannot simulate."""
         for i, b in enumerate(model.bones):
             j = b.joint
             if j.type == "ball":

@@ -175,6 +175,10 @@ def load_scenario(path: Path) -> Scenario:
     from cosim.wiring import check_wiring
 
     model = load_model(sc.body.model)
+    if sc.body.engine == "pymunk":
+        from body.pymunk_body import PymunkBody
+
+        PymunkBody.check_planar(model, sc.body.model)
     muscles = [m.name for m in model.muscles]
     if not muscles:
         raise InputError(sc.body.model, "muscles", "expected at least one muscle in the body model")

@@ -73,7 +73,13 @@ def validation_error(path: Path, err: ValidationError) -> InputError:
     m = re.match(r"^([A-Za-z_][\w\[\]\.]*): (.*)$", msg)
     if m:  # a validator that names the field itself, relative to where it runs
         sub = m.group(1)
-        loc = sub if not loc or sub.startswith(loc) else f"{loc}.{sub}"
+        head, _, last = loc.rpartition(".")
+        if not loc or sub.startswith(loc):
+            loc = sub
+        elif re.match(rf"{re.escape(last)}\b", sub):  # a list validator naming its own items
+            loc = f"{head}.{sub}" if head else sub
+        else:
+            loc = f"{loc}.{sub}"
         msg = m.group(2)
     if len(err.errors()) > 1:
         msg += f" (and {len(err.errors()) - 1} more problem(s))"

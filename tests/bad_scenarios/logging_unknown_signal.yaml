@@ -1,0 +1,9 @@
+# expect: logging.signals[0]: expected
+name: bad
+step: 0.003
+duration: 0.3
+body:
+  engine: dart
+  model: forearm
+logging:
+  signals: [power]

@@ -1,0 +1,6 @@
+# expect: duration: required field is missing
+name: bad
+step: 0.003
+body:
+  engine: dart
+  model: forearm

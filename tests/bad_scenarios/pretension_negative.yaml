@@ -1,0 +1,9 @@
+# expect: muscles.pretension_N: expected greater than or equal to 0
+name: bad
+step: 0.003
+duration: 0.3
+body:
+  engine: dart
+  model: forearm
+muscles:
+  pretension_N: -3

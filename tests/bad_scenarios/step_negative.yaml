@@ -1,0 +1,7 @@
+# expect: step: expected greater than 0
+name: bad
+step: -0.003
+duration: 0.3
+body:
+  engine: dart
+  model: forearm

@@ -1,0 +1,2 @@
+# expect: expected a YAML mapping at the top level, got str
+just a sentence

@@ -1,0 +1,8 @@
+# expect: body.motor: unknown key
+name: bad
+step: 0.003
+duration: 0.3
+body:
+  engine: dart
+  motor: x
+  model: forearm

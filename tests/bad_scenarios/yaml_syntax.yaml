@@ -1,0 +1,3 @@
+# expect: expected valid YAML
+name: [unclosed
+step: 0.003

@@ -1,0 +1,3 @@
+# expect: expected valid YAML
+name: bad
+	step: 0.003
