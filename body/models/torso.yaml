@@ -1,6 +1,6 @@
 # The anthropomimetic torso after the ECCERobot (Diamond & Holland 2014): 50 DOF, 36 muscles.
 # x forward, y left, z up; a seated robot: the pelvis is welded 0.9 m above the floor.
-# Spine: five vertebrae and the ribcage on ball joints whose springs (300 N m/rad, 6 N m s/rad,
+# Spine: five vertebrae and the ribcage on ball joints whose springs (600 N m/rad, 8 N m s/rad,
 # 0.2 N m Coulomb) stand in for foam discs: stiff enough to stay stable, too weak to carry the
 # upper body's forward-lying centre of mass (it sags unless the back muscles are tensed).
 # Shoulder girdle: clavicles on the ribcage, scapulae hung from the clavicles (sprung joints),
@@ -26,42 +26,42 @@ bones:
   color: [150, 150, 160]
 - name: vert1
   parent: pelvis
-  joint: {type: ball, origin: [-0.03, 0.0, 0.06], stiffness: 300.0, damping: 6.0, friction: 0.2, lower: -0.1, upper: 0.1}
+  joint: {type: ball, origin: [-0.03, 0.0, 0.06], stiffness: 600.0, damping: 8.0, friction: 0.2, lower: -0.1, upper: 0.1}
   mass: 0.4
   com: [0.0, 0.0, 0.03]
   shape: {type: capsule, radius: 0.022, length: 0.03, center: [0.0, 0.0, 0.03]}
   color: [220, 210, 120]
 - name: vert2
   parent: vert1
-  joint: {type: ball, origin: [0.0, 0.0, 0.06], stiffness: 300.0, damping: 6.0, friction: 0.2, lower: -0.1, upper: 0.1}
+  joint: {type: ball, origin: [0.0, 0.0, 0.06], stiffness: 600.0, damping: 8.0, friction: 0.2, lower: -0.1, upper: 0.1}
   mass: 0.4
   com: [0.0, 0.0, 0.03]
   shape: {type: capsule, radius: 0.022, length: 0.03, center: [0.0, 0.0, 0.03]}
   color: [220, 210, 120]
 - name: vert3
   parent: vert2
-  joint: {type: ball, origin: [0.0, 0.0, 0.06], stiffness: 300.0, damping: 6.0, friction: 0.2, lower: -0.1, upper: 0.1}
+  joint: {type: ball, origin: [0.0, 0.0, 0.06], stiffness: 600.0, damping: 8.0, friction: 0.2, lower: -0.1, upper: 0.1}
   mass: 0.4
   com: [0.0, 0.0, 0.03]
   shape: {type: capsule, radius: 0.022, length: 0.03, center: [0.0, 0.0, 0.03]}
   color: [220, 210, 120]
 - name: vert4
   parent: vert3
-  joint: {type: ball, origin: [0.0, 0.0, 0.06], stiffness: 300.0, damping: 6.0, friction: 0.2, lower: -0.1, upper: 0.1}
+  joint: {type: ball, origin: [0.0, 0.0, 0.06], stiffness: 600.0, damping: 8.0, friction: 0.2, lower: -0.1, upper: 0.1}
   mass: 0.4
   com: [0.0, 0.0, 0.03]
   shape: {type: capsule, radius: 0.022, length: 0.03, center: [0.0, 0.0, 0.03]}
   color: [220, 210, 120]
 - name: vert5
   parent: vert4
-  joint: {type: ball, origin: [0.0, 0.0, 0.06], stiffness: 300.0, damping: 6.0, friction: 0.2, lower: -0.1, upper: 0.1}
+  joint: {type: ball, origin: [0.0, 0.0, 0.06], stiffness: 600.0, damping: 8.0, friction: 0.2, lower: -0.1, upper: 0.1}
   mass: 0.4
   com: [0.0, 0.0, 0.03]
   shape: {type: capsule, radius: 0.022, length: 0.03, center: [0.0, 0.0, 0.03]}
   color: [220, 210, 120]
 - name: ribcage
   parent: vert5
-  joint: {type: ball, origin: [0.0, 0.0, 0.06], stiffness: 300.0, damping: 6.0, friction: 0.2, lower: -0.1, upper: 0.1}
+  joint: {type: ball, origin: [0.0, 0.0, 0.06], stiffness: 600.0, damping: 8.0, friction: 0.2, lower: -0.1, upper: 0.1}
   mass: 12.0
   com: [0.06, 0.0, 0.14]
   shape: {type: box, size: [0.2, 0.3, 0.28], center: [0.07, 0.0, 0.14]}
