@@ -46,7 +46,7 @@ class FmuHost(Participant):
         if "L_rest" in declared and "L_rest" not in params:
             if spec.rest_length == "auto":
                 k = params.get("k", declared.get("k", {}).get("start", 0.0)) or 0.0
-                params["L_rest"] = L0 + (spec.pretension_N / k if k > 0 else 0.0)
+                params["L_rest"] = L0 - (spec.pretension_N / k if k > 0 else 0.0)  # stretched by T0/k: taut at T0
             else:
                 params["L_rest"] = float(spec.rest_length)
         return params

@@ -135,3 +135,10 @@ def test_signals_stop_cleanly(sig, code, status, scenario_file, tmp_path):
     verify = subprocess.run([sys.executable, "-m", "rerun", "rrd", "verify", str(tmp_path / "run.rrd")],
                             capture_output=True, text=True)
     assert verify.returncode == 0, verify.stderr
+
+
+def test_pretension_stretches_the_cable_at_start(scenario_file, tmp_path):
+    """rest_length: auto with pretension_N = T0: the cable starts stretched by T0/k, pulling T0."""
+    path = scenario_file(duration=0.003, drive__waveforms={}, muscles__pretension_N=10.0, logging__rrd=False)
+    s = run(load_scenario(path), tmp_path, progress=False)
+    assert abs(s["muscle_peak_tension_N"]["flexor"] - 10.0) < 0.2
