@@ -9,7 +9,7 @@ body:
   model: torso
 muscles:
   parameters:
-    gearbox: {N: 128, eta: 0.6}
+    gearbox: {N: 200, eta: 0.6}
     cable: {k: 5000, c: 20}
   rest_length: auto      # every other cable just taut in the ready pose
 drive:
