@@ -10,13 +10,13 @@ parameters, a fixed drive voltage and a fixed path length (speed 0), stepped at 
                          calls in the same order as ours,
 * libcosim            -- libcosimpy (OSP's libcosim) running the same .fmu files from an
                          OspSystemStructure.xml written here (fixedStep algorithm; libcosim
-                         transfers the connected values between steps, Jacobi-style, and steps
-                         the instances on its worker threads).
+                         transfers the connected values between steps, Jacobi-style, and can
+                         step the instances on a thread pool).
 
 The three Gauss-Seidel runs make identical calls, so their slot tables must be bit-identical at
 the end; the bench checks that.  libcosim's coupling differs, so its tensions are only reported.
 
-    python bench/master_overhead.py [--steps 2000] [--muscles 36] [--json out.json]
+    python bench/master_overhead.py [--steps 2000] [--muscles 36] [--repeat 3] [--json out.json]
 """
 
 from __future__ import annotations
@@ -189,14 +189,13 @@ def osp_system_structure(host: FmuHost, M: int, fmu_dir: Path) -> str:
 def run_libcosim(host: FmuHost, M: int, steps: int) -> tuple[float | None, dict]:
     info: dict = {}
     try:
-        import libcosimpy
-        from libcosimpy.CosimEnums import CosimVariableType
+        from libcosimpy.__about__ import __version__
         from libcosimpy.CosimExecution import CosimExecution
         from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
         from libcosimpy.CosimObserver import CosimObserver
     except Exception as e:  # not installed / no binary for this platform
         return None, {"error": f"libcosimpy not importable: {type(e).__name__}: {e}"}
-    info["version"] = getattr(getattr(libcosimpy, "__about__", None), "__version__", None)
+    info["version"] = __version__
     tmp = Path(tempfile.mkdtemp(prefix="bench-osp-"))
     try:
         for model in host.wiring.elements.values():
@@ -237,6 +236,7 @@ def main(argv=None) -> int:
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--muscles", type=int, default=36)
     ap.add_argument("--json", type=Path, default=None, help="write the figures to this file")
+    ap.add_argument("--repeat", type=int, default=3, help="runs of each; the fastest counts (shared machines)")
     ap.add_argument("--skip", default="", help="comma list of runs to skip: fmpy,libcosim,python")
     a = ap.parse_args(argv)
     skip = set(filter(None, a.skip.split(",")))
@@ -248,38 +248,46 @@ def main(argv=None) -> int:
                  "machine": f"{platform.machine()} {platform.system()}, {os.cpu_count()} CPUs",
                  "python": platform.python_version()}
     us = 1e6
-    t_c, v_c, host = run_ours(sc, M, steps, compiled=True)
+    R = max(1, a.repeat)
+    res["repeat"] = R
+
+    def best(runs):
+        return min(runs, key=lambda r: r[0] if r[0] is not None else float("inf"))
+
+    t_c, v_c, host = best([run_ours(sc, M, steps, compiled=True) for _ in range(R)])
     res["ours_step_us"] = t_c * us
     res["ours_python_step_us"] = None
     res["fmpy_step_us"] = None
     checks = {}
     if "python" not in skip:
-        t_p, v_p, _ = run_ours(sc, M, steps, compiled=False)
+        t_p, v_p, _ = best([run_ours(sc, M, steps, compiled=False) for _ in range(R)])
         res["ours_python_step_us"] = t_p * us
         checks["python_bit_identical"] = bool(v_p.tobytes() == v_c.tobytes())
     if "fmpy" not in skip:
         try:
-            t_f, v_f = run_fmpy(sc, M, steps, host)
+            t_f, v_f = best([run_fmpy(sc, M, steps, host) for _ in range(R)])
             res["fmpy_step_us"] = t_f * us
             checks["fmpy_bit_identical"] = bool(v_f.tobytes() == v_c.tobytes())
         except Exception as e:
             res["fmpy_error"] = f"{type(e).__name__}: {e}"
     res["libcosim_step_us"] = None
     if "libcosim" not in skip:
-        t_l, info = run_libcosim(host, M, steps)
+        t_l, info = best([run_libcosim(host, M, steps) for _ in range(R)])
         res["libcosim_step_us"] = None if t_l is None else t_l * us
         res["libcosim"] = info
     res["checks"] = checks
     res["ours_tension_N"] = float(np.mean(v_c[host._to_body]))
 
-    rows = [("ours (compiled)", res["ours_step_us"]), ("ours (python loop)", res["ours_python_step_us"]),
-            ("fmpy FMU2Slave loop", res["fmpy_step_us"]), ("libcosim (libcosimpy)", res["libcosim_step_us"])]
-    print(f"{3 * M} FMU instances ({M} muscles x 3), {steps} steps of {sc.step * 1e3:g} ms, {res['machine']}")
+    rows = [("ours (compiled)", res["ours_step_us"], "", None),
+            ("ours (python loop)", res["ours_python_step_us"], "python", None),
+            ("fmpy FMU2Slave loop", res["fmpy_step_us"], "fmpy", res.get("fmpy_error")),
+            ("libcosim (libcosimpy)", res["libcosim_step_us"], "libcosim", res.get("libcosim", {}).get("error"))]
+    print(f"{3 * M} FMU instances ({M} muscles x 3), {steps} steps of {sc.step * 1e3:g} ms, best of {R}, "
+          f"{res['machine']}")
     print(f"{'':24s} {'us/step':>10s} {'us/instance':>12s} {'x ours':>8s}")
-    for name, v in rows:
+    for name, v, key, error in rows:
         if v is None:
-            why = "skipped" if name.split()[0] in skip else (res.get("libcosim", {}).get("error") or
-                                                              res.get("fmpy_error") or "n/a")
+            why = "skipped" if key in skip else (error or "n/a")
             print(f"{name:24s} {'-':>10s}   ({why})")
         else:
             print(f"{name:24s} {v:10.1f} {v / (3 * M):12.3f} {v / res['ours_step_us']:8.2f}")
