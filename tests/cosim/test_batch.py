@@ -86,3 +86,18 @@ def test_fmu_error_text_is_the_same_on_both_paths(scenario_file):
             host.close()
     assert texts[0] == texts[1]
     assert steps[0] == steps[1]
+
+
+def test_batch_library_is_cached_and_values_are_checked(scenario_file):
+    from fmus.batch import library_path
+
+    p = library_path()
+    assert p.is_file() and library_path() == p and p.parent.parent.name == "batch"
+    host = _host(_scenario(scenario_file, {}), True)
+    try:
+        with pytest.raises(ValueError, match="C-contiguous float64"):
+            host._batch.step(np.zeros((len(host.slots), len(MUSCLES) + 1)), 0.0, host.h)
+        with pytest.raises(ValueError, match="C-contiguous float64"):
+            host._batch.step(np.asfortranarray(host.values.copy()), 0.0, host.h)
+    finally:
+        host.close()
