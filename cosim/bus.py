@@ -3,7 +3,7 @@
 Peer mode, scouting off, explicit endpoints: the master listens, hosts connect. Keys are
 `cosim/<run key>/<participant>`. A message is one op byte then its body:
   I + JSON (init) · S + int64 step + int32 flags + float64 values (step) · F (finish: end-of-run
-  figures as JSON) · C (close) · P (ping).
+  figures as JSON) · J + JSON (a request, e.g. a trial) · C (close) · P (ping).
 A reply is O + body, or E + UTF-8 error text. Hosts take queries on zenoh's callback thread and
 hand them to their main thread through a queue, so zenoh never waits on our work.
 """
@@ -108,6 +108,7 @@ class Remote:
 def serve(participant: Participant, session: zenoh.Session, run_key: str, timeout_s: float) -> None:
     """Answer the master's queries until it says close; give up if it is silent for timeout_s."""
     inbox: queue.Queue = queue.Queue()
+    token = session.liveliness().declare_token(key(run_key, participant.name))
     qable = session.declare_queryable(key(run_key, participant.name), inbox.put)
     try:
         joined = False
@@ -130,6 +131,9 @@ def serve(participant: Participant, session: zenoh.Session, run_key: str, timeou
                     n, flags = _HDR.unpack_from(msg, 1)
                     values = np.frombuffer(msg, dtype=np.float64, offset=1 + _HDR.size)
                     out = b"O" + participant.step(n, values, flags).tobytes()
+                elif op == b"J":
+                    joined = True
+                    out = b"O" + json.dumps(participant.request(json.loads(msg[1:]))).encode()
                 elif op == b"F":
                     out = b"O" + json.dumps(participant.finish()).encode()
                 elif op == b"C":
@@ -143,8 +147,9 @@ def serve(participant: Participant, session: zenoh.Session, run_key: str, timeou
             q.reply(q.key_expr, out)
             q.drop()
     finally:
-        try:
-            qable.undeclare()
-        except Exception:
-            pass
+        for entity in (qable, token):
+            try:
+                entity.undeclare()
+            except Exception:
+                pass
         participant.close()

@@ -15,10 +15,10 @@ def _fail(msg: str, code: int) -> None:
     sys.exit(code)
 
 
-def _scenario(path: str, seed: int | None):
+def _scenario(path: str, seed: int | None, physics: bool = True):
     from cosim.scenario import load_scenario
 
-    sc = load_scenario(Path(path))
+    sc = load_scenario(Path(path), physics=physics)
     return sc if seed is None else sc.model_copy(update={"seed": seed})
 
 
@@ -44,12 +44,24 @@ def cli() -> None:
 @click.option("--split", default=None, help="Participants to run in their own processes over zenoh: fmu,body.")
 @click.option("--external", default=None, help="Participants started by hand with `cosim host` (waited for).")
 @click.option("--key", default=None, help="Bus key for this run (needed with --external).")
+@click.option("--workers", type=click.IntRange(min=1, max=64), default=None, help="Trial workers (learning scenarios).")
+@click.option("--resume", is_flag=True, help="Continue a learning run from OUT's last checkpoint.")
 @click.option("--no-progress", is_flag=True, help="No progress bar.")
-def run(scenario, out, seed, split, external, key, no_progress) -> None:
-    """Run SCENARIO and write OUT/run.rrd and OUT/summary.json."""
+def run(scenario, out, seed, split, external, key, workers, resume, no_progress) -> None:
+    """Run SCENARIO and write OUT/run.rrd and OUT/summary.json (a learning scenario: its learner and
+    workers, OUT/learning.rrd, OUT/summary.json, OUT/figure8.png)."""
     from cosim.master import run as run_master
 
     sc = _scenario(scenario, seed)
+    if sc.learning is not None:
+        from cosim.launch import run_learning
+
+        s = run_learning(sc, Path(out), workers=workers or sc.learning.workers, resume=resume,
+                         progress=not no_progress, seed=seed)
+        last = s["outcomes_by_stage"][-1]
+        click.echo(f"{sc.name}: {s['presentations']} presentations, last stage strike {last['strike']:.0%} "
+                   f"touch {last['touch']:.0%} -> {Path(out) / 'summary.json'}")
+        return
     s = run_master(sc, Path(out), processes=_parts(split, "--split"), external=_parts(external, "--external") or [],
                    progress=not no_progress, run_key=key)
     click.echo(f"{sc.name}: {s['steps']} steps, {s['sim_time_s']:.3f} s simulated in {s['wall_time_s']:.2f} s "
@@ -79,6 +91,47 @@ def host(role, scenario, connect, key, timeout) -> None:
     session = open_session(connect=connect)
     try:
         serve(p, session, key, timeout or sc.bus.timeout_s)
+    finally:
+        session.close()
+
+
+@cli.command()
+@click.argument("scenario", type=click.Path(dir_okay=False))
+@click.option("--out", type=click.Path(file_okay=False), required=True, help="Output folder.")
+@click.option("--listen", required=True, help="Zenoh endpoint the workers connect to, e.g. tcp/127.0.0.1:7447.")
+@click.option("--key", required=True, help="The run's bus key.")
+@click.option("--workers", type=click.IntRange(min=1), default=1, help="Workers to wait for.")
+@click.option("--seed", type=click.IntRange(min=0), default=None)
+@click.option("--resume", is_flag=True, help="Continue from OUT's last checkpoint.")
+@click.option("--no-progress", is_flag=True)
+def learner(scenario, out, listen, key, workers, seed, resume, no_progress) -> None:
+    """Run the learner of a learning SCENARIO (its own process; it never imports the physics)."""
+    from cosim.learner_proc import main_learner
+
+    sc = _scenario(scenario, seed, physics=False)
+    if sc.learning is None:
+        raise InputError(scenario, "learning", "expected a learning block in a scenario for the learner")
+    main_learner(sc, Path(out), listen, key, workers, resume, progress=not no_progress)
+
+
+@cli.command()
+@click.argument("scenario", type=click.Path(dir_okay=False))
+@click.option("--connect", required=True, help="The learner's zenoh endpoint.")
+@click.option("--key", required=True, help="The run's bus key.")
+@click.option("--id", "worker_id", required=True, help="This worker's name on the bus.")
+@click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=None, help="Seconds of silence before giving up.")
+def worker(scenario, connect, key, worker_id, timeout) -> None:
+    """Serve trials of a learning SCENARIO to its learner."""
+    from cosim.bus import open_session, serve
+    from cosim.worker import Worker
+
+    sc = _scenario(scenario, None)
+    if sc.learning is None:
+        raise InputError(scenario, "learning", "expected a learning block in a scenario for a worker")
+    w = Worker(sc, worker_id)
+    session = open_session(connect=connect)
+    try:
+        serve(w, session, key, timeout or max(sc.bus.timeout_s, sc.learning.trial_timeout_s))
     finally:
         session.close()
 

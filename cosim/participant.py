@@ -28,6 +28,10 @@ class Participant(ABC):
         """End-of-run figures for the summary (e.g. the body's task metrics)."""
         return {}
 
+    def request(self, msg: dict) -> dict:
+        """A JSON request outside the step loop (a trial for a worker)."""
+        raise NotImplementedError(f"{self.name} takes no requests")
+
     def close(self) -> None:
         pass
 

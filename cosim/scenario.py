@@ -15,6 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validat
 from body.model import Target
 from cosim import yamlio
 from cosim.errors import InputError
+from learner.config import LearnerConfig
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -140,6 +141,39 @@ class BusSpec(Strict):
         return v
 
 
+class Zone(Strict):
+    center: tuple[Finite, Finite, Finite]
+    radius: Positive
+
+
+class LearningSpec(Strict):
+    """A learning run: the paper's learner (its own process) asking trial workers for trials."""
+
+    presentations: Annotated[int, Field(ge=1)] = 1000
+    workers: Annotated[int, Field(ge=1, le=64)] = 1
+    batch: Annotated[int, Field(ge=1, le=64)] | None = None  # presentations per store snapshot; default: workers
+    config: LearnerConfig = Field(default_factory=LearnerConfig)
+    seeds: Path | None = None  # designed seed co-activations (learner.seeds.SeedTemplate list)
+    zone: Zone | None = None  # where targets are drawn; default: the body's target zone
+    trial_timeout_s: Positive = 120.0
+    replays: Annotated[int, Field(ge=0)] = 6
+    synergies: Path | None = None  # drive a phase-2 run through these synergies (cosim synergies)
+
+    @field_validator("seeds", "synergies", mode="before")
+    @classmethod
+    def _file(cls, v, info: ValidationInfo):
+        """Relative to the scenario, or a file in body/models (e.g. `planar_arm.seeds.yaml`)."""
+        if v is None:
+            return None
+        if not isinstance(v, str) or not v:
+            raise ValueError(f"expected a file path, got {v!r}")
+        base = Path(info.context["file"]).parent if info.context and "file" in info.context else Path.cwd()
+        for p in (Path(v) if Path(v).is_absolute() else base / v, MODELS_DIR / v):
+            if p.is_file():
+                return p.resolve()
+        raise ValueError(f"expected an existing file, got '{v}' (not found)")
+
+
 class Scenario(Strict):
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_\-]+$")
     step: Positive = 0.003
@@ -150,6 +184,7 @@ class Scenario(Strict):
     drive: DriveSpec = Field(default_factory=DriveSpec)
     logging: LoggingSpec = Field(default_factory=LoggingSpec)
     bus: BusSpec = Field(default_factory=BusSpec)
+    learning: LearningSpec | None = None
     source: Path | None = Field(default=None, exclude=True)
 
     @property
@@ -166,11 +201,16 @@ class Scenario(Strict):
         return self
 
 
-def load_scenario(path: Path) -> Scenario:
-    """Read, check and cross-check a scenario (muscle names against the body model, FMU variables)."""
+def load_scenario(path: Path, physics: bool = True) -> Scenario:
+    """Read, check and cross-check a scenario (muscle names against the body model, FMU variables).
+
+    `physics=False` checks the schema only and imports no engine or FMU code (the learner's way).
+    """
     path = Path(path)
     sc = yamlio.load(path, Scenario)
     sc = sc.model_copy(update={"source": path.resolve()})
+    if not physics:
+        return sc
     from body.model import load_model
     from cosim.wiring import check_wiring
 

@@ -1,0 +1,48 @@
+"""`cosim run` for a learning scenario: start the learner and N workers as processes, wait."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import uuid
+from pathlib import Path
+
+from cosim.errors import RunError
+from cosim.master import free_endpoint
+
+
+def run_learning(scenario, out_dir: Path, *, workers: int, resume: bool = False, progress: bool = True,
+                 seed: int | None = None, run_key: str | None = None) -> dict:
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    endpoint = free_endpoint(scenario.bus.endpoint)
+    run_key = run_key or f"{scenario.name}-{uuid.uuid4().hex[:8]}"
+    py = [sys.executable, "-m", "cosim"]
+    src = str(scenario.source)
+    learner_cmd = py + ["learner", src, "--out", str(out_dir), "--listen", endpoint, "--key", run_key,
+                        "--workers", str(workers)] + (["--seed", str(seed)] if seed is not None else []) \
+        + (["--resume"] if resume else []) + ([] if progress else ["--no-progress"])
+    procs: list[subprocess.Popen] = []
+    try:
+        learner = subprocess.Popen(learner_cmd, stdin=subprocess.DEVNULL)
+        procs.append(learner)
+        for i in range(workers):
+            procs.append(subprocess.Popen(py + ["worker", src, "--connect", endpoint, "--key", run_key,
+                                                "--id", str(i)], stdin=subprocess.DEVNULL))
+        code = learner.wait()
+    finally:
+        for p in procs[1:]:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.terminate()
+                try:
+                    p.wait(timeout=5)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+        if procs and procs[0].poll() is None:
+            procs[0].terminate()
+    if code != 0:
+        raise RunError(f"the learner exited with code {code} (its message is above); resume with --resume")
+    return json.loads((out_dir / "summary.json").read_text())

@@ -1,0 +1,287 @@
+"""The learner as its own process: presentations, trials on the worker pool, checkpoints, outputs.
+
+It never imports the physics (no DART, pymunk or FMU code): it reads the scenario's schema and the
+body model's muscle names, asks workers for trials over zenoh and writes, in its output folder:
+`trials.jsonl` (one line per trial), `checkpoint.json` (everything needed to resume, written
+atomically after every presentation), `store.json` (the SAR store), `summary.json`,
+`learning.rrd` and `figure8.png`. `--resume` continues from the last checkpoint and, with one
+seeded worker, ends exactly where an uninterrupted run would.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+from cosim.errors import InputError, RunError
+from cosim.master import write_json
+from learner.action import Action
+from learner.loop import Learner, TrialResult
+from learner.seeds import SeedTemplate, build_seed_actions
+
+CHECKPOINT = "checkpoint.json"
+
+
+def muscle_names(scenario) -> list[str]:
+    from body.model import load_model  # the model schema only: no engine
+
+    return [m.name for m in load_model(scenario.body.model).muscles]
+
+
+def target_zone(scenario) -> tuple[np.ndarray, float]:
+    spec = scenario.learning
+    if spec.zone is not None:
+        return np.array(spec.zone.center, dtype=float), float(spec.zone.radius)
+    t = scenario.body.target
+    if t is None:
+        raise InputError(scenario.source, "learning.zone", "expected a target zone (learning.zone or body.target)")
+    return np.array(t.zone_center, dtype=float), float(t.zone_radius)
+
+
+def sample_target(rng: np.random.Generator, center: np.ndarray, radius: float, planar: bool) -> np.ndarray:
+    """Uniform in the zone: a ball, or its disc in the x-z plane for a planar body."""
+    while True:
+        d = rng.uniform(-1.0, 1.0, size=3)
+        if planar:
+            d[1] = 0.0
+        if d @ d <= 1.0:
+            return center + radius * d
+
+
+def load_seeds(scenario, names: list[str], cfg, rng):
+    import yaml
+
+    path = scenario.learning.seeds
+    if path is None:
+        return None
+    try:
+        raw = yaml.safe_load(Path(path).read_text())
+        tpls = [SeedTemplate.model_validate(t) for t in (raw["seeds"] if isinstance(raw, dict) else raw)]
+        return build_seed_actions(tpls, names, cfg, rng)
+    except Exception as e:  # one line naming the file
+        raise InputError(path, "seeds", f"expected a list of seed co-activations over the model's muscles: {e}".splitlines()[0]) from None
+
+
+class LearningRun:
+    def __init__(self, scenario, out_dir: Path, pool, *, resume: bool = False, progress: bool = True):
+        self.sc, self.out, self.pool = scenario, Path(out_dir), pool
+        self.spec = scenario.learning
+        self.out.mkdir(parents=True, exist_ok=True)
+        self.names = muscle_names(scenario)
+        self.zone_c, self.zone_r = target_zone(scenario)
+        self.cfg = self.spec.config.model_copy(update={"target_zone_diameter_m": 2 * self.zone_r})
+        self.planar = scenario.body.engine == "pymunk"
+        self.progress = progress
+        self.trials_path = self.out / "trials.jsonl"
+        ck = self.out / CHECKPOINT
+        if resume and ck.is_file():
+            state = json.loads(ck.read_text())
+            self.learner = Learner.from_state(state["learner"])
+            self.rng = np.random.default_rng()
+            self.rng.bit_generator.state = state["targets_rng"]
+            self.lines = int(state["trials_written"])
+            self.done = int(state["presentations_done"])
+            self.wall_before = float(state.get("wall_s", 0.0))
+            _truncate_lines(self.trials_path, self.lines)
+        else:
+            seed = scenario.seed
+            self.rng = np.random.default_rng([seed, 7])
+            seeds = load_seeds(scenario, self.names, self.cfg, np.random.default_rng([seed, 11]))
+            self.learner = Learner(self.cfg, len(self.names), seed, seed_actions=seeds, motor_names=self.names)
+            self.lines, self.done, self.wall_before = 0, 0, 0.0
+            self.trials_path.write_text("")
+        self.log = _learning_log(self.out, self.trials_path)
+
+    # one presentation ----------------------------------------------------------------------------
+    def _trial(self, target: np.ndarray, action: Action) -> tuple[TrialResult, dict]:
+        raw = self.pool.run([{"target": target.tolist(), "action": action.to_dict()}])[0]
+        if raw.get("failed"):
+            return TrialResult.failure(raw.get("reason") or "trial failed"), raw
+        c = raw.get("contact")
+        return TrialResult(distances=np.array(raw["distances"]), contact_speed=None if c is None else c["speed_m_s"],
+                           hand_positions=np.array(raw["hand_positions"]).reshape(-1, 3)), raw
+
+    def presentation(self) -> list[dict]:
+        L = self.learner
+        target = sample_target(self.rng, self.zone_c, self.zone_r, self.planar)
+        action, contrib = L.propose(target)
+        r1, raw1 = self._trial(target, action)
+        rows = [(L.record(target, action, contrib, r1), raw1)]
+        req = L.reappraise(target, action, r1)
+        if req is not None:
+            t2, a2 = req
+            r2, raw2 = self._trial(np.asarray(t2), a2)
+            rows.append((L.record_reappraisal(t2, a2, r2), raw2))
+        out = []
+        for rec, raw in rows:
+            d = rec.to_dict()
+            d.update({"outcome": rec.outcome, "reward": float(rec.reward.total), "worker": raw.get("worker"),
+                      "contact": raw.get("contact"), "wall_s": raw.get("wall_s"), "steps": raw.get("steps"),
+                      "hand_path": raw.get("hand_positions"), "failed": bool(raw.get("failed")),
+                      "reason": raw.get("reason")})
+            out.append(_jsonable(d))
+        return out
+
+    # the run -------------------------------------------------------------------------------------
+    def total(self) -> int:
+        return self.spec.presentations
+
+    def run(self) -> dict:
+        from tqdm import tqdm
+
+        t0 = time.perf_counter()
+        n_seeds = self.learner.seed_trials + len(self.learner.pending_seeds)
+        goal = self.total() + n_seeds
+        bar = tqdm(total=goal, initial=self.done, desc="presentations", disable=not self.progress,
+                   leave=False, mininterval=1.0)
+        trials = 0
+        try:
+            while self.learner.seeding or self.learner.presentations < self.total():
+                rows = self.presentation()
+                with self.trials_path.open("a") as f:
+                    for r in rows:
+                        f.write(json.dumps(r) + "\n")
+                self.lines += len(rows)
+                self.done += 1
+                trials += len(rows)
+                self.log.add(rows)
+                self._checkpoint(time.perf_counter() - t0)
+                bar.update(1)
+                bar.set_postfix_str(self.log.postfix())
+        finally:
+            bar.close()
+            self.log.flush()
+        wall = time.perf_counter() - t0
+        return self._finish(wall, trials, goal)
+
+    def _checkpoint(self, wall: float) -> None:
+        write_json(self.out / CHECKPOINT, {
+            "learner": self.learner.state_dict(), "targets_rng": self.rng.bit_generator.state,
+            "trials_written": self.lines, "presentations_done": self.done, "wall_s": self.wall_before + wall})
+
+    def _finish(self, wall: float, trials: int, goal: int) -> dict:
+        self.learner.store.save(self.out / "store.json")
+        rows = _read_lines(self.trials_path)
+        stages = outcomes_by_stage(rows, self.total())
+        summary = {
+            "scenario": self.sc.name, "seed": self.sc.seed, "status": "completed",
+            "presentations": self.learner.presentations, "seed_presentations": self.learner.seed_trials,
+            "trials": len(rows), "failed_trials": sum(r["failed"] for r in rows),
+            "outcomes_by_stage": stages, "store": "store.json", "store_size": len(self.learner.store),
+            "workers_lost": list(self.pool.lost), "trials_reissued": self.pool.reissued,
+            "wall_time_s": self.wall_before + wall, "trials_per_s": trials / wall if wall > 0 else 0.0,
+            "learning_rrd": "learning.rrd", "figure8": "figure8.png",
+        }
+        self.log.finish(stages, self.out / "figure8.png")
+        write_json(self.out / "summary.json", summary)
+        return summary
+
+
+def outcomes_by_stage(rows: list[dict], presentations: int, n_stages: int = 6) -> list[dict]:
+    """Outcome shares of the first (proposal) trial of each learning presentation, in six stages."""
+    from learner.reward import OUTCOMES
+
+    first = [r for r in rows if r["kind"] == "proposal" and r["phase"] == "learning"]
+    edges = np.linspace(0, presentations, n_stages + 1)
+    out = []
+    for k in range(n_stages):
+        part = [r for r in first if edges[k] <= r["presentation"] < edges[k + 1]]
+        n = len(part)
+        out.append({o: (sum(r["outcome"] == o for r in part) / n if n else 0.0) for o in OUTCOMES} | {"n": n})
+    return out
+
+
+class _PlainLog:
+    """Progress figures (and, when learner.report is there, the rerun log and figure 8)."""
+
+    def __init__(self, out: Path, trials_path: Path):
+        self.rewards: list[float] = []
+        self.outcomes: list[str] = []
+        self.report = None
+        try:
+            from learner import report
+
+            self.report = report
+            self.rrd = report.LearningLog(out / "learning.rrd")
+            for r in _read_lines(trials_path):  # a resumed run rebuilds its log from the trials so far
+                self._log(r)
+        except (ImportError, AttributeError):
+            self.rrd = None
+
+    def _log(self, r: dict) -> None:
+        if r["kind"] == "proposal":
+            self.rewards.append(r["reward"])
+            self.outcomes.append(r["outcome"])
+        if self.rrd is not None:
+            self.rrd.log_trial(r)
+
+    def add(self, rows: list[dict]) -> None:
+        for r in rows:
+            self._log(r)
+
+    def postfix(self) -> str:
+        last = self.outcomes[-100:]
+        hit = sum(o in ("strike", "touch") for o in last) / max(1, len(last))
+        return f"reward {np.mean(self.rewards[-100:]) if self.rewards else 0:.2f}, strike+touch {hit:.0%}"
+
+    def flush(self) -> None:
+        if self.rrd is not None:
+            self.rrd.flush()
+
+    def finish(self, stages: list[dict], png: Path) -> None:
+        if self.report is not None:
+            self.report.figure8_png(stages, png)
+            if self.rrd is not None:
+                self.rrd.log_stages(stages)
+                self.rrd.close()
+
+
+def _learning_log(out: Path, trials_path: Path) -> _PlainLog:
+    return _PlainLog(out, trials_path)
+
+
+def _read_lines(path: Path) -> list[dict]:
+    if not path.is_file():
+        return []
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def _truncate_lines(path: Path, n: int) -> None:
+    """Drop trials written after the last checkpoint (a kill between the two writes)."""
+    lines = path.read_text().splitlines(keepends=True) if path.is_file() else []
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text("".join(lines[:n]))
+    os.replace(tmp, path)
+
+
+def _jsonable(x):
+    if isinstance(x, dict):
+        return {k: _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.generic):
+        return x.item()
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    return x
+
+
+def main_learner(scenario, out_dir: Path, endpoint: str, run_key: str, workers: int, resume: bool,
+                 progress: bool = True) -> dict:
+    from cosim.bus import open_session
+    from cosim.pool import Pool
+    import click
+
+    session = open_session(listen=endpoint)
+    pool = Pool(session, run_key, scenario.bus.timeout_s, scenario.learning.trial_timeout_s,
+                log=lambda m: click.echo(m, err=True))
+    try:
+        pool.wait_for(workers)
+        return LearningRun(scenario, out_dir, pool, resume=resume, progress=progress).run()
+    finally:
+        pool.close()
+        session.close()

@@ -1,0 +1,105 @@
+"""The learner's view of the trial workers: find them on the bus, hand out trials, survive deaths.
+
+A trial goes to an idle worker as one zenoh query; its reply is the result. A worker that dies
+mid-trial finalises the query with no reply (zenoh notices the lost link): the trial goes to
+another worker. A trial whose reply is an error is recorded as failed, with the reason.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+
+from cosim.bus import key
+from cosim.errors import RunError
+
+
+class Pool:
+    def __init__(self, session, run_key: str, timeout_s: float, trial_timeout_s: float, log=print):
+        self.session, self.run_key = session, run_key
+        self.timeout, self.trial_timeout = timeout_s, trial_timeout_s
+        self.log = log
+        self.workers: list[str] = []
+        self.lost: list[str] = []
+        self.reissued = 0
+        self._exec = ThreadPoolExecutor(max_workers=64, thread_name_prefix="trial")
+
+    def discover(self) -> list[str]:
+        """Workers alive now (their liveliness tokens), sorted for a deterministic assignment."""
+        replies = self.session.liveliness().get(key(self.run_key, "worker/*"), timeout=1.0)
+        return sorted(str(r.ok.key_expr) for r in replies if r.ok is not None)
+
+    def wait_for(self, n: int) -> None:
+        deadline = time.monotonic() + self.timeout
+        while time.monotonic() < deadline:
+            self.workers = self.discover()
+            if len(self.workers) >= n:
+                return
+            time.sleep(0.1)
+        if not self.workers:
+            raise RunError(f"no trial worker joined the bus (key {key(self.run_key, 'worker/*')}) "
+                           f"within {self.timeout:g} s")
+        self.log(f"learner: {len(self.workers)} of {n} workers joined; going on with them")
+
+    def _ask(self, worker: str, payload: bytes) -> dict | None:
+        for r in self.session.get(worker, payload=payload, timeout=self.trial_timeout):
+            if r.ok is None:
+                return {"failed": True, "reason": f"{worker}: {r.err.payload.to_string()}"}
+            body = r.ok.payload.to_bytes()
+            if body[:1] == b"E":
+                return {"failed": True, "reason": body[1:].decode("utf-8", "replace")}
+            return json.loads(body[1:])
+        return None  # no reply: the worker is gone (or timed out)
+
+    def run(self, jobs: list[dict]) -> list[dict]:
+        """Run every job ({'target', 'action'}) on the pool; results in job order."""
+        found = self.discover()
+        if found:
+            self.workers = found  # workers that joined (or came back) since the last batch
+        results: list[dict | None] = [None] * len(jobs)
+        pending = list(range(len(jobs)))
+        running: dict = {}
+        idle = list(self.workers)
+        while pending or running:
+            while pending and idle:
+                i, w = pending.pop(0), idle.pop(0)
+                payload = b"J" + json.dumps({"op": "trial", "trial": i, **jobs[i]}).encode()
+                running[self._exec.submit(self._ask, w, payload)] = (i, w)
+            if not running:
+                self._recover()
+                idle = [w for w in self.workers]
+                continue
+            done, _ = wait(list(running), return_when=FIRST_COMPLETED)
+            for f in done:
+                i, w = running.pop(f)
+                res = f.result()
+                if res is None:
+                    self.log(f"learner: {w} gave no answer (died?); reissuing its trial")
+                    self.reissued += 1
+                    self.lost.append(w)
+                    self.workers = [x for x in self.workers if x != w]
+                    pending.insert(0, i)
+                else:
+                    results[i] = res
+                    idle.append(w)
+        return results  # type: ignore[return-value]
+
+    def _recover(self) -> None:
+        """Every worker is gone: wait for any to (re)appear, else stop the run."""
+        deadline = time.monotonic() + self.timeout
+        while time.monotonic() < deadline:
+            self.workers = self.discover()
+            if self.workers:
+                return
+            time.sleep(0.2)
+        raise RunError(f"every trial worker is gone (lost: {', '.join(self.lost)}); none came back within "
+                       f"{self.timeout:g} s")
+
+    def close(self) -> None:
+        for w in self.workers:
+            try:
+                list(self.session.get(w, payload=b"C", timeout=2.0))
+            except Exception:
+                pass
+        self._exec.shutdown(wait=False, cancel_futures=True)
