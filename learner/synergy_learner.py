@@ -1,0 +1,136 @@
+"""Synergy learner mode: the paper's learner driving k fixed synergies instead of n motors.
+
+A stage's co-activation is a weighted sum of the k synergies of a `SynergyBasis`: activations c in
+(-1, 1)^k, motor weights w = clip(S^T c, -0.999, 0.999). Everything else in the algorithm is
+unchanged: `SynergyLearner` wraps an ordinary `learner.loop.Learner` built with n_motors = k,
+which blends, credits, mutates and stores reduced actions (c, T, g, waypoints); only the actions
+handed to the caller's physics are decoded to motor weights. The seeded actions (given, or made
+exactly as a plain Learner of n motors would make them) are projected onto the synergies by
+least squares, clipped.
+
+With k = n and identity synergies it is the plain learner: same proposals, same store, bit for
+bit (tests/learner/test_synergies.py).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Callable
+
+import numpy as np
+
+from .action import Action
+from .config import LearnerConfig
+from .loop import Contributions, Learner, TrialRecord, TrialResult
+from .seeds import SeedAction
+from .store import SARStore, atomic_write_json
+from .synergies import SynergyBasis
+
+STATE_VERSION = 1
+
+
+class SynergyLearner:
+    """`Learner` over synergy activations; the caller sees motor actions only (module docstring)."""
+
+    def __init__(
+        self,
+        cfg: LearnerConfig,
+        basis: SynergyBasis,
+        seed: int,
+        seed_actions: list[SeedAction] | None = None,
+        motor_names: list[str] | None = None,
+    ) -> None:
+        self.basis = basis
+        self.cfg = cfg
+        rng = None
+        if seed_actions is None:
+            # The plain learner's own seeds for n motors, and its Generator after making them.
+            plain = Learner(cfg, basis.n_motors, seed, motor_names=motor_names or basis.muscles)
+            seed_actions, rng = plain.pending_seeds, plain.rng
+        reduced = [SeedAction(basis.encode(s.action, cfg), s.origin, s.name) for s in seed_actions]
+        self.inner = Learner(cfg, basis.k, seed, seed_actions=reduced)
+        if rng is not None:
+            self.inner.rng = rng
+        self._issued: list[tuple[Action, Action]] = []  # (motor action, reduced action), recent
+
+    # --- reduced <-> motor ---------------------------------------------------------------------
+    def decode(self, reduced: Action) -> Action:
+        return self.basis.decode(reduced, self.cfg)
+
+    def _issue(self, reduced: Action) -> Action:
+        motor = self.decode(reduced)
+        self._issued = [(motor, reduced)] + self._issued[:3]
+        return motor
+
+    def _reduced(self, motor: Action) -> Action:
+        for m, r in self._issued:
+            if m is motor:
+                return r
+        if motor.n_motors == self.basis.k and self.basis.k != self.basis.n_motors:
+            return motor  # already reduced
+        return self.basis.encode(motor, self.cfg)
+
+    # --- protocol (as Learner, with motor actions) ---------------------------------------------
+    def propose(self, target: Any) -> tuple[Action, Contributions]:
+        reduced, contributions = self.inner.propose(target)
+        return self._issue(reduced), contributions
+
+    def record(self, target: Any, action: Action, contributions: Contributions, result: TrialResult) -> TrialRecord:
+        return self.inner.record(target, self._reduced(action), contributions, result)
+
+    def reappraise(self, target: Any, action: Action, result: TrialResult) -> tuple[np.ndarray, Action] | None:
+        req = self.inner.reappraise(target, self._reduced(action), result)
+        if req is None:
+            return None
+        t2, reduced = req
+        return t2, self._issue(reduced)
+
+    def record_reappraisal(self, target: Any, action: Action, result: TrialResult) -> TrialRecord:
+        return self.inner.record_reappraisal(target, self._reduced(action), result)
+
+    def run_presentation(self, target: Any, run_trial: Callable[[np.ndarray, Action], TrialResult]) -> list[TrialRecord]:
+        target = np.asarray(target, dtype=float).reshape(3)
+        action, contributions = self.propose(target)
+        r1 = run_trial(target, action)
+        records = [self.record(target, action, contributions, r1)]
+        req = self.reappraise(target, action, r1)
+        if req is not None:
+            t2, a2 = req
+            records.append(self.record_reappraisal(t2, a2, run_trial(t2, a2)))
+        return records
+
+    # --- views ---------------------------------------------------------------------------------
+    @property
+    def store(self) -> SARStore:
+        """The store of reduced actions (what the learner learns on)."""
+        return self.inner.store
+
+    def motor_store(self) -> SARStore:
+        """A copy of the store with every action decoded to motor weights (for synergy analysis)."""
+        out = SARStore.from_dict(self.inner.store.to_dict())
+        for sar in out:
+            sar.action = self.decode(sar.action)
+        return out
+
+    def __getattr__(self, name: str) -> Any:  # presentations, seeding, stats, outcome_fractions, ...
+        if name == "inner":
+            raise AttributeError(name)
+        return getattr(self.inner, name)
+
+    # --- persistence ---------------------------------------------------------------------------
+    def state_dict(self) -> dict[str, Any]:
+        return {"version": STATE_VERSION, "kind": "synergy", "basis": self.basis.to_dict(), "learner": self.inner.state_dict()}
+
+    @classmethod
+    def from_state(cls, state: dict[str, Any]) -> "SynergyLearner":
+        if state.get("version") != STATE_VERSION or state.get("kind") != "synergy":
+            raise ValueError("not a synergy learner state")
+        self = cls.__new__(cls)
+        self.basis = SynergyBasis.from_dict(state["basis"])
+        self.inner = Learner.from_state(state["learner"])
+        self.cfg = self.inner.cfg
+        self._issued = []
+        return self
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        atomic_write_json(path, self.state_dict())
