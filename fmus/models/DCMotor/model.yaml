@@ -22,7 +22,7 @@ variables:
   - {name: k_e,      vr: 11, causality: parameter, unit: V.s/rad,   start: 0.014,   description: Back-EMF constant}
   - {name: J,        vr: 12, causality: parameter, unit: kg.m2,     start: 4.0e-7,  description: Rotor inertia}
   - {name: b,        vr: 13, causality: parameter, unit: N.m.s/rad, start: 1.0e-6,  description: Viscous friction coefficient}
-  - {name: h_int,    vr: 14, causality: parameter, unit: s,         start: 2.0e-5,  description: "Internal integration step (RK4); a communication step h is split into ceil(h/h_int) equal sub-steps"}
+  - {name: h_int,    vr: 14, causality: parameter, unit: s,         start: 1.0e-4,  description: "Internal integration step (RK4); a communication step h is split into ceil(h/h_int) equal sub-steps"}
   - {name: i_start,     vr: 15, causality: parameter, unit: A,     start: 0.0, description: Initial armature current}
   - {name: omega_start, vr: 16, causality: parameter, unit: rad/s, start: 0.0, description: Initial shaft speed}
   - {name: theta_start, vr: 17, causality: parameter, unit: rad,   start: 0.0, description: Initial shaft angle}
