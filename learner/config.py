@@ -7,6 +7,8 @@ knowingly.
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 
@@ -83,6 +85,21 @@ class LearnerConfig(BaseModel):
     target_zone_center_m: tuple[float, float, float] | None = Field(
         None,
         description="Centre of the target placement sphere. When set, reappraisal only moves a target to points inside the sphere (a bottle cannot be placed inside the body); when None, anywhere the hand went.",
+    )
+
+    reappraisal_target: Literal["linger", "closest", "reward"] = Field(
+        "linger",
+        description=(
+            "How reappraisal picks the target a trialled action serves best (paper: 'the target it "
+            "actually serves best', no rule given). 'linger': the tick position with the most zonal "
+            "reward the trial would have earned there (where the hand stayed). 'closest': the tick "
+            "position nearest the presented target (least displacement). 'reward': the tick "
+            "position where a bottle would have paid the most, zonal up to that tick plus the "
+            "strike reward at the hand's speed there (favours slow arrivals, i.e. touches). In the "
+            "toy arm 'reward' keeps the stored targets spread over the zone (mean distance from the "
+            "centre 0.13-0.14 m vs 0.05 m for 'linger' after 600 presentations) but does not make "
+            "the reward rise; see learner.loop."
+        ),
     )
 
     # --- bookkeeping --------------------------------------------------------------------------

@@ -32,12 +32,22 @@ Choices the paper leaves open:
   (seed trials under "seeding"); reappraisal outcomes are counted separately. Only first trials
   feed the running zonal mean that splits low from high zonal.
 
-Known behaviour (tests/learner, linear toy arm): the paper's min-max psi spreads weight over
-nearly the whole store, so blended proposals land near the store's centroid; reappraised SARs
-are then paired with central targets and, starting at Q = their own (high) reward, crowd out the
-seeds, so the stored targets contract towards the zone centre. In the toy the mean reward per
-presentation stays flat (about that of the seeds) instead of rising; sharpening proximity, e.g.
-psi(p^8 Q), doubles early reward but still decays as the store contracts. Not yet resolved.
+* Reappraisal target rule: `LearnerConfig.reappraisal_target` ("linger" default, "closest",
+  "reward"); see its field description.
+
+Known behaviour (tests/learner, three-joint toy arm, seeds designed to span the zone): with the
+paper's psi (min-max rescale of p Q, worst contributor 0) and p = 1 - d/d_max, d_max the zone
+diameter, the proximity kernel is a triangle as wide as the zone, so a blend is a broad
+kernel-weighted average and lands biased towards the store's centroid. Measured over 600
+presentations (seed 2): mean reward per 100-presentation block stays 14-16, strike+touch share
+0.41-0.50, no rise; with "linger" the stored targets contract (mean distance from the zone
+centre 0.08 m, uniform would be 0.11 m) and every seed is pruned, as the new SARs enter with
+Q = their own reappraisal reward (high: the target was put on the hand's path) while older
+SARs' Q is diluted by the blended trials they contributed to. "reward" keeps the store spread
+(0.13-0.14 m) but the reward still does not rise. Tried and not enough (not kept): a new SAR's
+initial Q from its contributors' weighted Q, from the first trial's reward, or its own reward at
+weight 0.05 instead of 1 (seeds then survive, reward still flat or falling); sharpening the
+kernel, psi(p^16 Q), raises early reward to ~22 but it still decays to ~16-19. Not resolved.
 
 The state is plain JSON data (`state_dict` / `from_state`), including the Generator's state, so a
 learner killed between presentations resumes bit-exactly from its last saved state.
@@ -134,9 +144,37 @@ def best_target(
         cand = cand[np.linalg.norm(cand - c, axis=1) <= cfg.target_zone_diameter_m / 2.0]
     if cand.shape[0] == 0:
         return target.copy()
+    if cfg.reappraisal_target == "closest":
+        return cand[int(np.argmin(np.linalg.norm(cand - target, axis=1)))].copy()
+    if cfg.reappraisal_target == "reward":
+        return _reward_best_target(target, h, cfg)
     d = np.linalg.norm(h[None, :, :] - cand[:, None, :], axis=2)  # (n_cand, n_ticks)
     score = np.clip(1.0 - d / cfg.zonal_radius_m, 0.0, None).sum(axis=1)
     return cand[int(np.argmax(score))].copy()
+
+
+def _reward_best_target(target: np.ndarray, h: np.ndarray, cfg: LearnerConfig) -> np.ndarray:
+    """The tick position c maximising the reward a bottle at c would have paid (mode "reward").
+
+    A bottle at the hand's tick position h_k is taken as struck at tick k with the hand's speed
+    there (finite difference over one tick): R(c) = sum_{t<=k} max(0, 1 - |h_t - c|/r) + R_s(v_k).
+    """
+    n = h.shape[0]
+    speed = np.zeros(n)
+    if n > 1:
+        speed[1:] = np.linalg.norm(np.diff(h, axis=0), axis=1) / cfg.control_tick_s
+    inside = np.ones(n, bool)
+    if cfg.target_zone_center_m is not None:
+        c = np.asarray(cfg.target_zone_center_m, dtype=float)
+        inside = np.linalg.norm(h - c, axis=1) <= cfg.target_zone_diameter_m / 2.0
+    if not inside.any():
+        return target.copy()
+    d = np.linalg.norm(h[None, :, :] - h[:, None, :], axis=2)  # d[k, t]: hand at t to candidate h_k
+    zon = np.clip(1.0 - d / cfg.zonal_radius_m, 0.0, None)
+    zon = np.where(np.arange(n)[None, :] <= np.arange(n)[:, None], zon, 0.0).sum(axis=1)
+    strike = np.where(speed <= cfg.v_fast, cfg.kappa * (2.0 - speed / cfg.v_fast), cfg.kappa)
+    score = np.where(inside, zon + strike, -np.inf)
+    return h[int(np.argmax(score))].copy()
 
 
 def _empty_stage_stats() -> dict[str, Any]:

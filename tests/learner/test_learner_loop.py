@@ -7,7 +7,7 @@ from learner import Learner, TrialResult, best_target
 from learner.reward import OUTCOMES
 from learner.seeds import SeedTemplate, build_seed_actions, random_templates, unused_motors
 
-from learner_toy_physics import N_MOTORS, ToyArm, sample_target, toy_config
+from learner_toy_physics import CENTER, N_MOTORS, ToyArm, designed_templates, sample_target, toy_config
 
 CFG = toy_config()
 NAMES = [f"m{i}" for i in range(N_MOTORS)]
@@ -41,10 +41,16 @@ def test_seed_actions_designed_and_variations():
 
 def test_best_target_prefers_lingering_and_keeps_contact():
     cfg = toy_config()
-    target = np.array([0.0, 0.0, 0.0])
-    path = np.array([[0.0, 0.1, 0.0]] + [[-0.05, 0.04, 0.0]] * 5)  # passes one point, lingers at another
+    target = CENTER.copy()
+    path = CENTER + np.array([[0.0, 0.1, 0.0]] + [[-0.05, 0.04, 0.0]] * 5)  # passes one point, lingers at another
     r = TrialResult(distances=np.linalg.norm(path - target, axis=1), hand_positions=path)
-    np.testing.assert_allclose(best_target(target, r, cfg), [-0.05, 0.04, 0.0])
+    np.testing.assert_allclose(best_target(target, r, cfg), CENTER + [-0.05, 0.04, 0.0])
+    closest = toy_config(reappraisal_target="closest")
+    np.testing.assert_allclose(best_target(CENTER + [0.0, 0.12, 0.0], r, closest), CENTER + [0.0, 0.1, 0.0])
+    # "reward": a slow arrival (touch) beats a fast pass; the path stops at its last point
+    fast_then_stop = CENTER + np.array([[-0.14, 0, 0], [-0.07, 0, 0], [0.0, 0, 0], [0.02, 0, 0], [0.02, 0, 0]])
+    rr = TrialResult(distances=np.ones(5), hand_positions=fast_then_stop)
+    np.testing.assert_allclose(best_target(CENTER, rr, toy_config(reappraisal_target="reward")), CENTER + [0.02, 0, 0])
     r_contact = TrialResult(distances=np.zeros(6), contact_speed=0.2, hand_positions=path)
     np.testing.assert_array_equal(best_target(target, r_contact, cfg), target)
     far = np.full((4, 3), 5.0)  # outside the placement sphere: no candidate
@@ -73,8 +79,10 @@ def test_seeding_then_learning_protocol():
         assert s.contribution_sum == pytest.approx(q_before[sid][1] + w)
         assert s.reward_sum == pytest.approx(q_before[sid][0] + w * rec.reward.total)
     t2, a2 = L.reappraise(t, a, r1)
-    ratio = a2.to_vector() / a.to_vector()
-    assert np.all((ratio > 0.95 - 1e-9) & (ratio < 1.05 + 1e-9))
+    for s1, s2 in zip(a.stages, a2.stages):  # weights, T and g creep by at most 5 % (waypoints may re-sort)
+        nz = s1.weights != 0
+        ratio = np.concatenate([s2.weights[nz] / s1.weights[nz], [s2.duration / s1.duration, s2.gain / s1.gain]])
+        assert np.all((ratio > 0.95 - 1e-9) & (ratio < 1.05 + 1e-9))
     rec2 = L.record_reappraisal(t2, a2, arm(t2, a2))
     assert rec2.sar_id in L.store and L.store.get(rec2.sar_id).origin == "learned"
     assert L.presentations == 1 and len(L.store) == 31
@@ -123,9 +131,10 @@ def test_state_dict_round_trip_resumes_bit_exactly(tmp_path):
     assert json.dumps(R.state_dict()) == json.dumps(L.state_dict())
 
 
-def _toy_run(seed, n_learning):
-    arm = ToyArm(CFG)
-    L = Learner(CFG, N_MOTORS, seed=seed)
+def _toy_run(seed, n_learning, cfg=CFG):
+    arm = ToyArm(cfg)
+    seeds = build_seed_actions(designed_templates(arm), NAMES, cfg, np.random.default_rng(seed))
+    L = Learner(cfg, N_MOTORS, seed=seed, seed_actions=seeds)
     rng = np.random.default_rng(seed + 100)
     seeding, learning = [], []
     for _ in range(30 + n_learning):
@@ -147,9 +156,10 @@ def test_toy_loop_runs_and_stays_consistent():
 
 @pytest.mark.xfail(
     reason=(
-        "Known shortfall: with the paper's min-max psi the blend averages nearly the whole store, "
-        "so proposals land near the store centroid, reappraised SARs cluster there and the store "
-        "contracts; in this linear toy mean reward does not rise over 600 presentations."
+        "Known shortfall (see learner.loop): on the three-joint toy arm the mean reward of blended "
+        "proposals does not rise over 600 presentations (about 14-16 per 100-presentation block, "
+        "40-50 % strike+touch, flat); keeping the store spread (reappraisal_target='reward') "
+        "does not change that."
     ),
     strict=False,
 )
