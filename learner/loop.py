@@ -11,7 +11,10 @@ No physics here. Each presentation of a target is two trials, run by the caller:
         r2 = run_trial(target2, action2)
         learner.record_reappraisal(target2, action2, r2)         # store the SAR, prune
 
-(`run_presentation` does exactly this with a callable.) While seed actions remain, `propose`
+(`run_presentation` does exactly this with a callable.) For parallel trial workers the batch
+forms `propose_batch` -> run trials -> `reappraise_batch` -> run trials -> `record_batch` (or
+`run_batch`) do the same for several presentations blended from one store snapshot; with a
+batch of one they are the sequential algorithm bit for bit. While seed actions remain, `propose`
 returns the next seed with no contributors, and it is stored unmutated through the same
 reappraisal step, as the paper trials and stores its 30 seeds "by the same algorithm".
 
@@ -324,6 +327,81 @@ class Learner:
         rec = TrialRecord("reappraisal", self.phase, self._index(), tuple(float(x) for x in target), reward, outcome, result.failed, result.failure_reason, sar_id)
         self._finish_presentation()
         return rec
+
+    # --- batches for parallel trial workers ---------------------------------------------------------
+    def propose_batch(self, targets: Any) -> list[tuple[Action, Contributions]]:
+        """`propose` for several targets at once, all from the same store snapshot (pure).
+
+        While seeds remain, item i gets pending seed i; items beyond the remaining seeds are
+        blended from the current store (an empty store raises, as in `propose`).
+        """
+        targets = [np.asarray(t, dtype=float).reshape(3) for t in targets]
+        n_seed = min(len(self.pending_seeds), len(targets))
+        out: list[tuple[Action, Contributions]] = [(self.pending_seeds[i].action, []) for i in range(n_seed)]
+        if len(targets) > n_seed:
+            if len(self.store) == 0:
+                raise RuntimeError("the store is empty: every seed trial failed")
+            st, q, acts, ids = self.store.targets(), self.store.q_values(), self.store.actions(), self.store.ids()
+            for t in targets[n_seed:]:
+                omega = weights(t, st, q, self.cfg.target_zone_diameter_m)
+                out.append((blend(acts, omega, self.cfg), [(i, float(w)) for i, w in zip(ids, omega) if w > 0.0]))
+        return out
+
+    def reappraise_batch(
+        self, targets: Any, proposals: list[tuple[Action, Contributions]], results: list[TrialResult]
+    ) -> list[tuple[np.ndarray, Action] | None]:
+        """`reappraise` for a batch from `propose_batch`, in presentation order (draws the Generator).
+
+        Items that were seeds are not mutated; a failed first trial gives None.
+        """
+        if not len(targets) == len(proposals) == len(results):
+            raise ValueError("targets, proposals and results must have the same length")
+        n_seed = len(self.pending_seeds)
+        out: list[tuple[np.ndarray, Action] | None] = []
+        for i, (t, (a, _), r) in enumerate(zip(targets, proposals, results)):
+            if r.failed:
+                out.append(None)
+                continue
+            new_target = best_target(np.asarray(t, dtype=float), r, self.cfg)
+            out.append((new_target, a if i < n_seed else mutate(a, self.rng, self.cfg)))
+        return out
+
+    def record_batch(
+        self,
+        targets: Any,
+        proposals: list[tuple[Action, Contributions]],
+        results: list[TrialResult],
+        requests: list[tuple[np.ndarray, Action] | None],
+        reappraisal_results: list[TrialResult | None],
+    ) -> list[TrialRecord]:
+        """Digest a batch's trials in presentation order: `record`, then `record_reappraisal`.
+
+        `requests` is `reappraise_batch`'s answer and `reappraisal_results` holds one result per
+        request (None where the request is None). With one item this is exactly the sequential
+        protocol; with more, later items were blended from the store as it was before the batch.
+        """
+        if not len(targets) == len(proposals) == len(results) == len(requests) == len(reappraisal_results):
+            raise ValueError("all batch lists must have the same length")
+        records: list[TrialRecord] = []
+        for t, (a, c), r1, req, r2 in zip(targets, proposals, results, requests, reappraisal_results):
+            records.append(self.record(t, a, c, r1))
+            if r1.failed:
+                continue
+            if req is None or r2 is None:
+                raise ValueError("a successful first trial needs its reappraisal request and result")
+            records.append(self.record_reappraisal(req[0], req[1], r2))
+        return records
+
+    def run_batch(self, targets: Any, run_trials: Callable[[list[tuple[np.ndarray, Action]]], list[TrialResult]]) -> list[TrialRecord]:
+        """One batch of presentations; `run_trials` runs a list of (target, action) trials (in parallel)."""
+        targets = [np.asarray(t, dtype=float).reshape(3) for t in targets]
+        props = self.propose_batch(targets)
+        r1 = run_trials([(t, a) for t, (a, _) in zip(targets, props)])
+        reqs = self.reappraise_batch(targets, props, r1)
+        todo = [req for req in reqs if req is not None]
+        done = iter(run_trials(todo) if todo else [])
+        r2 = [next(done) if req is not None else None for req in reqs]
+        return self.record_batch(targets, props, r1, reqs, r2)
 
     def run_presentation(self, target: Any, run_trial: Callable[[np.ndarray, Action], TrialResult]) -> list[TrialRecord]:
         """One whole presentation with a caller-supplied trial runner; returns its trial records."""

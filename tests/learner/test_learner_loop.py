@@ -166,3 +166,41 @@ def test_toy_loop_runs_and_stays_consistent():
 def test_toy_reward_rises():
     _, seeding, learning = _toy_run(seed=2, n_learning=600)
     assert learning[-150:].mean() > 1.2 * max(seeding.mean(), learning[:150].mean())
+
+
+def _batch_runner(arm):
+    return lambda trials: [arm(t, a) for t, a in trials]
+
+
+def test_batch_of_one_is_the_sequential_algorithm_bit_for_bit():
+    arm = ToyArm(CFG)
+    A, B = Learner(CFG, N_MOTORS, seed=5), Learner(CFG, N_MOTORS, seed=5)
+    rng = np.random.default_rng(9)
+    targets = [sample_target(rng) for _ in range(80)]  # 30 seeds, then 50 learning presentations
+    recs_a = [r.to_dict() for t in targets for r in A.run_presentation(t, arm)]
+    recs_b = [r.to_dict() for t in targets for r in B.run_batch([t], _batch_runner(arm))]
+    assert recs_a == recs_b
+    assert json.dumps(A.state_dict()) == json.dumps(B.state_dict())
+
+
+def test_batch_proposals_share_one_snapshot_and_are_deterministic():
+    arm = ToyArm(CFG)
+    L = Learner(CFG, N_MOTORS, seed=5)
+    rng = np.random.default_rng(9)
+    for _ in range(28):
+        L.run_presentation(sample_target(rng), arm)
+    ts = [sample_target(rng) for _ in range(4)]  # 2 seeds left: a batch across the boundary
+    props = L.propose_batch(ts)
+    assert [a for a, _ in props[:2]] == [s.action for s in L.pending_seeds] and props[0][1] == []
+    from learner.policy import blend, weights
+
+    for t, (a, c) in zip(ts[2:], props[2:]):  # blended from the store as it is now
+        omega = weights(t, L.store.targets(), L.store.q_values(), CFG.target_zone_diameter_m)
+        assert a == blend(L.store.actions(), omega, CFG)
+        assert c == [(i, float(w)) for i, w in zip(L.store.ids(), omega) if w > 0]
+    state = json.dumps(L.state_dict())
+    assert json.dumps(L.state_dict()) == state  # proposing changed nothing
+    recs = L.run_batch(ts, _batch_runner(arm))
+    assert L.seed_trials == 30 and L.presentations == 2 and len(recs) == 8
+    M = Learner.from_state(json.loads(state))
+    assert [r.to_dict() for r in M.run_batch(ts, _batch_runner(arm))] == [r.to_dict() for r in recs]
