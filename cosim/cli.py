@@ -151,6 +151,37 @@ def fmus_build(out) -> None:
         click.echo(str(p))
 
 
+@cli.command()
+@click.argument("run_dir", type=click.Path())
+@click.option("--method", type=click.Choice(["fa", "nmf"]), default="fa", show_default=True,
+              help="Factor analysis (varimax) or NMF on the +/- split weights.")
+@click.option("--out", "out", type=click.Path(file_okay=False), default=None, help="Output folder (default: RUN_DIR).")
+@click.option("--k", "k", type=click.IntRange(min=1), default=None, help="Number of synergies (default: parallel analysis).")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed of the shuffles and fits.")
+def synergies(run_dir, method, out, k, seed) -> None:
+    """Synergies of RUN_DIR's final SAR store: synergies.json, two PNGs and synergies.rrd."""
+    from cosim.analysis import run_synergies
+
+    r = run_synergies(run_dir, method, out, seed=seed, k=k)
+    click.echo(f"{method}: k = {r['k']} (parallel analysis {r['criterion_k']}) from {r['n_patterns']} patterns, "
+               f"reconstruction VAF {r['reconstruction_vaf']:.3f} -> {Path(r['out']) / 'synergies.json'}")
+
+
+@cli.command()
+@click.argument("run_a", type=click.Path())
+@click.argument("run_b", type=click.Path())
+@click.option("--out", "out", type=click.Path(file_okay=False), default=".", show_default=True, help="Output folder.")
+@click.option("--window", type=click.IntRange(min=1), default=100, show_default=True, help="Moving-average window, presentations.")
+def compare(run_a, run_b, out, window) -> None:
+    """Learning curves of RUN_A and RUN_B: compare.png and compare.json."""
+    from cosim.analysis import compare_runs
+
+    r = compare_runs(run_a, run_b, out, window)
+    na, nb = r["a"]["presentations_to_target"], r["b"]["presentations_to_target"]
+    click.echo(f"strike+touch final A {r['a']['final_strike_touch_rate']:.3f}, B {r['b']['final_strike_touch_rate']:.3f}; "
+               f"presentations to reach A's final rate: A {na}, B {nb if nb is not None else 'never'} -> {Path(out) / 'compare.json'}")
+
+
 _got_sigterm = False
 
 

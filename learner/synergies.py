@@ -111,10 +111,10 @@ def _split(X: np.ndarray) -> np.ndarray:
     return np.hstack([np.maximum(X, 0.0), np.maximum(-X, 0.0)])
 
 
-def _nmf(V: np.ndarray, k: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+def _nmf(V: np.ndarray, k: int, seed: int, tol: float = 1e-5, max_iter: int = 3000) -> tuple[np.ndarray, np.ndarray]:
     from sklearn.decomposition import NMF
 
-    model = NMF(n_components=k, init="nndsvda", random_state=seed, max_iter=3000, tol=1e-5)
+    model = NMF(n_components=k, init="nndsvda", random_state=seed, max_iter=max_iter, tol=tol)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         W = model.fit_transform(V)
@@ -139,8 +139,8 @@ def nmf_curve(X: np.ndarray, k_max: int | None = None, seed: int = 0) -> list[fl
     V = _split(X)
     k_max = X.shape[1] if k_max is None else min(k_max, X.shape[1])
     out = []
-    for k in range(1, k_max + 1):
-        W, H = _nmf(V, k, seed)
+    for k in range(1, k_max + 1):  # looser fits than the final one: the VAF agrees to ~1e-3, 4x faster
+        W, H = _nmf(V, k, seed, tol=1e-3, max_iter=500)
         out.append(_vaf(V, W, H))
     return out
 
