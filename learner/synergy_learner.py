@@ -27,6 +27,7 @@ from .store import SARStore, atomic_write_json
 from .synergies import SynergyBasis
 
 STATE_VERSION = 1
+_NOT_DELEGATED = ("propose", "reappraise", "record", "run_")
 
 
 class SynergyLearner:
@@ -115,6 +116,8 @@ class SynergyLearner:
     def __getattr__(self, name: str) -> Any:  # presentations, seeding, stats, outcome_fractions, ...
         if name == "inner":
             raise AttributeError(name)
+        if name.startswith(_NOT_DELEGATED):  # would hand reduced actions to the physics
+            raise AttributeError(f"SynergyLearner has no {name!r}: only propose/record/reappraise/record_reappraisal/run_presentation decode actions")
         return getattr(self.inner, name)
 
     # --- persistence ---------------------------------------------------------------------------

@@ -154,3 +154,5 @@ def test_synergy_learner_runs_reduced_and_stores_reduced():
     again = SynergyLearner.from_state(json.loads(json.dumps(syn.state_dict())))
     t = sample_target(rng)
     assert again.propose(t)[0] == syn.propose(t)[0]
+    with pytest.raises(AttributeError, match="decode"):
+        syn.propose_batch  # the inner learner's batch API would hand out reduced actions
