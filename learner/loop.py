@@ -221,6 +221,7 @@ class Learner:
         self.zonal = ZonalMean()
         self.stats: dict[str, dict[str, Any]] = {}
         self.failures: list[dict[str, Any]] = []
+        self.history: list[tuple[str, float]] = []  # (outcome, reward) of each learning presentation's first trial
 
     # --- phase ---------------------------------------------------------------------------------
     @property
@@ -284,6 +285,8 @@ class Learner:
             sar = self.store.get(sar_id)
             if sar is not None:
                 sar.credit(omega, reward.total)
+        if not self.seeding:
+            self.history.append((outcome, float(reward.total)))
         st["proposal"][outcome] += 1
         st["n"] += 1
         st["reward_sum"] += reward.total
@@ -437,6 +440,7 @@ class Learner:
             "zonal": self.zonal.to_dict(),
             "stats": json.loads(json.dumps(self.stats)),
             "failures": json.loads(json.dumps(self.failures)),
+            "history": [[o, r] for o, r in self.history],
         }
 
     @classmethod
@@ -457,6 +461,7 @@ class Learner:
         self.zonal = ZonalMean.from_dict(state["zonal"])
         self.stats = json.loads(json.dumps(state["stats"]))
         self.failures = list(state["failures"])
+        self.history = [(str(o), float(r)) for o, r in state.get("history", [])]
         return self
 
     def save(self, path: str | os.PathLike[str]) -> None:
