@@ -1,4 +1,11 @@
-"""The interface every body backend offers the master: muscle lengths in, tensions out, one step."""
+"""The interface every body backend offers the master: muscle lengths in, tensions out, one step.
+
+Trials (the learner runs many on one body): `set_target(center)` moves the target (bottle and
+base) so its centre is there, `reset()` restores the ready pose at rest with the bottle upright
+at rest on its base and the trackers cleared (bit-exactly: the same inputs then give the same
+states), `task_state()` reads the nearest hand and the first hand-target contact (cheap: the
+learner reads it every 100 ms), `target_zone()` is where targets may be placed.
+"""
 
 from __future__ import annotations
 
@@ -78,6 +85,24 @@ class Body(ABC):
         """Task figures at the end of a run (head drift, closest approach...); none by default."""
         return {}
 
+    # target and task ------------------------------------------------------------------------
+    target_spec = None  # body.model.Target, or None
+
+    def set_target(self, center) -> None:
+        """Move the target (bottle and base) so its centre is at `center` (3,); `reset()` keeps it there."""
+        raise ValueError(f"this body ({self.model.name}) has no target: give its model or scenario a target block")
+
+    def target_zone(self) -> tuple[np.ndarray, float]:
+        """Centre (3,) and radius of the zone targets are drawn in (a sphere; its x-z disc in 2D)."""
+        if self.target_spec is None:
+            raise ValueError(f"this body ({self.model.name}) has no target zone: give its model or scenario a target block")
+        return np.asarray(self.target_spec.zone_center, dtype=float), float(self.target_spec.zone_radius)
+
+    def task_state(self) -> dict:
+        """{distance, hand_pos, hand, contact}: the hand nearest the target's centre now (centres of
+        mass) and the first hand-target contact so far ({time_s, hand, speed_m_s, strike} or None)."""
+        return self.tracker.state()
+
     def finite(self) -> bool:
         return bool(np.all(np.isfinite(self.positions())))
 
@@ -105,16 +130,15 @@ def _quat_xyzw(R: np.ndarray) -> np.ndarray:
 
 def load_body(model_path: Path, engine: str = "dart", target=None, seed: int = 0) -> Body:
     """Read a model file and build it in the named engine ('dart' or 'pymunk'); a target
-    (body.model.Target, DART only) is placed by the seed."""
+    (body.model.Target; default: the model's own `target` block) is placed by the seed."""
     model = load_model(Path(model_path))
+    target = target if target is not None else model.target
     if engine == "dart":
         from body.dart_body import DartBody
 
         return DartBody(model, target=target, seed=seed)
-    if target is not None:
-        raise ValueError("a target needs the 'dart' body engine")
     if engine == "pymunk":
         from body.pymunk_body import PymunkBody
 
-        return PymunkBody(model, source=Path(model_path))
+        return PymunkBody(model, source=Path(model_path), target=target, seed=seed)
     raise ValueError(f"unknown body engine {engine!r}: expected 'dart' or 'pymunk'")

@@ -74,12 +74,11 @@ class DartBody(Body):
         base = dart.dynamics.Skeleton("target_base")
         _, bn = base.createWeldJointAndBodyNodePair()
         bn.setName("target_base")
-        top = center[2] - t.height / 2
         sn = bn.createShapeNode(dart.dynamics.BoxShape(np.array(t.base_size, dtype=float)))
         sn.setName("target_base/shape")
-        sn.setRelativeTransform(dart.math.Isometry3(np.eye(3), np.array([center[0], center[1], top - t.base_size[2] / 2])))
         for aspect in (sn.createVisualAspect, sn.createCollisionAspect, sn.createDynamicsAspect):
             aspect()
+        self._base_shape = sn
         bottle = dart.dynamics.Skeleton("target")
         joint, node = bottle.createFreeJointAndBodyNodePair()
         node.setName("target")
@@ -89,12 +88,28 @@ class DartBody(Body):
         sn.setName("target/shape")
         for aspect in (sn.createVisualAspect, sn.createCollisionAspect, sn.createDynamicsAspect):
             aspect()
-        joint.setTransform(dart.math.Isometry3(np.eye(3), np.asarray(center, dtype=float)))
         self.world.addSkeleton(base)
         self.world.addSkeleton(bottle)
         self.bottle = bottle
-        self.target_center = np.asarray(center, dtype=float)
-        self._bottle_q0 = bottle.getPositions().copy()
+        self._place_target(center)
+
+    def _place_target(self, center) -> None:
+        t = self.target_spec
+        center = np.array(center, dtype=float).reshape(3)
+        top = center[2] - t.height / 2
+        self._base_shape.setRelativeTransform(
+            dart.math.Isometry3(np.eye(3), np.array([center[0], center[1], top - t.base_size[2] / 2])))
+        self.bottle.getJoint(0).setTransform(dart.math.Isometry3(np.eye(3), center))
+        self.bottle.setVelocities(np.zeros(6))
+        self.target_center = center
+        self._bottle_q0 = self.bottle.getPositions().copy()
+
+    def set_target(self, center) -> None:
+        """Move the base and the bottle (upright, at rest) so the bottle's centre is at `center`."""
+        if self.bottle is None:
+            super().set_target(center)
+        self._place_target(center)
+        self.tracker.reset()
 
     def _add(self, bone: Bone) -> None:
         j = bone.joint

@@ -158,6 +158,32 @@ class Task(Strict):
     hands: list[str] = Field(default_factory=list)
 
 
+class Target(Strict):
+    """The bottle to strike: a free cylinder standing on a small static base (a box welded to the
+    world), its centre drawn by the scenario's seed uniformly in a ball (world frame). A model file
+may carry one (`target:`); a scenario's `body.target` replaces it. The planar (pymunk) engine
+draws in the zone's x-z disc and keeps the target in the plane y = 0."""
+
+    zone_center: Vec3
+    zone_radius: Positive
+    mass: Positive = 0.2
+    radius: Positive = 0.035
+    height: Positive = 0.20
+    base_size: tuple[Positive, Positive, Positive] = (0.10, 0.10, 0.02)
+
+    def place(self, seed: int, planar: bool = False) -> "np.ndarray":
+        """The bottle's centre for this seed: uniform in the zone (in its x-z disc if `planar`)."""
+        import numpy as np
+
+        rng = np.random.default_rng(seed)
+        d = rng.normal(size=3)
+        if planar:
+            d[1] = 0.0
+        d /= np.linalg.norm(d)
+        r = self.zone_radius * rng.uniform() ** (1 / 2 if planar else 1 / 3)
+        return np.asarray(self.zone_center, dtype=float) + d * r
+
+
 class BodyModel(Strict):
     name: str = Field(min_length=1)
     gravity: Vec3 = (0.0, 0.0, -9.81)
@@ -166,6 +192,8 @@ class BodyModel(Strict):
     task: Task = Field(default_factory=Task)
     #: Pairs of bones that may not collide with each other (parents and children never do).
     no_collide: list[tuple[str, str]] = Field(default_factory=list)
+    #: The default target (bottle on a base) and its placement zone; a scenario may replace it.
+    target: Target | None = None
 
     @field_validator("bones")
     @classmethod
@@ -256,24 +284,3 @@ def rest_kinematics(model: BodyModel):
         p[i] = pp + Rp @ np.asarray(j.origin, dtype=float)
         index[bone.name] = i
     return R, p, np.zeros((B, 3)), np.zeros((B, 3))
-
-
-class Target(Strict):
-    """The bottle to strike: a free cylinder standing on a small static base (a box welded to the
-    world), its centre drawn by the scenario's seed uniformly in a ball (world frame)."""
-
-    zone_center: Vec3
-    zone_radius: Positive
-    mass: Positive = 0.2
-    radius: Positive = 0.035
-    height: Positive = 0.20
-    base_size: tuple[Positive, Positive, Positive] = (0.10, 0.10, 0.02)
-
-    def place(self, seed: int) -> "np.ndarray":
-        """The bottle's centre for this seed: uniform in the zone."""
-        import numpy as np
-
-        rng = np.random.default_rng(seed)
-        d = rng.normal(size=3)
-        d /= np.linalg.norm(d)
-        return np.asarray(self.zone_center) + d * self.zone_radius * rng.uniform() ** (1 / 3)

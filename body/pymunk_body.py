@@ -4,6 +4,13 @@ It accepts models whose revolute axes are ±y and whose points lie in the x-z pl
 arm). World x, z map to pymunk x, y; a rotation a in pymunk is a rotation of −a about world y.
 Bones welded to the world are static. Joint damping is applied as a torque; Coulomb friction is a
 zero-rate motor with the friction as its maximum torque (pymunk's idiom for it).
+
+Collisions: bones marked `collide` get their shape's side view (capsule -> rounded segment, box
+-> box, sphere -> circle, a cylinder -> its rectangle, or a circle if along y); the robot's
+shapes never collide with each other (one shape group), only with the target. The target is the
+bottle-on-base idea in 2D: a free box 2 radius x height standing on a static box, in y = 0.
+`reset()` rebuilds the whole space (a few bodies: well under a millisecond), so no cached
+contact or solver state survives from the previous trial: resets are bit-exact.
 """
 
 from __future__ import annotations
@@ -14,20 +21,38 @@ import numpy as np
 import pymunk
 
 from body.base import Body
-from body.model import BodyModel, rpy_matrix
+from body.model import BodyModel, Target, rpy_matrix
 from cosim.errors import InputError
 
 
 class PymunkBody(Body):
     engine = "pymunk"
 
-    def __init__(self, model: BodyModel, source: Path | str = "model"):
+    def __init__(self, model: BodyModel, source: Path | str = "model", target: Target | None = None, seed: int = 0):
         super().__init__(model)
         self.check_planar(model, source)
+        self.target_spec = target
+        self.target_center = None if target is None else self._planar(target.place(seed, planar=True))
+        self._build()
+        from body.task import Tracker
+
+        self.tracker = Tracker(self)
+
+    @staticmethod
+    def _planar(center) -> np.ndarray:
+        c = np.array(center, dtype=float).reshape(3)
+        c[1] = 0.0
+        return c
+
+    def _build(self) -> None:
+        model = self.model
         self.space = pymunk.Space()
         self.space.gravity = (model.gravity[0], model.gravity[2])
+        self.time = 0.0
         self.bodies: list[pymunk.Body] = []
         self._joints: list[tuple[int, int, float, float, object]] = []  # child, parent, sign, damping
+        self._shape_bone: dict = {}
+        robot = pymunk.ShapeFilter(group=1)
         n = len(model.bones)
         R = np.zeros((n, 3, 3))
         p = np.zeros((n, 3))
@@ -52,6 +77,12 @@ class PymunkBody(Body):
             body.position = (p[i][0], p[i][2])
             self.space.add(body)
             self.bodies.append(body)
+            if bone.collide:
+                shape = _bone_shape(body, bone)
+                shape.filter = robot
+                shape.friction = 0.8
+                self.space.add(shape)
+                self._shape_bone[shape] = bone.name
             if par is None:
                 continue
             parent = self.bodies[par]
@@ -75,7 +106,35 @@ class PymunkBody(Body):
                 motor.max_force = j.friction
                 self.space.add(motor)
             self._joints.append((i, par, sign, j.damping, rest))
-        self._init = [(b.position, b.angle) for b in self.bodies]
+        self.bottle = None
+        if self.target_spec is not None:
+            self._add_target(self.target_spec, self.target_center)
+
+    def _add_target(self, t: Target, center: np.ndarray) -> None:
+        """A static base box with a free bottle (a 2 radius x height box) standing on it, centred at `center`."""
+        cx, cz = float(center[0]), float(center[2])
+        bx, bz = t.base_size[0], t.base_size[2]
+        base = pymunk.Body(body_type=pymunk.Body.STATIC)
+        base.position = (cx, cz - t.height / 2 - bz / 2)
+        base_shape = pymunk.Poly.create_box(base, (bx, bz))
+        w, hgt = 2 * t.radius, t.height
+        bottle = pymunk.Body(t.mass, pymunk.moment_for_box(t.mass, (w, hgt)))
+        bottle.position = (cx, cz)
+        bottle_shape = pymunk.Poly.create_box(bottle, (w, hgt))
+        for sh in (base_shape, bottle_shape):
+            sh.friction = 0.8
+        self.space.add(base, base_shape, bottle, bottle_shape)
+        self._shape_bone[bottle_shape] = "target"
+        self._shape_bone[base_shape] = "target_base"
+        self.bottle = bottle
+
+    def set_target(self, center) -> None:
+        """Move the base and the bottle (upright, at rest) so the bottle's centre is at `center`
+        (its y is dropped: the planar engine lives in y = 0)."""
+        if self.target_spec is None:
+            super().set_target(center)
+        self.target_center = self._planar(center)
+        self.reset()
 
     @staticmethod
     def check_planar(model: BodyModel, source) -> None:
@@ -120,11 +179,45 @@ class PymunkBody(Body):
         self.space.step(h)
 
     def reset(self):
-        for b, (pos, ang) in zip(self.bodies, self._init):
-            b.angle, b.position = ang, pos
-            b.velocity, b.angular_velocity = (0.0, 0.0), 0.0
-            b.force, b.torque = (0.0, 0.0), 0.0
+        self._build()
         self._state = None
+        self.tracker.reset()
+
+    def observe(self, h: float) -> None:
+        self.time += h
+        self.tracker.observe(self.time)
+
+    def metrics(self) -> dict:
+        return self.tracker.metrics()
+
+    def target_position(self) -> np.ndarray | None:
+        if self.bottle is None:
+            return None
+        x, z = self.bottle.position
+        return np.array([x, 0.0, z])
+
+    def contacts(self) -> list[tuple[str, str]]:
+        """Pairs of names (bones, 'target', 'target_base') of shapes touching the bottle after the last step."""
+        out = []
+        if self.bottle is None:
+            return out
+
+        def visit(arb):
+            if arb.contact_point_set.points:
+                a, b = arb.shapes
+                out.append((self._shape_bone.get(a, "?"), self._shape_bone.get(b, "?")))
+
+        self.bottle.each_arbiter(visit)
+        return out
+
+    def bone_com(self, i: int) -> np.ndarray:
+        b = self.bodies[i]
+        c = b.local_to_world(b.center_of_gravity)
+        return np.array([c.x, 0.0, c.y])
+
+    def bone_velocity(self, i: int) -> np.ndarray:
+        v = self.bodies[i].velocity  # that of the centre of gravity
+        return np.array([v.x, 0.0, v.y])
 
     def positions(self):
         q = []
@@ -140,3 +233,20 @@ class PymunkBody(Body):
 def _roty(a: float) -> np.ndarray:
     c, s = np.cos(a), np.sin(a)
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def _bone_shape(body: pymunk.Body, bone) -> pymunk.Shape:
+    """The side view (x-z) of a bone's shape, in the bone's frame (pymunk local = bone x, z)."""
+    s = bone.shape
+    cx, cz = s.center[0], s.center[2]
+    if s.type == "sphere" or (s.type in ("capsule", "cylinder") and s.axis == "y"):
+        return pymunk.Circle(body, s.radius, (cx, cz))
+    if s.type == "capsule":
+        d = (s.length / 2, 0.0) if s.axis == "x" else (0.0, s.length / 2)
+        return pymunk.Segment(body, (cx - d[0], cz - d[1]), (cx + d[0], cz + d[1]), s.radius)
+    if s.type == "cylinder":
+        w, h = (s.length, 2 * s.radius) if s.axis == "x" else (2 * s.radius, s.length)
+    else:
+        w, h = s.size[0], s.size[2]
+    return pymunk.Poly(body, [(cx - w / 2, cz - h / 2), (cx + w / 2, cz - h / 2), (cx + w / 2, cz + h / 2),
+                              (cx - w / 2, cz + h / 2)])

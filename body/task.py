@@ -3,7 +3,11 @@
 - `head_drift_m`: the largest distance of the head bone's centre of mass from where it started.
 - `min_hand_target_distance_m`: the closest any hand's centre of mass came to the bottle's centre.
 - `contact`: the first contact between a hand and the bottle: {time_s, hand, speed_m_s} (the
-  hand's centre-of-mass speed then), or null. `strike` tells strike (> 0.1 m/s) from touch.
+  hand's centre-of-mass speed read after the step that detected it), or null. `strike` tells
+  strike (> 0.1 m/s) from touch.
+- `state()`: the same, now (the nearest hand, its distance and position), for the learner's ticks.
+
+Distances are to the bottle's current centre (where it stands, or wherever a strike sent it).
 """
 
 from __future__ import annotations
@@ -49,6 +53,22 @@ class Tracker:
                     self.contact = {"time_s": round(t, 6), "hand": hand, "speed_m_s": speed,
                                     "strike": speed > STRIKE_SPEED}
                     break
+
+    def state(self) -> dict:
+        """The hand nearest the target's centre now (its centre of mass), and the first contact."""
+        b = self.body
+        target = b.target_position()
+        if target is None or not self.hands:
+            raise ValueError("task_state needs a target and the model's task.hands")
+        best = None
+        for h in self.hands:
+            c = b.bone_com(h)
+            d = float(np.linalg.norm(c - target))
+            if best is None or d < best[0]:
+                best = (d, h, c)
+        d, h, c = best
+        return {"distance": d, "hand_pos": [float(x) for x in c], "hand": b.bone_names[h],
+                "contact": None if self.contact is None else dict(self.contact)}
 
     def metrics(self) -> dict:
         out: dict = {}
