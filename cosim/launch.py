@@ -12,6 +12,24 @@ from cosim.errors import RunError
 from cosim.master import free_endpoint
 
 
+def _wait(learner: subprocess.Popen, workers: list[subprocess.Popen]) -> int:
+    """The learner's exit code; if every worker died before it finished, stop it (it would wait)."""
+    import time
+
+    while True:
+        try:
+            return learner.wait(timeout=0.5)
+        except subprocess.TimeoutExpired:
+            pass
+        if workers and all(w.poll() is not None for w in workers):
+            try:
+                return learner.wait(timeout=30)  # it notices the lost workers and stops itself
+            except subprocess.TimeoutExpired:
+                learner.terminate()
+                learner.wait()
+                raise RunError("every trial worker exited (their messages are above); the learner was stopped")
+
+
 def run_learning(scenario, out_dir: Path, *, workers: int, resume: bool = False, progress: bool = True,
                  seed: int | None = None, run_key: str | None = None) -> dict:
     out_dir = Path(out_dir)
@@ -30,7 +48,7 @@ def run_learning(scenario, out_dir: Path, *, workers: int, resume: bool = False,
         for i in range(workers):
             procs.append(subprocess.Popen(py + ["worker", src, "--connect", endpoint, "--key", run_key,
                                                 "--id", str(i)], stdin=subprocess.DEVNULL))
-        code = learner.wait()
+        code = _wait(learner, procs[1:])
     finally:
         for p in procs[1:]:
             try:

@@ -36,9 +36,12 @@ def target_zone(scenario) -> tuple[np.ndarray, float]:
     spec = scenario.learning
     if spec.zone is not None:
         return np.array(spec.zone.center, dtype=float), float(spec.zone.radius)
-    t = scenario.body.target
+    from body.model import load_model
+
+    t = scenario.body.target or getattr(load_model(scenario.body.model), "target", None)
     if t is None:
-        raise InputError(scenario.source, "learning.zone", "expected a target zone (learning.zone or body.target)")
+        raise InputError(scenario.source, "learning.zone", "expected a target zone (learning.zone, body.target "
+                         "or the model's target)")
     return np.array(t.zone_center, dtype=float), float(t.zone_radius)
 
 
@@ -67,7 +70,8 @@ def load_seeds(scenario, names: list[str], cfg, rng):
 
 
 class LearningRun:
-    def __init__(self, scenario, out_dir: Path, pool, *, resume: bool = False, progress: bool = True):
+    def __init__(self, scenario, out_dir: Path, pool, *, resume: bool = False, progress: bool = True,
+                 batch: int = 1):
         self.sc, self.out, self.pool = scenario, Path(out_dir), pool
         self.spec = scenario.learning
         self.out.mkdir(parents=True, exist_ok=True)
@@ -76,6 +80,7 @@ class LearningRun:
         self.cfg = self.spec.config.model_copy(update={"target_zone_diameter_m": 2 * self.zone_r})
         self.planar = scenario.body.engine == "pymunk"
         self.progress = progress
+        self.batch_size = self.spec.batch or batch  # fixed by the request, not by who joined: reproducible
         self.trials_path = self.out / "trials.jsonl"
         ck = self.out / CHECKPOINT
         if resume and ck.is_file():
@@ -94,30 +99,37 @@ class LearningRun:
             self.learner = Learner(self.cfg, len(self.names), seed, seed_actions=seeds, motor_names=self.names)
             self.lines, self.done, self.wall_before = 0, 0, 0.0
             self.trials_path.write_text("")
-        self.log = _learning_log(self.out, self.trials_path)
+        self.log = RunLog(self.out, self.trials_path, self.spec.replays)
 
-    # one presentation ----------------------------------------------------------------------------
-    def _trial(self, target: np.ndarray, action: Action) -> tuple[TrialResult, dict]:
-        raw = self.pool.run([{"target": target.tolist(), "action": action.to_dict()}])[0]
-        if raw.get("failed"):
-            return TrialResult.failure(raw.get("reason") or "trial failed"), raw
-        c = raw.get("contact")
-        return TrialResult(distances=np.array(raw["distances"]), contact_speed=None if c is None else c["speed_m_s"],
-                           hand_positions=np.array(raw["hand_positions"]).reshape(-1, 3)), raw
+    # one batch of presentations ---------------------------------------------------------------
+    def _results(self, trials: list) -> tuple[list[TrialResult], list[dict]]:
+        raws = self.pool.run([{"target": np.asarray(t).tolist(), "action": a.to_dict()} for t, a in trials])
+        results = []
+        for raw in raws:
+            c = raw.get("contact")
+            results.append(TrialResult.failure(raw.get("reason") or "trial failed") if raw.get("failed") else
+                           TrialResult(distances=np.array(raw["distances"]),
+                                       contact_speed=None if c is None else c["speed_m_s"],
+                                       hand_positions=np.array(raw["hand_positions"]).reshape(-1, 3)))
+        return results, raws
 
-    def presentation(self) -> list[dict]:
+    def batch(self, size: int) -> list[dict]:
+        """`size` presentations from one store snapshot, their trials spread over the workers."""
         L = self.learner
-        target = sample_target(self.rng, self.zone_c, self.zone_r, self.planar)
-        action, contrib = L.propose(target)
-        r1, raw1 = self._trial(target, action)
-        rows = [(L.record(target, action, contrib, r1), raw1)]
-        req = L.reappraise(target, action, r1)
-        if req is not None:
-            t2, a2 = req
-            r2, raw2 = self._trial(np.asarray(t2), a2)
-            rows.append((L.record_reappraisal(t2, a2, r2), raw2))
+        targets = [sample_target(self.rng, self.zone_c, self.zone_r, self.planar) for _ in range(size)]
+        raws: list[list[dict]] = []
+
+        def run_trials(trials):
+            results, raw = self._results(trials)
+            raws.append(raw)
+            return results
+
+        records = L.run_batch(targets, run_trials)
+        first = raws[0]
+        second = iter(raws[1] if len(raws) > 1 else [])
         out = []
-        for rec, raw in rows:
+        for k, rec in enumerate(records):
+            raw = first.pop(0) if rec.kind == "proposal" else next(second)
             d = rec.to_dict()
             d.update({"outcome": rec.outcome, "reward": float(rec.reward.total), "worker": raw.get("worker"),
                       "contact": raw.get("contact"), "wall_s": raw.get("wall_s"), "steps": raw.get("steps"),
@@ -140,17 +152,20 @@ class LearningRun:
                    leave=False, mininterval=1.0)
         trials = 0
         try:
+            B = self.batch_size
             while self.learner.seeding or self.learner.presentations < self.total():
-                rows = self.presentation()
+                L = self.learner
+                size = min(B, len(L.pending_seeds)) if L.seeding else min(B, self.total() - L.presentations)
+                rows = self.batch(size)
                 with self.trials_path.open("a") as f:
                     for r in rows:
                         f.write(json.dumps(r) + "\n")
                 self.lines += len(rows)
-                self.done += 1
+                self.done += size
                 trials += len(rows)
                 self.log.add(rows)
                 self._checkpoint(time.perf_counter() - t0)
-                bar.update(1)
+                bar.update(size)
                 bar.set_postfix_str(self.log.postfix())
         finally:
             bar.close()
@@ -166,7 +181,9 @@ class LearningRun:
     def _finish(self, wall: float, trials: int, goal: int) -> dict:
         self.learner.store.save(self.out / "store.json")
         rows = _read_lines(self.trials_path)
-        stages = outcomes_by_stage(rows, self.total())
+        from learner.report import outcomes_by_stage
+
+        stages = outcomes_by_stage(self.learner, n_stages=6)
         summary = {
             "scenario": self.sc.name, "seed": self.sc.seed, "status": "completed",
             "presentations": self.learner.presentations, "seed_presentations": self.learner.seed_trials,
@@ -176,52 +193,34 @@ class LearningRun:
             "wall_time_s": self.wall_before + wall, "trials_per_s": trials / wall if wall > 0 else 0.0,
             "learning_rrd": "learning.rrd", "figure8": "figure8.png",
         }
-        self.log.finish(stages, self.out / "figure8.png")
+        self.log.finish(rows, stages, self.out / "figure8.png", self.cfg.zonal_radius_m)
         write_json(self.out / "summary.json", summary)
         return summary
 
 
-def outcomes_by_stage(rows: list[dict], presentations: int, n_stages: int = 6) -> list[dict]:
-    """Outcome shares of the first (proposal) trial of each learning presentation, in six stages."""
-    from learner.reward import OUTCOMES
+class RunLog:
+    """Progress figures and the learning.rrd (learner.report): reward per trial, moving averages,
+    outcome shares, per-stage outcome bars, and replays of chosen trials in 3D."""
 
-    first = [r for r in rows if r["kind"] == "proposal" and r["phase"] == "learning"]
-    edges = np.linspace(0, presentations, n_stages + 1)
-    out = []
-    for k in range(n_stages):
-        part = [r for r in first if edges[k] <= r["presentation"] < edges[k + 1]]
-        n = len(part)
-        out.append({o: (sum(r["outcome"] == o for r in part) / n if n else 0.0) for o in OUTCOMES} | {"n": n})
-    return out
+    def __init__(self, out: Path, trials_path: Path, replays: int):
+        from learner import report
 
-
-class _PlainLog:
-    """Progress figures (and, when learner.report is there, the rerun log and figure 8)."""
-
-    def __init__(self, out: Path, trials_path: Path):
+        self.report, self.replays = report, replays
         self.rewards: list[float] = []
         self.outcomes: list[str] = []
-        self.report = None
-        try:
-            from learner import report
-
-            self.report = report
-            self.rrd = report.LearningLog(out / "learning.rrd")
-            for r in _read_lines(trials_path):  # a resumed run rebuilds its log from the trials so far
-                self._log(r)
-        except (ImportError, AttributeError):
-            self.rrd = None
-
-    def _log(self, r: dict) -> None:
-        if r["kind"] == "proposal":
-            self.rewards.append(r["reward"])
-            self.outcomes.append(r["outcome"])
-        if self.rrd is not None:
-            self.rrd.log_trial(r)
+        self.rrd = report.LearningLog(out / "learning.rrd")
+        old = [r for r in _read_lines(trials_path) if _learning_first(r)]
+        if old:  # a resumed run rebuilds its log from the trials so far
+            self.rrd.log_history([(r["outcome"], r["reward"]) for r in old])
+            self.rewards += [r["reward"] for r in old]
+            self.outcomes += [r["outcome"] for r in old]
 
     def add(self, rows: list[dict]) -> None:
         for r in rows:
-            self._log(r)
+            if _learning_first(r):
+                self.rewards.append(r["reward"])
+                self.outcomes.append(r["outcome"])
+                self.rrd.log_trial(r["presentation"], r["reward"], r["outcome"])
 
     def postfix(self) -> str:
         last = self.outcomes[-100:]
@@ -229,19 +228,23 @@ class _PlainLog:
         return f"reward {np.mean(self.rewards[-100:]) if self.rewards else 0:.2f}, strike+touch {hit:.0%}"
 
     def flush(self) -> None:
-        if self.rrd is not None:
-            self.rrd.flush()
+        self.rrd._flush()
 
-    def finish(self, stages: list[dict], png: Path) -> None:
-        if self.report is not None:
-            self.report.figure8_png(stages, png)
-            if self.rrd is not None:
-                self.rrd.log_stages(stages)
-                self.rrd.close()
+    def finish(self, rows: list[dict], stages: list[dict], png: Path, zonal_radius: float) -> None:
+        """Figure 8, the stage bars, and replays: the best trial of each of `replays` equal spans."""
+        self.report.figure8_png(stages, png)
+        self.rrd.log_stages(stages)
+        first = [r for r in rows if _learning_first(r) and r.get("hand_path")]
+        for span in np.array_split(np.arange(len(first)), max(1, min(self.replays, len(first)))):
+            if self.replays and len(span):
+                best = max((first[i] for i in span), key=lambda r: r["reward"])
+                self.rrd.replay(f"presentation_{best['presentation']}_{best['outcome']}", best["hand_path"],
+                                best["target"], zonal_radius=zonal_radius, index=best["presentation"])
+        self.rrd.close()
 
 
-def _learning_log(out: Path, trials_path: Path) -> _PlainLog:
-    return _PlainLog(out, trials_path)
+def _learning_first(r: dict) -> bool:
+    return r["kind"] == "proposal" and r["phase"] == "learning"
 
 
 def _read_lines(path: Path) -> list[dict]:
@@ -281,7 +284,7 @@ def main_learner(scenario, out_dir: Path, endpoint: str, run_key: str, workers: 
                 log=lambda m: click.echo(m, err=True))
     try:
         pool.wait_for(workers)
-        return LearningRun(scenario, out_dir, pool, resume=resume, progress=progress).run()
+        return LearningRun(scenario, out_dir, pool, resume=resume, progress=progress, batch=workers).run()
     finally:
         pool.close()
         session.close()

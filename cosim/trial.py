@@ -2,7 +2,7 @@
 
 The action's motor voltages come from the learner's own signal code (learner.signal), sampled at
 the physics step; the hand-target distance and the nearest hand's position are read at every
-control tick (100 ms); the trial ends at trial_max_s or at the first tick after a hand touches
+control tick (100 ms: at the first 3 ms step that reaches k · 100 ms, on the integer time base); the trial ends at trial_max_s or at the first tick after a hand touches
 the target. A fault (an FMU error status, NaN in the physics) fails the trial with its reason;
 the runner is rebuilt so the next trial starts clean.
 """
@@ -23,11 +23,7 @@ class TrialRunner:
         self.sc = scenario
         self.cfg = scenario.learning.config
         self.h = scenario.step
-        tick = self.cfg.control_tick_s / self.h
-        if abs(tick - round(tick)) > 1e-9:
-            raise RunError(f"learning.config.control_tick_s = {self.cfg.control_tick_s} s is not a whole number "
-                           f"of {self.h} s steps")
-        self.tick = int(round(tick))
+        self.tick_s = self.cfg.control_tick_s
         self.max_steps = int(round(self.cfg.trial_max_s / self.h))
         self.supply = scenario.drive.supply_V
         self._build()
@@ -61,13 +57,15 @@ class TrialRunner:
         self.fmu.init({"L0": L.tolist(), "v0": v.tolist()})
         volts = np.clip(volts, -1.0, 1.0) * self.supply
         dists, hands, contact, n = [], [], None, 0
+        next_tick = 1  # control ticks at k · tick_s, read at the first step that reaches them
         for n in range(self.max_steps):
             T = self.fmu.step(n, np.concatenate([volts[n], L, v]))[:M]
             b.step(T, h)
             if not b.finite():
                 raise RunError(f"body ({b.engine}): non-finite state at t={(n + 1) * h:.3f} s")
             L, v = b.muscle_state()
-            if (n + 1) % self.tick == 0:
+            if (n + 1) * h >= next_tick * self.tick_s - 1e-9:
+                next_tick += 1
                 ts = b.task_state()
                 dists.append(float(ts["distance"]))
                 hands.append([float(x) for x in ts["hand_pos"]])

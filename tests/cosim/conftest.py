@@ -16,6 +16,8 @@ def scenario_file(tmp_path):
     def make(base: str = "single_muscle", name: str = "variant.yaml", **changes):
         data = yaml.safe_load((SCENARIOS / f"{base}.yaml").read_text())
         data["body"]["model"] = str(ROOT / "body" / "models" / f"{data['body']['model']}.yaml")
+        if data.get("learning", {}).get("seeds"):
+            data["learning"]["seeds"] = str(ROOT / "body" / "models" / data["learning"]["seeds"])
         for dotted, value in changes.items():
             node = data
             *parents, last = dotted.split("__")
