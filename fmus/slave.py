@@ -72,6 +72,13 @@ class FMUError(RuntimeError):
                                  self.time, self.status, self.path))
 
 
+class FMUVariableError(FMUError, KeyError):
+    """A variable asked for by name is not in the FMU's modelDescription (a KeyError too)."""
+
+    def __str__(self) -> str:  # not KeyError's repr-quoting
+        return FMUError.__str__(self)
+
+
 def _rebuild_error(message, instance, model, function, time, status, path):
     return FMUError(message, instance=instance, model=model, function=function, time=time,
                     status=status, path=path)
@@ -136,7 +143,9 @@ def _unpack(fmu: Path) -> tuple[Path, object]:
             md = read_model_description(str(target), validate=False)
         except Exception as e:
             shutil.rmtree(target, ignore_errors=True)
-            raise FMUError(f"FMU file {fmu}: unreadable modelDescription.xml ({e})", path=fmu) from e
+            why = (f"it refers to variable {e.args[0]!r}, which it does not declare" if isinstance(e, KeyError)
+                   else str(e) or type(e).__name__)
+            raise FMUError(f"FMU file {fmu}: unreadable modelDescription.xml ({why})", path=fmu) from e
         _extracted[key] = (target, md)
         return target, md
 
@@ -238,6 +247,7 @@ class Slave:
         self._bind_functions()
         self._instantiate()
         try:
+            self._check_description()
             self._apply_params()
             self._initialize()
         except BaseException:
@@ -336,12 +346,48 @@ class Slave:
         if self.fmi_version == 2:
             self._check(self._f_setup(inst, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")
             self._check(self._f_enter(inst), "fmi2EnterInitializationMode")
-            self._check(self._f_exit(inst), "fmi2ExitInitializationMode")
         else:
             self._check(self._f_enter(inst, False, 0.0, 0.0, False, 0.0),
                         "fmi3EnterInitializationMode")
-            self._check(self._f_exit(inst), "fmi3ExitInitializationMode")
+        self._check(self._f_exit(inst), self._fn("ExitInitializationMode"))
         self._time = 0.0
+
+    def _check_description(self) -> None:
+        """Once, before the parameters: in initialization mode the binary must know every real
+        variable the modelDescription declares (it can read each one) and take the declared inputs
+        and parameters (each is set back to the value just read); then fmiReset, so the instance is
+        as instantiated. A lying modelDescription is an FMUError naming the file and the variable,
+        not an error or NaN later."""
+        inst = self._inst
+        if self.fmi_version == 2:
+            self._check(self._f_setup(inst, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")
+            self._check(self._f_enter(inst), "fmi2EnterInitializationMode")
+        else:
+            self._check(self._f_enter(inst, False, 0.0, 0.0, False, 0.0),
+                        "fmi3EnterInitializationMode")
+        def probe(names, write):
+            vrs = np.array([self._vars[n][0] for n in names], dtype=np.uint32)
+            try:
+                values = self.get_real(vrs)
+                if write:
+                    self.set_real(vrs, values)
+                return None
+            except FMUError as e:
+                return e.message
+
+        names = list(self._vars)
+        settable = [n for n in names if self._vars[n][1] in ("input", "parameter")]
+        for write, group in ((False, names), (True, settable)):
+            if group and probe(group, write) is not None:
+                for n in group:  # one by one, to name the culprit
+                    why = probe([n], write)
+                    if why is not None:
+                        vr, causality, _ = self._vars[n]
+                        doing = "does not take it as an input or parameter" if write else "cannot read it"
+                        raise FMUError(f"FMU file {self.fmu_path}: modelDescription.xml declares {causality} "
+                                       f"'{n}' (value reference {vr}) but the binary {doing}: {why}",
+                                       model=self.model_name, path=self.fmu_path)
+        self._check(self._f_reset(inst), self._fn("Reset"))
 
     # ---- errors ----
 
@@ -382,8 +428,9 @@ class Slave:
         try:
             return self._vars[name][0]
         except KeyError:
-            raise KeyError(f"{self.model_name} has no variable {name!r}; it has "
-                           f"{', '.join(self._vars)}") from None
+            raise FMUVariableError(f"FMU file {self.fmu_path}: {self.model_name} has no real variable "
+                                   f"{name!r} in its modelDescription.xml; it has {', '.join(self._vars)}",
+                                   model=self.model_name, path=self.fmu_path) from None
 
     def vrs(self, names: Iterable[str]) -> np.ndarray:
         """Value references of ``names`` as a read-only uint32 array (reuse it: calls with

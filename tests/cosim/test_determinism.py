@@ -1,0 +1,70 @@
+"""Determinism: the same scenario and seed, with one worker, give the same outputs on two runs,
+wall-clock figures aside: summary.json of scripted runs; summary.json, trials.jsonl and store.json
+of a short learning run."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from cosim.launch import run_learning
+from cosim.master import run
+from cosim.scenario import load_scenario
+
+#: Keys that measure the machine, not the simulation.
+WALL = {"wall_time_s", "real_time_factor", "loop_wall_time_s", "participant_wall_time_s", "trials_per_s", "wall_s"}
+
+
+def strip(x):
+    """Drop wall-clock figures at any depth."""
+    if isinstance(x, dict):
+        return {k: strip(v) for k, v in x.items() if k not in WALL}
+    if isinstance(x, list):
+        return [strip(v) for v in x]
+    return x
+
+
+def lines(path):
+    return [json.loads(s) for s in path.read_text().splitlines() if s.strip()]
+
+
+@pytest.mark.parametrize("base,changes", [
+    ("single_muscle", {"duration": 1.5}),
+    ("planar_reach_scripted", {"duration": 1.5}),
+])
+def test_scripted_runs_repeat_exactly(scenario_file, tmp_path, base, changes):
+    sc = load_scenario(scenario_file(base, logging__rrd=False, **changes))
+    for out in ("a", "b"):
+        run(sc, tmp_path / out, progress=False)
+    a, b = (json.loads((tmp_path / o / "summary.json").read_text()) for o in ("a", "b"))
+    assert a["status"] == "completed" and a["steps"] == sc.n_steps
+    assert a["wall_time_s"] > 0  # it is there, only not compared
+    assert strip(a) == strip(b)  # exact: floats compared as written, to the last digit
+
+
+def test_scripted_run_repeats_with_another_seed(scenario_file, tmp_path):
+    """planar_reach_scripted places its bottle by the seed: seed 3 twice agree with each other."""
+    path = scenario_file("planar_reach_scripted", logging__rrd=False, duration=0.6, seed=3)
+    sc = load_scenario(path)
+    a = strip(run(sc, tmp_path / "a", progress=False))
+    b = strip(run(sc, tmp_path / "b", progress=False))
+    assert a == b and a["seed"] == 3
+
+
+def test_learning_run_repeats_exactly(scenario_file, tmp_path):
+    """A short learning run (30 seed presentations, then 4) on one worker, twice: the same trials,
+    store and summary, bit for bit."""
+    path = scenario_file("reach_learning_2d", learning__presentations=4, duration=1.5,
+                         learning__config={"trial_max_s": 1.5})
+    sc = load_scenario(path)
+    for out in ("a", "b"):
+        s = run_learning(sc, tmp_path / out, workers=1, progress=False)
+        assert s["status"] == "completed" and s["presentations"] == 4
+    A, B = tmp_path / "a", tmp_path / "b"
+    assert strip(json.loads((A / "summary.json").read_text())) == strip(json.loads((B / "summary.json").read_text()))
+    ta, tb = lines(A / "trials.jsonl"), lines(B / "trials.jsonl")
+    assert len(ta) == len(tb) > 30
+    for ra, rb in zip(ta, tb):
+        assert strip(ra) == strip(rb), (ra.get("presentation"), ra.get("kind"))
+    assert (A / "store.json").read_bytes() == (B / "store.json").read_bytes()
