@@ -22,6 +22,8 @@ from cosim.master import write_json
 from learner.action import Action
 from learner.loop import Learner, TrialResult
 from learner.seeds import SeedTemplate, build_seed_actions
+from learner.synergies import SynergyBasis
+from learner.synergy_learner import SynergyLearner
 
 CHECKPOINT = "checkpoint.json"
 
@@ -85,7 +87,7 @@ class LearningRun:
         ck = self.out / CHECKPOINT
         if resume and ck.is_file():
             state = json.loads(ck.read_text())
-            self.learner = Learner.from_state(state["learner"])
+            self.learner = (SynergyLearner if state["learner"].get("kind") == "synergy" else Learner).from_state(state["learner"])
             self.rng = np.random.default_rng()
             self.rng.bit_generator.state = state["targets_rng"]
             self.lines = int(state["trials_written"])
@@ -96,7 +98,16 @@ class LearningRun:
             seed = scenario.seed
             self.rng = np.random.default_rng([seed, 7])
             seeds = load_seeds(scenario, self.names, self.cfg, np.random.default_rng([seed, 11]))
-            self.learner = Learner(self.cfg, len(self.names), seed, seed_actions=seeds, motor_names=self.names)
+            if self.spec.synergies is not None:  # phase 2: the same learner over fixed synergies
+                try:
+                    basis = SynergyBasis.load(self.spec.synergies)
+                except (ValueError, KeyError, json.JSONDecodeError) as e:
+                    raise InputError(self.spec.synergies, "synergies", f"expected a synergy file from `cosim synergies`: {e}") from None
+                if list(basis.muscles) != self.names:
+                    raise InputError(self.spec.synergies, "muscles", f"expected the muscles of {self.sc.body.model.name}")
+                self.learner = SynergyLearner(self.cfg, basis, seed, seed_actions=seeds, motor_names=self.names)
+            else:
+                self.learner = Learner(self.cfg, len(self.names), seed, seed_actions=seeds, motor_names=self.names)
             self.lines, self.done, self.wall_before = 0, 0, 0.0
             self.trials_path.write_text("")
         self.log = RunLog(self.out, self.trials_path, self.spec.replays)
@@ -179,7 +190,10 @@ class LearningRun:
             "trials_written": self.lines, "presentations_done": self.done, "wall_s": self.wall_before + wall})
 
     def _finish(self, wall: float, trials: int, goal: int) -> dict:
-        self.learner.store.save(self.out / "store.json")
+        motor_store = getattr(self.learner, "motor_store", None)
+        (motor_store() if motor_store else self.learner.store).save(self.out / "store.json")  # motor weights
+        if motor_store:
+            self.learner.store.save(self.out / "store_synergies.json")  # what the synergy learner stores
         rows = _read_lines(self.trials_path)
         from learner.report import outcomes_by_stage
 
@@ -188,7 +202,8 @@ class LearningRun:
             "scenario": self.sc.name, "seed": self.sc.seed, "status": "completed",
             "presentations": self.learner.presentations, "seed_presentations": self.learner.seed_trials,
             "trials": len(rows), "failed_trials": sum(r["failed"] for r in rows),
-            "outcomes_by_stage": stages, "store": "store.json", "store_size": len(self.learner.store),
+            "outcomes_by_stage": stages, "store": "store.json", "muscles": self.names,
+            "learner": "synergies" if self.spec.synergies is not None else "muscles", "store_size": len(self.learner.store),
             "workers_lost": list(self.pool.lost), "trials_reissued": self.pool.reissued,
             "wall_time_s": self.wall_before + wall, "trials_per_s": trials / wall if wall > 0 else 0.0,
             "learning_rrd": "learning.rrd", "figure8": "figure8.png",

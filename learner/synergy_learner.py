@@ -100,6 +100,10 @@ class SynergyLearner:
             records.append(self.record_reappraisal(t2, a2, run_trial(t2, a2)))
         return records
 
+    def run_batch(self, targets: Any, run_trials: Callable[[list[tuple[np.ndarray, Action]]], list[TrialResult]]) -> list[TrialRecord]:
+        """`Learner.run_batch` on the reduced actions; the physics is handed them decoded."""
+        return self.inner.run_batch(targets, lambda trials: run_trials([(t, self.decode(a)) for t, a in trials]))
+
     # --- views ---------------------------------------------------------------------------------
     @property
     def store(self) -> SARStore:

@@ -1,0 +1,43 @@
+# Phase 2 of the paper: the same learner driving the synergies found in a phase-1 run
+# (learning.synergies) as its units instead of the 36 muscles; the seeds are projected onto them.
+# Everything else is reach_learning.yaml's. The whole experiment:
+#   cosim run scenarios/reach_learning.yaml --out runs/reach_learning --workers 2
+#   cosim synergies runs/reach_learning            # writes runs/reach_learning/synergies.json
+#   cosim run scenarios/reach_synergies.yaml --out runs/reach_synergies --workers 2
+#   cosim compare runs/reach_learning runs/reach_synergies
+name: reach_synergies
+step: 0.003
+duration: 3.0          # one trial at most (learning.config.trial_max_s)
+seed: 0
+body:
+  engine: dart
+  model: torso
+  pretension_N: {erector_l: 129.3, erector_r: 129.3, splenius_l: 12.4, splenius_r: 12.4}
+  target:
+    zone_center: [0.35, 0.0, 1.0]
+    zone_radius: 0.15
+muscles:
+  parameters:
+    gearbox: {N: 53, eta: 0.6}
+    cable: {k: 5000, c: 20}
+  overrides:
+    erector_l: {gearbox: {N: 200}}
+    erector_r: {gearbox: {N: 200}}
+    splenius_l: {gearbox: {N: 200}}
+    splenius_r: {gearbox: {N: 200}}
+    rectus_l: {gearbox: {N: 200}}
+    rectus_r: {gearbox: {N: 200}}
+  rest_length: auto
+drive:
+  supply_V: 12
+logging:
+  rrd: false
+learning:
+  presentations: 1000
+  workers: 2
+  seeds: torso.seeds.yaml
+  trial_timeout_s: 120
+  replays: 6
+  synergies: ../runs/reach_learning/synergies.json   # from `cosim synergies` on phase 1
+bus:
+  timeout_s: 60

@@ -1,0 +1,134 @@
+"""Learning runs end to end: learner process, worker processes over zenoh, outputs, resume, faults."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from cosim.launch import run_learning
+from cosim.master import free_endpoint
+from cosim.scenario import load_scenario
+from tests.cosim.conftest import ROOT, SCENARIOS
+
+PHYSICS = ("dartpy", "pymunk", "fmus", "fmpy")
+
+
+def short(scenario_file, presentations=12, **changes):
+    """The 2D learning scenario, shortened (trials of 1.5 s)."""
+    changes.setdefault("learning__config", {"trial_max_s": 1.5})
+    return scenario_file("reach_learning_2d", learning__presentations=presentations, duration=1.5, **changes)
+
+
+def test_learner_process_never_imports_the_physics():
+    code = ("import sys, cosim.learner_proc, cosim.pool, cosim.cli\n"
+            "from cosim.scenario import load_scenario\n"
+            f"load_scenario({str(SCENARIOS / 'reach_learning_2d.yaml')!r}, physics=False)\n"
+            f"print(sorted(m for m in sys.modules if m.split('.')[0] in {PHYSICS!r}))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"
+
+
+def test_trial_is_deterministic_and_failures_are_reported(scenario_file):
+    from cosim.trial import TrialRunner
+    from learner.loop import Learner
+
+    sc = load_scenario(short(scenario_file))
+    runner = TrialRunner(sc)
+    names = runner.muscles
+    lrn = Learner(sc.learning.config, len(names), 0, motor_names=names)
+    action, _ = lrn.propose([0.4, 0.0, 1.0])
+    from cosim.learner_proc import target_zone
+
+    target = target_zone(sc)[0]
+    a, b = runner.run(target, action), runner.run(target, action)
+    assert not a["failed"] and a["distances"] == b["distances"] and a["hand_positions"] == b["hand_positions"]
+    bad = TrialRunner(load_scenario(short(scenario_file, muscles__parameters={"motor": {"h_int": 0.003}})))
+    r = bad.run(target, action)
+    assert r["failed"] and ".motor" in r["reason"] and "fmi2DoStep" in r["reason"]
+    assert runner.run(target, action)["distances"] == a["distances"]
+
+
+def test_2d_learning_run_writes_its_outputs(scenario_file, tmp_path):
+    sc = load_scenario(short(scenario_file, presentations=12))
+    s = run_learning(sc, tmp_path, workers=1, progress=False)
+    assert s["presentations"] == 12 and s["status"] == "completed"
+    assert len(s["outcomes_by_stage"]) == 6
+    for st in s["outcomes_by_stage"]:
+        shares = [st[k] for k in ("none", "low_zonal", "high_zonal", "strike", "touch")]
+        assert abs(sum(shares) - 1) < 1e-12
+    assert (tmp_path / s["store"]).is_file() and (tmp_path / "figure8.png").stat().st_size > 1000
+    verify = subprocess.run([sys.executable, "-m", "rerun", "rrd", "verify", str(tmp_path / "learning.rrd")],
+                            capture_output=True, text=True)
+    assert verify.returncode == 0, verify.stderr
+    rows = [json.loads(x) for x in (tmp_path / "trials.jsonl").read_text().splitlines()]
+    assert {r["kind"] for r in rows} == {"proposal", "reappraisal"}
+
+
+def _learner(path, out, endpoint, key, resume=False):
+    cmd = [sys.executable, "-m", "cosim", "learner", str(path), "--out", str(out), "--listen", endpoint,
+           "--key", key, "--no-progress"] + (["--resume"] if resume else [])
+    return subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def _worker(path, endpoint, key, wid):
+    return subprocess.Popen([sys.executable, "-m", "cosim", "worker", str(path), "--connect", endpoint, "--key", key,
+                             "--id", str(wid)], stdin=subprocess.DEVNULL)
+
+
+def _wait_checkpoint(out, done, timeout=120):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            if json.loads((out / "checkpoint.json").read_text())["presentations_done"] >= done:
+                return
+        except (FileNotFoundError, json.JSONDecodeError, KeyError):
+            pass
+        time.sleep(0.05)
+    raise AssertionError("no checkpoint")
+
+
+def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path):
+    path = short(scenario_file, presentations=8)
+    full = tmp_path / "full"
+    run_learning(load_scenario(path), full, workers=1, progress=False)
+    out = tmp_path / "killed"
+    ep, key = free_endpoint("tcp/127.0.0.1:0"), "resume-test"
+    w = _worker(path, ep, key, 0)
+    try:
+        lp = _learner(path, out, ep, key)
+        _wait_checkpoint(out, 34)  # in the middle: 30 seed presentations, then learning
+        lp.send_signal(signal.SIGKILL)
+        lp.wait()
+        lp = _learner(path, out, ep, key, resume=True)
+        assert lp.wait(timeout=300) == 0, lp.stderr.read()
+    finally:
+        w.kill()
+        w.wait()
+    a = json.loads((full / "store.json").read_text())
+    b = json.loads((out / "store.json").read_text())
+    assert a == b
+    assert (full / "trials.jsonl").read_text().count("\n") == (out / "trials.jsonl").read_text().count("\n")
+
+
+def test_a_killed_worker_has_its_trial_reissued(scenario_file, tmp_path):
+    path = short(scenario_file, presentations=6)
+    ep, key = free_endpoint("tcp/127.0.0.1:0"), "kill-worker"
+    workers = [_worker(path, ep, key, i) for i in range(2)]
+    try:
+        lp = _learner(path, tmp_path, ep, key)
+        # the learner waits for one worker by default; kill worker 0 once trials are flowing
+        _wait_checkpoint(tmp_path, 3)
+        workers[0].send_signal(signal.SIGKILL)
+        assert lp.wait(timeout=300) == 0, lp.stderr.read()
+    finally:
+        for w in workers:
+            w.kill()
+            w.wait()
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["status"] == "completed" and s["presentations"] == 6
