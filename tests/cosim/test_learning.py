@@ -54,10 +54,12 @@ def test_trial_is_deterministic_and_failures_are_reported(scenario_file):
     assert runner.run(target, action)["distances"] == a["distances"]
 
 
-def test_2d_learning_run_writes_its_outputs(scenario_file, tmp_path):
-    sc = load_scenario(short(scenario_file, presentations=12))
+def test_2d_learning_run_learns_and_writes_its_outputs(scenario_file, tmp_path):
+    """Blended proposals do better than the seed actions they are blended from, and every output
+    is there: the six stages, the store, figure 8, a learning.rrd that verifies, the trials."""
+    sc = load_scenario(scenario_file("reach_learning_2d", learning__presentations=30))
     s = run_learning(sc, tmp_path, workers=1, progress=False)
-    assert s["presentations"] == 12 and s["status"] == "completed"
+    assert s["presentations"] == 30 and s["status"] == "completed" and s["seed_presentations"] == 30
     assert len(s["outcomes_by_stage"]) == 6
     for st in s["outcomes_by_stage"]:
         shares = [st[k] for k in ("none", "low_zonal", "high_zonal", "strike", "touch")]
@@ -68,6 +70,10 @@ def test_2d_learning_run_writes_its_outputs(scenario_file, tmp_path):
     assert verify.returncode == 0, verify.stderr
     rows = [json.loads(x) for x in (tmp_path / "trials.jsonl").read_text().splitlines()]
     assert {r["kind"] for r in rows} == {"proposal", "reappraisal"}
+    first = {ph: [r["reward"] for r in rows if r["kind"] == "proposal" and r["phase"] == ph]
+             for ph in ("seeding", "learning")}
+    assert len(first["seeding"]) == 30 and len(first["learning"]) == 30
+    assert np.mean(first["learning"]) > 1.5 * np.mean(first["seeding"])
 
 
 def _learner(path, out, endpoint, key, resume=False):
