@@ -231,8 +231,6 @@ def load_scenario(path: Path, physics: bool = True) -> Scenario:
     for name in sc.body.pretension_N:
         if name not in muscles:
             raise InputError(path, f"body.pretension_N.{name}", f"expected a muscle of model '{model.name}' ({', '.join(muscles)})")
-    if sc.body.target is not None and sc.body.engine != "dart":
-        raise InputError(path, "body.target", "expected engine 'dart' for a target")
     wiring = check_wiring(sc, path)
     if sc.body.pretension_N:
         sc = _pretension_overrides(sc, model, wiring, path)
