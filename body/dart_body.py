@@ -65,6 +65,10 @@ class DartBody(Body):
             self._add_target(target, target.place(seed))
         self._q0 = self.skel.getPositions().copy()
         self._time_step = None
+        self._kin = None
+        self.joint_forces = True  # muscle wrenches as one J^T generalized force (compiled paths only)
+        if self.paths.kernel is not None and self.paths.kernel.n_dofs != self.skel.getNumDofs():
+            raise RuntimeError("the path kernel's joint tree does not match the DART skeleton")
         from body.task import Tracker
 
         self.tracker = Tracker(self)
@@ -150,6 +154,14 @@ class DartBody(Body):
         self.joints.append(joint)
 
     def kinematics(self):
+        """Compiled: forward kinematics from the skeleton's q, qd along the joint tree (two dartpy
+        calls, one C call); otherwise (and as the reference) DART's per-bone readings."""
+        k = self.paths.kernel
+        if k is None:
+            return self.kinematics_dart()
+        return k.fk(self.skel.getPositions(), self.skel.getVelocities())
+
+    def kinematics_dart(self):
         n = len(self.nodes)
         R, p, v, w = np.empty((n, 3, 3)), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
         for i, node in enumerate(self.nodes):
@@ -159,15 +171,28 @@ class DartBody(Body):
             w[i] = node.getAngularVelocity()
         return R, p, v, w
 
+    def path_state(self):
+        if self._state is None:
+            self._kin = self.kinematics()
+            self._state = self.paths.evaluate(*self._kin)
+        return self._state
+
     def _apply_and_advance(self, force, torque, h):
         if self._time_step != h:
             self.world.setTimeStep(h)
             self._time_step = h
-        zero = np.zeros(3)
-        for node, f, t in zip(self.nodes, force, torque):
-            if f.any() or t.any():
-                node.addExtForce(f, zero, False, True)
-                node.addExtTorque(t, False)
+        k = self.paths.kernel
+        if k is not None and self.joint_forces:
+            # one generalized force J^T (force, torque) instead of two dartpy calls per bone; DART
+            # clears it (like external forces) after the step
+            R, p = self._kin[0], self._kin[1]
+            self.skel.setForces(k.joint_forces(R, p, force, torque))
+        else:
+            zero = np.zeros(3)
+            for node, f, t in zip(self.nodes, force, torque):
+                if f.any() or t.any():
+                    node.addExtForce(f, zero, False, True)
+                    node.addExtTorque(t, False)
         self.world.step()
 
     def reset(self):

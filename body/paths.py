@@ -30,6 +30,7 @@ import numpy as np
 from body.model import BodyModel
 
 ARC_SAMPLES = 8  # drawing samples per wrap, tangent points included
+COMPILED = True  # MusclePaths' default (False: the numpy reference everywhere, e.g. for benchmarks)
 
 
 @dataclass
@@ -41,6 +42,7 @@ class PathState:
     speed: np.ndarray  # (M,) lengthening speeds
     active: np.ndarray  # (W,) which wraps are engaged
     arc: tuple  # per-wrap frame for drawing: centre, e1, e2, n, radius, theta1, phi, h1, h2
+    buf: np.ndarray | None = None  # the compiled kernel's output buffer these arrays are views of
 
 
 def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -49,7 +51,11 @@ def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 class MusclePaths:
-    def __init__(self, model: BodyModel):
+    """`compiled=True` (default, see COMPILED): evaluate, wrench and draw_points run in C (body/src/paths.c, via
+    body.cpaths), which also offers forward kinematics and joint forces along the model's joint
+    tree (`self.kernel`); `compiled=False`: the numpy code below, the reference."""
+
+    def __init__(self, model: BodyModel, compiled: bool | None = None):
         bones = [b.name for b in model.bones]
         node_bone, node_local, fixed, starts, seg_a, seg_m = [], [], [], [], [], []
         w_bone, w_center, w_axis, w_radius, w_cyl, w_node, w_muscle = [], [], [], [], [], [], []
@@ -98,6 +104,12 @@ class MusclePaths:
         self.draw_index = np.arange(len(node_bone)) + np.cumsum(extra)[:-1]  # node -> drawing slot
         self.draw_starts = self.starts + np.cumsum(extra)[self.starts]
         self.n_draw = int(self.draw_starts[-1])
+        self.compiled = compiled = COMPILED if compiled is None else compiled
+        self.kernel = None
+        if compiled:
+            from body.cpaths import Kernel
+
+            self.kernel = Kernel(self, model)
 
     @property
     def n_muscles(self) -> int:
@@ -109,6 +121,10 @@ class MusclePaths:
 
     def evaluate(self, R: np.ndarray, p: np.ndarray, v: np.ndarray, w: np.ndarray) -> PathState:
         """Lengths and speeds from bone rotations R (B,3,3), origins p, origin velocities v, spins w."""
+        if self.kernel is not None:
+            buf, (x, r, u, length, speed, active, C, e1, e2, n, th1, phi, h1, h2, _) = self.kernel.evaluate(R, p, v, w)
+            return PathState(x, r, u, length, speed, active > 0.5,
+                             (C, e1, e2, n, self.w_radius, th1, phi, h1, h2) if self.n_wraps else (), buf)
         b = self.bone
         x = np.empty((len(b), 3))
         x[self.fixed] = np.einsum("pij,pj->pi", R[b[self.fixed]], self.local) + p[b[self.fixed]]
@@ -124,6 +140,16 @@ class MusclePaths:
         m = self.n_muscles
         length = np.bincount(self.seg_muscle, seg_len, m) + np.bincount(self.w_muscle, arc_len, m)
         return PathState(x, r, u, length, np.bincount(self.seg_muscle, seg_rate, m), active, arc)
+
+    def _buffer(self, s: PathState) -> np.ndarray:
+        """The kernel's buffer of a state (packed from its arrays if numpy made it)."""
+        if s.buf is not None:
+            return s.buf
+        W = self.n_wraps
+        arc = s.arc if W else (np.zeros((0, 3)),) * 4 + (None,) + (np.zeros(0),) * 4
+        C, e1, e2, n, _, th1, phi, h1, h2 = arc
+        parts = [s.x, s.r, s.u, s.length, s.speed, s.active.astype(float), C, e1, e2, n, th1, phi, h1, h2, np.zeros(W)]
+        return np.concatenate([np.ravel(a) for a in parts] + [np.zeros(max(self.kernel.size, 1) - self.kernel.size)])
 
     def _wrap(self, R, p, x):
         """Tangent nodes of every wrap written into x; returns arc lengths, active mask, arc frames."""
@@ -175,6 +201,8 @@ class MusclePaths:
 
     def wrench(self, tension: np.ndarray, s: PathState) -> tuple[np.ndarray, np.ndarray]:
         """Per-bone world force (B,3) and torque about the bone origin (B,3) from muscle tensions."""
+        if self.kernel is not None:
+            return self.kernel.wrench(tension, self._buffer(s))
         f = np.maximum(tension, 0.0)[self.seg_muscle][:, None] * s.u
         fp = np.zeros_like(s.x)
         np.add.at(fp, self.seg_a, f)
@@ -193,6 +221,8 @@ class MusclePaths:
 
     def draw_points(self, s: PathState) -> np.ndarray:
         """(n_draw, 3) polyline points of every muscle, each wrap's arc sampled; split by draw_starts."""
+        if self.kernel is not None:
+            return self.kernel.draw(self._buffer(s), self.n_draw)
         out = np.empty((self.n_draw, 3))
         out[self.draw_index] = s.x
         if self.n_wraps:

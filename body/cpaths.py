@@ -1,0 +1,187 @@
+"""The compiled muscle-path kernel (``src/paths.c``): one C call each for forward kinematics, path
+evaluation, per-bone wrenches, joint forces (J^T of the wrenches) and drawing points.
+
+``body.paths.MusclePaths`` (``compiled=True``, the default) calls it; its numpy code stays the
+reference (``compiled=False``), and tests/body/test_cpaths.py checks they agree to 1e-12.
+
+The C file is compiled with the same compiler and flags as the FMUs (``fmus.build``), into
+``$XDG_CACHE_HOME/cosim/paths/<hash>/`` keyed by the source, the flags and the compiler version,
+built in a temporary directory renamed into place (concurrent processes don't collide).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import importlib
+import os
+import platform
+import subprocess
+import tempfile
+import threading
+from ctypes import Structure, c_char, c_int, c_void_p
+from pathlib import Path
+
+import numpy as np
+
+SOURCE = Path(__file__).resolve().parent / "src" / "paths.c"
+_lock = threading.Lock()
+_lib: list[ctypes.CDLL] = []
+
+
+def library_path(source: Path = SOURCE, name: str = "paths") -> Path:
+    """Compile `source` into a cached shared library (built on first use) and return its path."""
+    _build = importlib.import_module("fmus.build")
+    cc = _build._compiler()
+    h = hashlib.sha256()
+    h.update(repr((cc, _build.CFLAGS, _build.LIBS, platform.machine(), platform.system())).encode())
+    h.update(_build._compiler_version(cc).encode())
+    h.update(source.read_bytes())
+    out = _build._cache_root().parent / name / h.hexdigest()[:20] / (name + _build.shared_library_suffix())
+    if out.is_file():
+        return out
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=f"{name}-build-", dir=out.parent) as tmp:
+        lib = Path(tmp) / out.name
+        cmd = [*cc, *_build.CFLAGS, "-o", str(lib), str(source), *_build.LIBS]
+        try:
+            r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+        except (OSError, subprocess.SubprocessError) as e:
+            raise _build.BuildError(f"building {source.name}: cannot run the C compiler: {e}") from e
+        if r.returncode != 0:
+            raise _build.BuildError(f"building {source.name} failed (exit {r.returncode}):\n"
+                                    f"$ {' '.join(cmd)}\n{r.stderr.strip()}")
+        os.replace(lib, out)
+    return out
+
+
+class _Plan(Structure):
+    _fields_ = ([(k, c_int) for k in ("n_bones", "n_nodes", "n_fixed", "n_seg", "n_wraps", "n_muscles",
+                                      "arc_samples", "n_draw")]
+                + [(k, c_void_p) for k in ("node_bone", "fixed", "seg_a", "seg_muscle", "w_t1", "w_bone", "w_cyl",
+                                           "w_muscle", "draw_index", "local", "w_center", "w_axis", "w_radius",
+                                           "parent", "jtype", "dof", "R0", "o", "axis", "work")])
+
+
+def library() -> ctypes.CDLL:
+    with _lock:
+        if not _lib:
+            lib = ctypes.CDLL(str(library_path()))
+            vp = c_void_p
+            for fn, args in (("cp_fk", [vp] * 7), ("cp_evaluate", [vp] * 6), ("cp_wrench", [vp] * 5),
+                             ("cp_joint_forces", [vp] * 6), ("cp_draw", [vp] * 3)):
+                getattr(lib, fn).argtypes = args
+                getattr(lib, fn).restype = None
+            lib.cp_buffer_size.argtypes = [vp]
+            lib.cp_buffer_size.restype = c_int
+            _lib.append(lib)
+        return _lib[0]
+
+
+_JTYPES = {"weld": 0, "revolute": 1, "ball": 2}
+
+
+def _addr(a: np.ndarray) -> int:
+    """Address of a C-contiguous float64 array's data (3x cheaper than a.ctypes.data when writable)."""
+    try:
+        return ctypes.addressof(c_char.from_buffer(a))
+    except (TypeError, ValueError, BufferError):
+        return a.ctypes.data
+
+
+def _f64(a) -> np.ndarray:
+    if type(a) is np.ndarray and a.dtype == np.float64 and a.flags.c_contiguous:
+        return a
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+class Kernel:
+    """The C plan of one MusclePaths (and, given the model, its joint tree)."""
+
+    def __init__(self, paths, model=None):
+        from body.paths import ARC_SAMPLES
+
+        self.lib = library()
+        B = paths.n_bones
+        i32 = lambda a: np.ascontiguousarray(a, dtype=np.int32).reshape(-1)  # noqa: E731
+        f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64).reshape(-1)  # noqa: E731
+        arrays = dict(node_bone=i32(paths.bone), fixed=i32(paths.fixed), seg_a=i32(paths.seg_a),
+                      seg_muscle=i32(paths.seg_muscle), w_t1=i32(paths.w_t1), w_bone=i32(paths.w_bone),
+                      w_cyl=i32(paths.w_cyl), w_muscle=i32(paths.w_muscle), draw_index=i32(paths.draw_index),
+                      local=f64(paths.local), w_center=f64(paths.w_center), w_axis=f64(paths.w_axis),
+                      w_radius=f64(paths.w_radius), work=np.zeros(3 * max(len(paths.bone), 1)))
+        self.n_dofs = 0
+        if model is not None:
+            from body.model import rpy_matrix
+
+            names = [b.name for b in model.bones]
+            parent, jtype, dof, R0, o, axis = [], [], [], [], [], []
+            for bone in model.bones:
+                j = bone.joint
+                parent.append(-1 if bone.parent == "world" else names.index(bone.parent))
+                jtype.append(_JTYPES[j.type])
+                dof.append(self.n_dofs)
+                self.n_dofs += j.dofs
+                R0.append(rpy_matrix(j.rpy))
+                o.append(np.asarray(j.origin, dtype=float))
+                a = np.asarray(j.axis if j.type == "revolute" else (0.0, 0.0, 1.0), dtype=float)
+                axis.append(a / np.linalg.norm(a))
+            arrays.update(parent=i32(parent), jtype=i32(jtype), dof=i32(dof), R0=f64(R0), o=f64(o), axis=f64(axis))
+        self._arrays = {k: a if len(a) else np.zeros(1, a.dtype) for k, a in arrays.items()}
+        ptr = {k: a.ctypes.data for k, a in self._arrays.items()}
+        self.plan = _Plan(B, len(paths.bone), len(paths.fixed), len(paths.seg_a), paths.n_wraps, paths.n_muscles,
+                          ARC_SAMPLES, paths.n_draw, **ptr)
+        self.ref = ctypes.addressof(self.plan)
+        self.size = self.lib.cp_buffer_size(self.ref)
+        N, S, M, W = len(paths.bone), len(paths.seg_a), paths.n_muscles, paths.n_wraps
+        offs = np.cumsum([0, 3 * N, 3 * N, 3 * S, M, M, W, 3 * W, 3 * W, 3 * W, 3 * W, W, W, W, W, W])
+        self._slices = [(int(a), int(b)) for a, b in zip(offs[:-1], offs[1:])]
+        self._shapes = [(N, 3), (N, 3), (S, 3), (M,), (M,), (W,), (W, 3), (W, 3), (W, 3), (W, 3),
+                        (W,), (W,), (W,), (W,), (W,)]
+        self.B = B
+        self._fk, self._eval, self._wrench = self.lib.cp_fk, self.lib.cp_evaluate, self.lib.cp_wrench
+        self._jf, self._draw = self.lib.cp_joint_forces, self.lib.cp_draw
+
+    # ------------------------------------------------------------------------------------------
+    def fk(self, q: np.ndarray, qd: np.ndarray):
+        """Bone R (B,3,3), origins, origin velocities, spins (world) from generalized q, qd."""
+        q, qd = _f64(q), _f64(qd)
+        B = self.B
+        out = np.empty(18 * B)
+        a = _addr(out)
+        self._fk(self.ref, _addr(q), _addr(qd), a, a + 72 * B, a + 96 * B, a + 120 * B)
+        return (out[:9 * B].reshape(B, 3, 3), out[9 * B:12 * B].reshape(B, 3), out[12 * B:15 * B].reshape(B, 3),
+                out[15 * B:].reshape(B, 3))
+
+    def evaluate(self, R, p, v, w):
+        """The raw output buffer and its views: x, r, u, length, speed, active, C, e1, e2, n, th1, phi, h1, h2, arc_len."""
+        R, p, v, w = _f64(R), _f64(p), _f64(v), _f64(w)
+        if R.shape != (self.B, 3, 3) or p.shape != (self.B, 3) or v.shape != (self.B, 3) or w.shape != (self.B, 3):
+            raise ValueError(f"expected R (B,3,3) and p, v, w (B,3) with B = {self.B}")
+        buf = np.empty(max(self.size, 1))
+        self._eval(self.ref, _addr(R), _addr(p), _addr(v), _addr(w), _addr(buf))
+        return buf, [buf[a:b].reshape(s) for (a, b), s in zip(self._slices, self._shapes)]
+
+    def wrench(self, tension: np.ndarray, buf: np.ndarray):
+        t = _f64(tension)
+        if t.shape != (self.plan.n_muscles,):
+            raise ValueError(f"expected {self.plan.n_muscles} tensions, got shape {t.shape}")
+        out = np.empty((2, self.B, 3))
+        a = _addr(out)
+        self._wrench(self.ref, _addr(t), _addr(buf), a, a + 24 * self.B)
+        return out[0], out[1]
+
+    def joint_forces(self, R, p, force, torque) -> np.ndarray:
+        """Generalized forces J^T (force, torque) (the inputs are left untouched)."""
+        if "parent" not in self._arrays:
+            raise ValueError("joint_forces needs the kernel built with the model")
+        R, p = _f64(R), _f64(p)
+        f, t = np.array(force, dtype=np.float64), np.array(torque, dtype=np.float64)
+        tau = np.zeros(max(self.n_dofs, 1))
+        self._jf(self.ref, _addr(R), _addr(p), _addr(f), _addr(t), _addr(tau))
+        return tau[:self.n_dofs]
+
+    def draw(self, buf: np.ndarray, n_draw: int) -> np.ndarray:
+        out = np.empty((max(n_draw, 1), 3))
+        self._draw(self.ref, _addr(buf), _addr(out))
+        return out[:n_draw]

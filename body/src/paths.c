@@ -1,0 +1,315 @@
+/* Muscle path geometry in one call (the C twin of body/paths.py, which stays the reference).
+ *
+ * cp_fk:        bone rotations, origins, origin velocities, spins from generalized q, qd along the
+ *               joint tree (weld / revolute / ball with DART's conventions: a ball joint's position
+ *               is a rotation vector, its velocity the spin in the child frame).
+ * cp_evaluate:  nodes, tangent nodes, segment directions, lengths, speeds, wrap frames.
+ * cp_wrench:    per-bone world force and torque about the bone origin from tensions.
+ * cp_joint_forces: the generalized forces J^T of those per-bone wrenches.
+ * cp_draw:      drawing polyline points (wrap arcs sampled).
+ *
+ * The evaluate output is one float64 buffer, laid out as (see body/cpaths.py, which owns the
+ * layout): x (N,3) | r (N,3) | u (S,3) | length (M) | speed (M) | active (W, 0/1) |
+ * C, e1, e2, n (W,3 each) | th1, phi, h1, h2 (W each) | arc_len (W).
+ */
+#include <math.h>
+#include <string.h>
+
+#define EXPORT __attribute__((visibility("default")))
+
+typedef struct {
+    int n_bones, n_nodes, n_fixed, n_seg, n_wraps, n_muscles, arc_samples, n_draw;
+    const int *node_bone, *fixed, *seg_a, *seg_muscle;
+    const int *w_t1, *w_bone, *w_cyl, *w_muscle, *draw_index;
+    const double *local, *w_center, *w_axis, *w_radius;
+    /* joint tree (for cp_fk and cp_joint_forces) */
+    const int *parent, *jtype, *dof;  /* jtype: 0 weld, 1 revolute, 2 ball */
+    const double *R0, *o, *axis;      /* joint frame in the parent: rotation (B,3,3), origin (B,3); axis (B,3) */
+    double *work;                     /* (N,3) scratch for node velocities / forces */
+} Plan;
+
+static inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static inline void cross3(const double *a, const double *b, double *c) {
+    double c0 = a[1] * b[2] - a[2] * b[1], c1 = a[2] * b[0] - a[0] * b[2], c2 = a[0] * b[1] - a[1] * b[0];
+    c[0] = c0; c[1] = c1; c[2] = c2;
+}
+static inline void matvec(const double *R, const double *v, double *out) {
+    double o0 = R[0] * v[0] + R[1] * v[1] + R[2] * v[2];
+    double o1 = R[3] * v[0] + R[4] * v[1] + R[5] * v[2];
+    double o2 = R[6] * v[0] + R[7] * v[1] + R[8] * v[2];
+    out[0] = o0; out[1] = o1; out[2] = o2;
+}
+static inline void matTvec(const double *R, const double *v, double *out) {
+    double o0 = R[0] * v[0] + R[3] * v[1] + R[6] * v[2];
+    double o1 = R[1] * v[0] + R[4] * v[1] + R[7] * v[2];
+    double o2 = R[2] * v[0] + R[5] * v[1] + R[8] * v[2];
+    out[0] = o0; out[1] = o1; out[2] = o2;
+}
+static inline void matmul(const double *A, const double *B, double *C) {
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+}
+static inline double unit3(const double *v, double *u) {
+    double n = sqrt(dot3(v, v)), d = n > 1e-15 ? n : 1e-15;
+    u[0] = v[0] / d; u[1] = v[1] / d; u[2] = v[2] / d;
+    return n;
+}
+
+/* Rotation of |v| about v (Rodrigues; identity below 1e-12 like body.model.axis_angle_matrix). */
+static void expmap(const double *v, double *R) {
+    double th = sqrt(dot3(v, v));
+    if (th < 1e-12) {
+        memset(R, 0, 9 * sizeof(double));
+        R[0] = R[4] = R[8] = 1.0;
+        return;
+    }
+    double k[3] = {v[0] / th, v[1] / th, v[2] / th}, s = sin(th), c = 1.0 - cos(th);
+    R[0] = 1.0 + c * (k[0] * k[0] - 1.0); R[1] = -s * k[2] + c * k[0] * k[1]; R[2] = s * k[1] + c * k[0] * k[2];
+    R[3] = s * k[2] + c * k[0] * k[1]; R[4] = 1.0 + c * (k[1] * k[1] - 1.0); R[5] = -s * k[0] + c * k[1] * k[2];
+    R[6] = -s * k[1] + c * k[0] * k[2]; R[7] = s * k[0] + c * k[1] * k[2]; R[8] = 1.0 + c * (k[2] * k[2] - 1.0);
+}
+
+EXPORT void cp_fk(const Plan *P, const double *q, const double *qd, double *R, double *p, double *v, double *w) {
+    for (int i = 0; i < P->n_bones; i++) {
+        double *Ri = R + 9 * i, *pi = p + 3 * i, *vi = v + 3 * i, *wi = w + 3 * i;
+        const double *R0 = P->R0 + 9 * i, *o = P->o + 3 * i;
+        int k = P->parent[i], d = P->dof[i];
+        double Rpj[9], Rj[9], s[3] = {0, 0, 0};
+        if (k < 0) {
+            memcpy(Rpj, R0, sizeof Rpj);
+            memcpy(pi, o, 3 * sizeof(double));
+            vi[0] = vi[1] = vi[2] = 0.0;
+            wi[0] = wi[1] = wi[2] = 0.0;
+        } else {
+            const double *Rk = R + 9 * k, *wk = w + 3 * k;
+            double ro[3];
+            matmul(Rk, R0, Rpj);
+            matvec(Rk, o, ro);
+            pi[0] = p[3 * k] + ro[0]; pi[1] = p[3 * k + 1] + ro[1]; pi[2] = p[3 * k + 2] + ro[2];
+            double c[3];
+            cross3(wk, ro, c);
+            vi[0] = v[3 * k] + c[0]; vi[1] = v[3 * k + 1] + c[1]; vi[2] = v[3 * k + 2] + c[2];
+            memcpy(wi, wk, 3 * sizeof(double));
+        }
+        if (P->jtype[i] == 1) {
+            const double *a = P->axis + 3 * i;
+            double av[3] = {a[0] * q[d], a[1] * q[d], a[2] * q[d]};
+            expmap(av, Rj);
+            s[0] = a[0] * qd[d]; s[1] = a[1] * qd[d]; s[2] = a[2] * qd[d];
+        } else if (P->jtype[i] == 2) {
+            expmap(q + d, Rj);
+            s[0] = qd[d]; s[1] = qd[d + 1]; s[2] = qd[d + 2];
+        }
+        if (P->jtype[i] == 0) {
+            memcpy(Ri, Rpj, 9 * sizeof(double));
+        } else {
+            double ws[3];
+            matmul(Rpj, Rj, Ri);
+            matvec(Ri, s, ws);  /* the joint's spin, from the child frame to the world */
+            wi[0] += ws[0]; wi[1] += ws[1]; wi[2] += ws[2];
+        }
+    }
+}
+
+/* output buffer offsets */
+typedef struct { double *x, *r, *u, *length, *speed, *active, *C, *e1, *e2, *n, *th1, *phi, *h1, *h2, *arc_len; } Out;
+
+static Out layout(const Plan *P, double *buf) {
+    int N = P->n_nodes, S = P->n_seg, M = P->n_muscles, W = P->n_wraps;
+    Out o;
+    o.x = buf; o.r = o.x + 3 * N; o.u = o.r + 3 * N; o.length = o.u + 3 * S; o.speed = o.length + M;
+    o.active = o.speed + M; o.C = o.active + W; o.e1 = o.C + 3 * W; o.e2 = o.e1 + 3 * W; o.n = o.e2 + 3 * W;
+    o.th1 = o.n + 3 * W; o.phi = o.th1 + W; o.h1 = o.phi + W; o.h2 = o.h1 + W; o.arc_len = o.h2 + W;
+    return o;
+}
+
+EXPORT int cp_buffer_size(const Plan *P) {
+    return 6 * P->n_nodes + 3 * P->n_seg + 2 * P->n_muscles + 18 * P->n_wraps;
+}
+
+static void wrap_one(const Plan *P, int k, const double *R, const double *p, Out *o) {
+    int t1 = P->w_t1[k], ia = t1 - 1, ib = t1 + 2, wb = P->w_bone[k];
+    const double *Rw = R + 9 * wb, *A = o->x + 3 * ia, *B = o->x + 3 * ib;
+    double *C = o->C + 3 * k, *e1 = o->e1 + 3 * k, *e2 = o->e2 + 3 * k, *n = o->n + 3 * k;
+    double rad = P->w_radius[k];
+    matvec(Rw, P->w_center + 3 * k, C);
+    C[0] += p[3 * wb]; C[1] += p[3 * wb + 1]; C[2] += p[3 * wb + 2];
+    double a[3] = {A[0] - C[0], A[1] - C[1], A[2] - C[2]}, b[3] = {B[0] - C[0], B[1] - C[1], B[2] - C[2]};
+    if (P->w_cyl[k]) {
+        matvec(Rw, P->w_axis + 3 * k, n);
+    } else {
+        double cr[3];
+        cross3(a, b, cr);
+        double s_norm = unit3(cr, n);
+        if (!(s_norm > 1e-12)) {
+            double ref[3] = {0, 0, 0};
+            ref[fabs(a[0]) < 0.9 ? 0 : 1] = 1.0;
+            cross3(a, ref, cr);
+            unit3(cr, n);
+        }
+    }
+    double ha = dot3(a, n), hb = dot3(b, n);
+    double a2[3] = {a[0] - ha * n[0], a[1] - ha * n[1], a[2] - ha * n[2]};
+    double b2[3] = {b[0] - hb * n[0], b[1] - hb * n[1], b[2] - hb * n[2]};
+    double cr[3];
+    cross3(a2, b2, cr);
+    double z = dot3(cr, n);
+    if (z < 0) {
+        n[0] = -n[0]; n[1] = -n[1]; n[2] = -n[2];
+        ha = -ha; hb = -hb;
+    }
+    double da = unit3(a2, e1);
+    cross3(n, e1, e2);
+    double db = sqrt(dot3(b2, b2));
+    double delta = atan2(fabs(z), dot3(a2, b2));
+    int outside = da > rad && db > rad;
+    double ca = rad / (da > 1e-15 ? da : 1e-15), cb = rad / (db > 1e-15 ? db : 1e-15);
+    ca = ca < -1 ? -1 : ca > 1 ? 1 : ca;
+    cb = cb < -1 ? -1 : cb > 1 ? 1 : cb;
+    double al = acos(ca), bl = acos(cb);
+    double phi = delta - al - bl;
+    int active = outside && phi > 0;
+    if (!active) phi = 0.0;
+    double la2 = da * da - rad * rad, lb2 = db * db - rad * rad;
+    double la = sqrt(la2 > 0 ? la2 : 0), lb = sqrt(lb2 > 0 ? lb2 : 0);
+    double L2 = la + rad * phi + lb;
+    if (!(L2 > 1e-15)) L2 = 1e-15;
+    double dh = hb - ha;
+    double h1 = ha + dh * la / L2, h2 = ha + dh * (la + rad * phi) / L2;
+    double th1 = al, th2 = al + phi;
+    double *T1 = o->x + 3 * t1, *T2 = T1 + 3;
+    if (active) {
+        double c1 = cos(th1), s1 = sin(th1), c2 = cos(th2), s2 = sin(th2);
+        for (int j = 0; j < 3; j++) {
+            T1[j] = C[j] + rad * (c1 * e1[j] + s1 * e2[j]) + h1 * n[j];
+            T2[j] = C[j] + rad * (c2 * e1[j] + s2 * e2[j]) + h2 * n[j];
+        }
+        o->arc_len[k] = hypot(rad * phi, h2 - h1);
+    } else {
+        memcpy(T1, A, 3 * sizeof(double));
+        memcpy(T2, A, 3 * sizeof(double));
+        o->arc_len[k] = 0.0;
+    }
+    o->active[k] = active ? 1.0 : 0.0;
+    o->th1[k] = th1; o->phi[k] = phi; o->h1[k] = h1; o->h2[k] = h2;
+}
+
+EXPORT void cp_evaluate(const Plan *P, const double *R, const double *p, const double *v, const double *w, double *buf) {
+    Out o = layout(P, buf);
+    const int *nb = P->node_bone;
+    for (int f = 0; f < P->n_fixed; f++) {
+        int i = P->fixed[f], b = nb[i];
+        double *x = o.x + 3 * i;
+        matvec(R + 9 * b, P->local + 3 * f, x);
+        x[0] += p[3 * b]; x[1] += p[3 * b + 1]; x[2] += p[3 * b + 2];
+    }
+    for (int k = 0; k < P->n_wraps; k++) wrap_one(P, k, R, p, &o);
+    double *xd = P->work;
+    for (int i = 0; i < P->n_nodes; i++) {
+        int b = nb[i];
+        double *r = o.r + 3 * i, c[3];
+        for (int j = 0; j < 3; j++) r[j] = o.x[3 * i + j] - p[3 * b + j];
+        cross3(w + 3 * b, r, c);
+        for (int j = 0; j < 3; j++) xd[3 * i + j] = v[3 * b + j] + c[j];
+    }
+    for (int k = 0; k < P->n_wraps; k++) {
+        if (o.active[k] != 0.0) continue;  /* inactive: tangent nodes ride on A */
+        int t1 = P->w_t1[k];
+        memcpy(xd + 3 * t1, xd + 3 * (t1 - 1), 3 * sizeof(double));
+        memcpy(xd + 3 * (t1 + 1), xd + 3 * (t1 - 1), 3 * sizeof(double));
+    }
+    for (int m = 0; m < P->n_muscles; m++) o.length[m] = o.speed[m] = 0.0;
+    for (int s = 0; s < P->n_seg; s++) {
+        int a = P->seg_a[s], b = a + 1, m = P->seg_muscle[s];
+        double d[3] = {o.x[3 * b] - o.x[3 * a], o.x[3 * b + 1] - o.x[3 * a + 1], o.x[3 * b + 2] - o.x[3 * a + 2]};
+        double *u = o.u + 3 * s;
+        double len = unit3(d, u);
+        double dv[3] = {xd[3 * b] - xd[3 * a], xd[3 * b + 1] - xd[3 * a + 1], xd[3 * b + 2] - xd[3 * a + 2]};
+        o.length[m] += len;
+        o.speed[m] += dot3(dv, u);
+    }
+    for (int k = 0; k < P->n_wraps; k++) o.length[P->w_muscle[k]] += o.arc_len[k];
+}
+
+EXPORT void cp_wrench(const Plan *P, const double *tension, const double *buf, double *force, double *torque) {
+    Out o = layout((const Plan *)P, (double *)buf);
+    double *fp = P->work;
+    memset(fp, 0, 3 * P->n_nodes * sizeof(double));
+    for (int s = 0; s < P->n_seg; s++) {
+        int a = P->seg_a[s], b = a + 1;
+        double T = tension[P->seg_muscle[s]];
+        if (T < 0) T = 0;  /* cables only pull (a NaN goes through, as in numpy) */
+        if (T == 0) continue;
+        const double *u = o.u + 3 * s;
+        for (int j = 0; j < 3; j++) {
+            double f = T * u[j];
+            fp[3 * a + j] += f;
+            fp[3 * b + j] -= f;
+        }
+    }
+    for (int k = 0; k < P->n_wraps; k++) {
+        if (o.active[k] != 0.0) continue;  /* an inactive wrap's tangent nodes carry A's force */
+        int t1 = P->w_t1[k], a = t1 - 1;
+        for (int j = 0; j < 3; j++) {
+            fp[3 * a + j] += fp[3 * t1 + j] + fp[3 * (t1 + 1) + j];
+            fp[3 * t1 + j] = fp[3 * (t1 + 1) + j] = 0.0;
+        }
+    }
+    memset(force, 0, 3 * P->n_bones * sizeof(double));
+    memset(torque, 0, 3 * P->n_bones * sizeof(double));
+    for (int i = 0; i < P->n_nodes; i++) {
+        int b = P->node_bone[i];
+        double c[3];
+        cross3(o.r + 3 * i, fp + 3 * i, c);
+        for (int j = 0; j < 3; j++) {
+            force[3 * b + j] += fp[3 * i + j];
+            torque[3 * b + j] += c[j];
+        }
+    }
+}
+
+/* tau = J^T of per-bone world forces (at the origins) and torques; force/torque are used as scratch
+ * (they end up holding each subtree's resultant about its root bone's origin). */
+EXPORT void cp_joint_forces(const Plan *P, const double *R, const double *p, double *force, double *torque, double *tau) {
+    for (int i = P->n_bones - 1; i >= 0; i--) {
+        double *F = force + 3 * i, *N = torque + 3 * i;
+        int d = P->dof[i];
+        if (P->jtype[i] == 1) {
+            double a[3];
+            matvec(R + 9 * i, P->axis + 3 * i, a);
+            tau[d] = dot3(a, N);
+        } else if (P->jtype[i] == 2) {
+            matTvec(R + 9 * i, N, tau + d);
+        }
+        int k = P->parent[i];
+        if (k < 0) continue;
+        double rr[3] = {p[3 * i] - p[3 * k], p[3 * i + 1] - p[3 * k + 1], p[3 * i + 2] - p[3 * k + 2]}, c[3];
+        cross3(rr, F, c);
+        for (int j = 0; j < 3; j++) {
+            force[3 * k + j] += F[j];
+            torque[3 * k + j] += N[j] + c[j];
+        }
+    }
+}
+
+EXPORT void cp_draw(const Plan *P, const double *buf, double *out) {
+    Out o = layout((const Plan *)P, (double *)buf);
+    for (int i = 0; i < P->n_nodes; i++) memcpy(out + 3 * P->draw_index[i], o.x + 3 * i, 3 * sizeof(double));
+    int S = P->arc_samples;
+    for (int k = 0; k < P->n_wraps; k++) {
+        double *dst = out + 3 * P->draw_index[P->w_t1[k]];
+        const double *A = o.x + 3 * (P->w_t1[k] - 1);
+        const double *C = o.C + 3 * k, *e1 = o.e1 + 3 * k, *e2 = o.e2 + 3 * k, *n = o.n + 3 * k;
+        double rad = P->w_radius[k];
+        for (int s = 0; s < S; s++) {
+            if (o.active[k] == 0.0) {
+                memcpy(dst + 3 * s, A, 3 * sizeof(double));
+                continue;
+            }
+            double f = S > 1 ? (double)s / (S - 1) : 0.0;
+            double th = o.th1[k] + o.phi[k] * f, h = o.h1[k] + (o.h2[k] - o.h1[k]) * f, c = cos(th), sn = sin(th);
+            for (int j = 0; j < 3; j++) dst[3 * s + j] = C[j] + rad * (c * e1[j] + sn * e2[j]) + h * n[j];
+        }
+    }
+}
