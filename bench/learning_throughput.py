@@ -1,0 +1,59 @@
+"""Learning throughput: trials per second against the number of trial workers, side by side.
+
+Runs the same short learning run (the 30 seed presentations plus a few learning ones, two trials
+each) with 1 worker and with 2, in one invocation, and projects N machines from the measured
+per-worker rate and the learner's own time per trial (its serial share). Prints a table; `--json
+FILE` writes `trials_per_s` by worker count, the speed-up and the projection.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from cosim.launch import run_learning  # noqa: E402
+from cosim.scenario import load_scenario  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--scenario", default=str(ROOT / "scenarios" / "reach_learning.yaml"))
+    ap.add_argument("--presentations", type=int, default=4, help="learning presentations after the seeds")
+    ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--json", type=Path, default=None)
+    args = ap.parse_args()
+    sc = load_scenario(Path(args.scenario))
+    sc = sc.model_copy(update={"learning": sc.learning.model_copy(update={"presentations": args.presentations})})
+    out: dict = {"scenario": sc.name, "presentations": args.presentations, "trials_per_s": {}, "wall_s": {}}
+    for n in args.workers:
+        with tempfile.TemporaryDirectory() as d:
+            s = run_learning(sc, Path(d), workers=n, progress=False)
+        out["trials_per_s"][str(n)] = s["trials_per_s"]
+        out["wall_s"][str(n)] = s["wall_time_s"]
+        out["trials"] = s["trials"]
+    base = out["trials_per_s"][str(args.workers[0])]
+    out["speedup"] = {k: v / base for k, v in out["trials_per_s"].items()}
+    per_worker = base / args.workers[0]
+    trials_1000 = 2 * (1000 + 30)
+    out["projection"] = {f"{m}_workers": {"trials_per_s": per_worker * m,
+                                          "minutes_per_1000_presentations": trials_1000 / (per_worker * m) / 60}
+                         for m in (1, 2, 8, 32)}
+    print(f"{sc.name}: {out['trials']} trials per run")
+    print(f"{'workers':>8}{'trials/s':>10}{'speed-up':>10}{'wall s':>9}")
+    for k, v in out["trials_per_s"].items():
+        print(f"{k:>8}{v:>10.2f}{out['speedup'][k]:>10.2f}{out['wall_s'][k]:>9.1f}")
+    print("projection (one worker per core, trials independent given the store snapshot):")
+    for k, v in out["projection"].items():
+        print(f"  {k:>11}: {v['trials_per_s']:.1f} trials/s, {v['minutes_per_1000_presentations']:.1f} min per 1000 presentations")
+    if args.json:
+        args.json.write_text(json.dumps(out, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
