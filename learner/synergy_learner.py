@@ -89,16 +89,8 @@ class SynergyLearner:
     def record_reappraisal(self, target: Any, action: Action, result: TrialResult) -> TrialRecord:
         return self.inner.record_reappraisal(target, self._reduced(action), result)
 
-    def run_presentation(self, target: Any, run_trial: Callable[[np.ndarray, Action], TrialResult]) -> list[TrialRecord]:
-        target = np.asarray(target, dtype=float).reshape(3)
-        action, contributions = self.propose(target)
-        r1 = run_trial(target, action)
-        records = [self.record(target, action, contributions, r1)]
-        req = self.reappraise(target, action, r1)
-        if req is not None:
-            t2, a2 = req
-            records.append(self.record_reappraisal(t2, a2, run_trial(t2, a2)))
-        return records
+    # the plain learner's sequence, over this class's decoding propose/record/reappraise
+    run_presentation = Learner.run_presentation
 
     def run_batch(self, targets: Any, run_trials: Callable[[list[tuple[np.ndarray, Action]]], list[TrialResult]]) -> list[TrialRecord]:
         """`Learner.run_batch` on the reduced actions; the physics is handed them decoded."""
