@@ -14,6 +14,7 @@ import json
 import queue
 import struct
 import time
+from pathlib import Path
 
 import numpy as np
 import zenoh
@@ -22,6 +23,46 @@ from cosim.errors import RunError
 from cosim.participant import Participant
 
 _HDR = struct.Struct("<qi")
+
+
+class Refused(RunError):
+    """A participant will not join: the master's run or scenario is not the one it was started for."""
+
+
+def scenario_id(scenario) -> dict | None:
+    """Who a participant was started for: the scenario's name and a hash of its file's content.
+    Sent by the master in init (Remote) and hello (Pool) and compared by the host or worker."""
+    src = getattr(scenario, "source", None)
+    if src is None:
+        return None
+    import hashlib
+
+    try:
+        digest = hashlib.sha256(Path(src).read_bytes()).hexdigest()[:16]
+    except OSError:
+        return None
+    return {"name": scenario.name, "sha256": digest, "file": Path(src).name}
+
+
+#: This process's scenario identity, for a Pool built without one (the learner process: cosim.cli sets it).
+PROCESS_IDENTITY: dict | None = None
+
+
+def _ident_text(ident: dict | None) -> str:
+    return "unknown" if not ident else f"'{ident.get('name')}' ({ident.get('file')}, sha256 {ident.get('sha256')})"
+
+
+def check_identity(name: str, run_key: str, identity: dict | None, theirs: dict | None) -> None:
+    """Refuse a master of another run or another scenario (`theirs`: the 'cosim' block it sent)."""
+    if theirs is None:
+        return  # a master that does not say (a test driving a participant by hand)
+    if theirs.get("run_key") not in (None, run_key):
+        raise Refused(f"{name}: refused to join: the master's run key is '{theirs.get('run_key')}', this "
+                      f"participant was started for run key '{run_key}'")
+    ours = identity
+    if ours is not None and theirs.get("scenario") is not None and theirs["scenario"].get("sha256") != ours["sha256"]:
+        raise Refused(f"{name}: refused to join run '{run_key}': the master runs scenario "
+                      f"{_ident_text(theirs['scenario'])}, this participant was started for {_ident_text(ours)}")
 
 
 def config(listen: str | None = None, connect: str | None = None) -> zenoh.Config:
@@ -48,11 +89,28 @@ def key(run_key: str, participant: str) -> str:
 class Remote:
     """The master's handle on a participant in another process."""
 
-    def __init__(self, session: zenoh.Session, run_key: str, name: str, timeout_s: float, endpoint: str):
+    def __init__(self, session: zenoh.Session, run_key: str, name: str, timeout_s: float, endpoint: str,
+                 process=None, identity: dict | None = None):
         self.session, self.name, self.timeout = session, name, timeout_s
         self.key, self.endpoint = key(run_key, name), endpoint
+        self.run_key, self.identity = run_key, identity
+        self.process = process  # a child process (subprocess.Popen) we started for it, if any
         self.wall_s = 0.0
         self._querier = session.declare_querier(self.key, timeout=timeout_s)
+
+    def _gone(self, what: str) -> RunError:
+        """No reply: say whether the participant's process died (and how), else that it is silent."""
+        p = self.process
+        if p is not None:
+            try:
+                code = p.wait(timeout=1.0)
+            except Exception:
+                code = None
+            if code is not None:
+                how = f"was killed by signal {-code}" if code < 0 else f"exited with code {code}"
+                return RunError(f"participant '{self.name}' (process {p.pid}) {how} during {what}")
+        return RunError(f"participant '{self.name}' did not answer {what} within {self.timeout:g} s "
+                        f"on {self.endpoint} (key {self.key}): it is gone or never joined")
 
     def _ask(self, payload: bytes, what: str, timeout: float | None = None) -> bytes:
         querier = self._querier if timeout is None else None
@@ -64,8 +122,7 @@ class Remote:
             if body[:1] == b"E":
                 raise RunError(body[1:].decode("utf-8", "replace"))
             return body[1:]
-        raise RunError(f"participant '{self.name}' did not answer {what} within {self.timeout:g} s "
-                       f"on {self.endpoint} (key {self.key}): it is gone or never joined")
+        raise self._gone(what)
 
     def wait(self, process=None) -> None:
         """Ping until the participant answers; a missing peer is an error after the timeout."""
@@ -82,6 +139,7 @@ class Remote:
                        f"within {self.timeout:g} s")
 
     def init(self, info: dict) -> dict:
+        info = {**info, "cosim": {"run_key": self.run_key, "scenario": self.identity}}
         return json.loads(self._ask(b"I" + json.dumps(info).encode(), "init"))
 
     def step(self, n: int, inputs: np.ndarray, flags: int = 0) -> np.ndarray:
@@ -105,8 +163,11 @@ class Remote:
             pass
 
 
-def serve(participant: Participant, session: zenoh.Session, run_key: str, timeout_s: float) -> None:
-    """Answer the master's queries until it says close; give up if it is silent for timeout_s."""
+def serve(participant: Participant, session: zenoh.Session, run_key: str, timeout_s: float,
+          identity: dict | None = None) -> None:
+    """Answer the master's queries until it says close; give up if it is silent for timeout_s.
+    A master whose init (or hello request) names another run key or scenario than `identity` is
+    refused: the reply is the error, then serve raises it (Refused) and the participant stops."""
     inbox: queue.Queue = queue.Queue()
     token = session.liveliness().declare_token(key(run_key, participant.name))
     qable = session.declare_queryable(key(run_key, participant.name), inbox.put)
@@ -125,15 +186,19 @@ def serve(participant: Participant, session: zenoh.Session, run_key: str, timeou
                 if op == b"P":
                     out = b"O"
                 elif op == b"I":
+                    info = json.loads(msg[1:])
+                    check_identity(participant.name, run_key, identity, info.pop("cosim", None))
                     joined = True
-                    out = b"O" + json.dumps(participant.init(json.loads(msg[1:]))).encode()
+                    out = b"O" + json.dumps(participant.init(info)).encode()
                 elif op == b"S":
                     n, flags = _HDR.unpack_from(msg, 1)
                     values = np.frombuffer(msg, dtype=np.float64, offset=1 + _HDR.size)
                     out = b"O" + participant.step(n, values, flags).tobytes()
                 elif op == b"J":
+                    req = json.loads(msg[1:])
+                    check_identity(participant.name, run_key, identity, req.pop("cosim", None))
                     joined = True
-                    out = b"O" + json.dumps(participant.request(json.loads(msg[1:]))).encode()
+                    out = b"O" + json.dumps(participant.request(req)).encode()
                 elif op == b"F":
                     out = b"O" + json.dumps(participant.finish()).encode()
                 elif op == b"C":
@@ -142,6 +207,10 @@ def serve(participant: Participant, session: zenoh.Session, run_key: str, timeou
                     return
                 else:
                     out = b"E" + f"{participant.name} host: unknown message op {op!r}".encode()
+            except Refused as e:  # tell the master why, then stop: we are not part of its run
+                q.reply(q.key_expr, b"E" + str(e).encode("utf-8", "replace"))
+                q.drop()
+                raise
             except Exception as e:  # reported to the master, which stops the run with it
                 out = b"E" + str(e).encode("utf-8", "replace")
             q.reply(q.key_expr, out)

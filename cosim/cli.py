@@ -76,7 +76,7 @@ def run(scenario, out, seed, split, external, key, workers, resume, no_progress)
 @click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=None, help="Seconds of silence before giving up.")
 def host(role, scenario, connect, key, timeout) -> None:
     """Run one participant of SCENARIO in this process, joined to the master's bus."""
-    from cosim.bus import open_session, serve
+    from cosim.bus import open_session, scenario_id, serve
 
     sc = _scenario(scenario, None)
     if role == "body":
@@ -88,9 +88,13 @@ def host(role, scenario, connect, key, timeout) -> None:
         from cosim.fmu_host import FmuHost
 
         p = FmuHost(sc, [m.name for m in load_model(sc.body.model).muscles])
-    session = open_session(connect=connect)
     try:
-        serve(p, session, key, timeout or sc.bus.timeout_s)
+        session = open_session(connect=connect)
+    except BaseException:
+        p.close()
+        raise
+    try:
+        serve(p, session, key, timeout or sc.bus.timeout_s, identity=scenario_id(sc))
     finally:
         session.close()
 
@@ -106,11 +110,13 @@ def host(role, scenario, connect, key, timeout) -> None:
 @click.option("--no-progress", is_flag=True)
 def learner(scenario, out, listen, key, workers, seed, resume, no_progress) -> None:
     """Run the learner of a learning SCENARIO (its own process; it never imports the physics)."""
+    from cosim import bus
     from cosim.learner_proc import main_learner
 
     sc = _scenario(scenario, seed, physics=False)
     if sc.learning is None:
         raise InputError(scenario, "learning", "expected a learning block in a scenario for the learner")
+    bus.PROCESS_IDENTITY = bus.scenario_id(sc)  # its Pool says hello with it; other scenarios' workers refuse
     main_learner(sc, Path(out), listen, key, workers, resume, progress=not no_progress)
 
 
@@ -122,16 +128,21 @@ def learner(scenario, out, listen, key, workers, seed, resume, no_progress) -> N
 @click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=None, help="Seconds of silence before giving up.")
 def worker(scenario, connect, key, worker_id, timeout) -> None:
     """Serve trials of a learning SCENARIO to its learner."""
-    from cosim.bus import open_session, serve
+    from cosim.bus import open_session, scenario_id, serve
     from cosim.worker import Worker
 
     sc = _scenario(scenario, None)
     if sc.learning is None:
         raise InputError(scenario, "learning", "expected a learning block in a scenario for a worker")
     w = Worker(sc, worker_id)
-    session = open_session(connect=connect)
     try:
-        serve(w, session, key, timeout or max(sc.bus.timeout_s, sc.learning.trial_timeout_s))
+        session = open_session(connect=connect)
+    except BaseException:
+        w.close()
+        raise
+    try:
+        serve(w, session, key, timeout or max(sc.bus.timeout_s, sc.learning.trial_timeout_s),
+              identity=scenario_id(sc))
     finally:
         session.close()
 

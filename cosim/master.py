@@ -52,8 +52,9 @@ def make_participants(scenario, stack: ExitStack, processes: list[str], external
     out = {}
     session = None
     if remote:
-        from cosim.bus import Remote, open_session
+        from cosim.bus import Remote, open_session, scenario_id
 
+        identity = scenario_id(scenario)
         session = open_session(listen=endpoint)
         stack.callback(session.close)
     for name in ("body", "fmu"):
@@ -75,7 +76,7 @@ def make_participants(scenario, stack: ExitStack, processes: list[str], external
                    "--key", run_key, "--timeout", str(scenario.bus.timeout_s)]
             proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL)
             stack.callback(_reap, proc)
-        r = Remote(session, run_key, name, scenario.bus.timeout_s, endpoint)
+        r = Remote(session, run_key, name, scenario.bus.timeout_s, endpoint, process=proc, identity=identity)
         r.wait(proc)
         stack.callback(r.close)
         out[name] = r

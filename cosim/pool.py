@@ -3,6 +3,8 @@
 A trial goes to an idle worker as one zenoh query; its reply is the result. A worker that dies
 mid-trial finalises the query with no reply (zenoh notices the lost link): the trial goes to
 another worker. A trial whose reply is an error is recorded as failed, with the reason.
+A worker is used only after it answered a hello naming this run's key and scenario (a hash of the
+scenario file): one started for another scenario refuses, is logged and never gets a trial.
 """
 
 from __future__ import annotations
@@ -11,24 +13,48 @@ import json
 import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 
+from cosim import bus
 from cosim.bus import key
 from cosim.errors import RunError
 
 
 class Pool:
-    def __init__(self, session, run_key: str, timeout_s: float, trial_timeout_s: float, log=print):
+    def __init__(self, session, run_key: str, timeout_s: float, trial_timeout_s: float, log=print,
+                 identity: dict | None = None):
         self.session, self.run_key = session, run_key
         self.timeout, self.trial_timeout = timeout_s, trial_timeout_s
         self.log = log
+        self.identity = identity if identity is not None else bus.PROCESS_IDENTITY
         self.workers: list[str] = []
         self.lost: list[str] = []
+        self.refused: dict[str, str] = {}  # worker -> why it would not join
         self.reissued = 0
+        self._admitted: set[str] = set()
         self._exec = ThreadPoolExecutor(max_workers=64, thread_name_prefix="trial")
 
     def discover(self) -> list[str]:
-        """Workers alive now (their liveliness tokens), sorted for a deterministic assignment."""
+        """Workers alive now (their liveliness tokens) that accepted this run, sorted for a
+        deterministic assignment. A new one is sent a hello first (see _admit)."""
         replies = self.session.liveliness().get(key(self.run_key, "worker/*"), timeout=1.0)
-        return sorted(str(r.ok.key_expr) for r in replies if r.ok is not None)
+        alive = sorted(str(r.ok.key_expr) for r in replies if r.ok is not None)
+        return [w for w in alive if self._admit(w)]
+
+    def _admit(self, worker: str) -> bool:
+        if worker in self._admitted:
+            return True
+        if worker in self.refused:
+            return False
+        hello = {"op": "hello", "cosim": {"run_key": self.run_key, "scenario": self.identity}}
+        for r in self.session.get(worker, payload=b"J" + json.dumps(hello).encode(), timeout=min(self.timeout, 5.0)):
+            body = r.ok.payload.to_bytes() if r.ok is not None else b"E" + r.err.payload.to_bytes()
+            if body[:1] == b"O":
+                self._admitted.add(worker)
+                return True
+            why = body[1:].decode("utf-8", "replace")
+            self.refused[worker] = why
+            self.log(f"learner: {worker} refused this run and gets no trials: {why}")
+            return False
+        return False  # no answer yet (still starting, or gone): asked again at the next discovery
 
     def wait_for(self, n: int) -> None:
         deadline = time.monotonic() + self.timeout
@@ -38,8 +64,9 @@ class Pool:
                 return
             time.sleep(0.1)
         if not self.workers:
+            refused = "".join(f"; {w} refused: {why}" for w, why in self.refused.items())
             raise RunError(f"no trial worker joined the bus (key {key(self.run_key, 'worker/*')}) "
-                           f"within {self.timeout:g} s")
+                           f"within {self.timeout:g} s{refused}")
         self.log(f"learner: {len(self.workers)} of {n} workers joined; going on with them")
 
     def _ask(self, worker: str, payload: bytes) -> dict | None:

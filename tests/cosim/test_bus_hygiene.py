@@ -1,0 +1,270 @@
+"""Zenoh hygiene: participants start and stop cleanly, again and again, with no leaked sessions, threads
+or file descriptors and no hang at shutdown; a participant started for another run or scenario is
+refused with a clear message, and the master does not use it. Explicit loopback endpoints on free ports."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from cosim.bus import Refused, Remote, check_identity, open_session, scenario_id, serve
+from cosim.errors import RunError
+from cosim.master import free_endpoint
+from cosim.pool import Pool
+from cosim.scenario import load_scenario
+
+ROUNDS = 20
+
+
+def ep():
+    return free_endpoint("tcp/127.0.0.1:0")
+
+
+def usage():
+    """(native + Python threads, open file descriptors) of this process."""
+    return len(os.listdir("/proc/self/task")), len(os.listdir("/proc/self/fd"))
+
+
+@pytest.fixture(scope="module")
+def scenarios(tmp_path_factory):
+    """single_muscle (FMU host), its pymunk twin (body host), the 2D learning scenario with short trials (worker)."""
+    import yaml
+
+    from tests.cosim.conftest import ROOT, SCENARIOS
+
+    d = tmp_path_factory.mktemp("hygiene")
+
+    def make(base, name, **top):
+        data = yaml.safe_load((SCENARIOS / f"{base}.yaml").read_text())
+        data["body"]["model"] = str(ROOT / "body" / "models" / f"{data['body']['model']}.yaml")
+        if data.get("learning", {}).get("seeds"):
+            data["learning"]["seeds"] = str(ROOT / "body" / "models" / data["learning"]["seeds"])
+        for k, v in top.items():
+            node = data
+            *parents, last = k.split("__")
+            for p in parents:
+                node = node.setdefault(p, {})
+            node[last] = v
+        p = d / name
+        p.write_text(yaml.safe_dump(data))
+        return load_scenario(p)
+
+    return {
+        "fmu": make("single_muscle", "fmu.yaml", logging__rrd=False),
+        "body": make("single_muscle_2d", "body.yaml", logging__rrd=False),
+        "worker": make("reach_learning_2d", "learnA.yaml", duration=0.3, learning__config={"trial_max_s": 0.3},
+                       learning__presentations=2),
+        "other": make("reach_learning_2d", "learnB.yaml", duration=0.3, learning__config={"trial_max_s": 0.3},
+                      learning__presentations=3),
+    }
+
+
+def participant(kind, sc):
+    if kind == "fmu":
+        from cosim.fmu_host import FmuHost
+
+        return FmuHost(sc, ["flexor"])
+    if kind == "body":
+        from cosim.body_host import BodyHost
+
+        return BodyHost(sc)
+    from cosim.worker import Worker
+
+    return Worker(sc, "0")
+
+
+def job(sc):
+    from learner.loop import Learner
+
+    lrn = Learner(sc.learning.config, 6, 0)
+    action, _ = lrn.propose([0.4, 0.0, 1.0])
+    return {"target": [0.4, 0.0, 1.0], "action": action.to_dict()}
+
+
+def drive(kind, master, key, endpoint, sc, process=None):
+    """What a master does with one participant: join, init, a step (a trial for a worker), close."""
+    ident = scenario_id(sc)
+    if kind == "worker":
+        pool = Pool(master, key, 10.0 if process is None else 60.0, 60.0, log=lambda m: None, identity=ident)
+        try:
+            pool.wait_for(1)
+            [res] = pool.run([job(sc)])
+            assert not res["failed"] and res["steps"] == 100, res
+        finally:
+            pool.close()
+        return
+    r = Remote(master, key, kind, 10.0 if process is None else 60.0, endpoint, process=process, identity=ident)
+    try:
+        r.wait(process)
+        if kind == "fmu":
+            r.init({"L0": [0.3], "v0": [0.0]})
+            out = r.step(0, np.array([6.0, 0.3, 0.0]))
+        else:
+            info = r.init({})
+            out = r.step(0, np.zeros(len(info["muscles"])))
+        assert np.all(np.isfinite(out)) and out.size > 0
+    finally:
+        r.close()
+
+
+@pytest.mark.parametrize("kind", ["fmu", "body", "worker"])
+def test_start_and_stop_in_process_many_times(kind, scenarios):
+    """ROUNDS rounds: fresh sessions on a fresh port, the host's serve loop on a thread; after close the
+    loop returns within 2 s, both sessions close, and threads and file descriptors do not pile up."""
+    sc = scenarios[kind]
+    seen = []
+    for i in range(ROUNDS):
+        endpoint, key = ep(), f"hyg-{kind}-{i}"
+        master = open_session(listen=endpoint)
+        host = open_session(connect=endpoint)
+        p = participant(kind, sc)
+        errors = []
+
+        def loop():
+            try:
+                serve(p, host, key, 10.0, identity=scenario_id(sc))
+            except BaseException as e:  # pragma: no cover - reported below
+                errors.append(e)
+
+        t = threading.Thread(target=loop, daemon=True)
+        t.start()
+        try:
+            drive(kind, master, key, endpoint, sc)
+            t0 = time.monotonic()
+            t.join(timeout=5.0)
+            assert not t.is_alive(), f"round {i}: the {kind} serve loop did not return after close"
+            assert time.monotonic() - t0 < 2.0 and not errors, errors
+        finally:
+            host.close()
+            master.close()
+        seen.append(usage())
+    (t2, f2), (tn, fn) = seen[1], seen[-1]
+    assert tn - t2 <= 4 and fn - f2 <= 8, f"threads {t2} -> {tn}, fds {f2} -> {fn} over {ROUNDS} rounds"
+
+
+def test_real_processes_exit_promptly_when_told_to_close(scenarios, tmp_path):
+    """`cosim host fmu`, `cosim host body` and `cosim worker` as processes (started together): each joins,
+    works, is told to close, and exits with code 0 within a few seconds."""
+    py = [sys.executable, "-m", "cosim"]
+    runs = []
+    for kind in ("fmu", "body", "worker"):
+        sc, endpoint, key = scenarios[kind], ep(), f"hyg-proc-{kind}"
+        master = open_session(listen=endpoint)
+        cmd = (py + ["host", kind, str(sc.source)] if kind != "worker"
+               else py + ["worker", str(sc.source), "--id", "0"]) + ["--connect", endpoint, "--key", key]
+        proc = subprocess.Popen(cmd + ["--timeout", "60"], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        runs.append((kind, sc, endpoint, key, master, proc))
+    try:
+        for kind, sc, endpoint, key, master, proc in runs:
+            drive(kind, master, key, endpoint, sc, process=proc)
+            t0 = time.monotonic()
+            code = proc.wait(timeout=10)
+            took = time.monotonic() - t0
+            err = proc.stderr.read()
+            assert code == 0 and "Traceback" not in err, (kind, code, err)
+            assert took < 5.0, f"{kind} took {took:.1f} s to exit after close"
+    finally:
+        for *_, master, proc in runs:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+            master.close()
+
+
+# ------------------------------------------------------------------ another run, another scenario
+
+def test_check_identity():
+    a = {"name": "x", "file": "a.yaml", "sha256": "1" * 16}
+    b = {"name": "x", "file": "b.yaml", "sha256": "2" * 16}
+    check_identity("fmu", "k", a, None)  # a master that does not say
+    check_identity("fmu", "k", a, {"run_key": "k", "scenario": dict(a)})
+    with pytest.raises(Refused, match="run key is 'other'"):
+        check_identity("fmu", "k", a, {"run_key": "other", "scenario": a})
+    with pytest.raises(Refused, match=r"master runs scenario 'x' \(b.yaml.*started for 'x' \(a.yaml"):
+        check_identity("fmu", "k", a, {"run_key": "k", "scenario": b})
+
+
+def test_host_of_another_scenario_refuses_the_master(scenarios):
+    """An FMU host started for scenario A, a master running B under the same key: init is refused,
+    the master gets the host's reason, and the host's serve loop stops with it."""
+    endpoint, key = ep(), "hyg-refuse-host"
+    master, host = open_session(listen=endpoint), open_session(connect=endpoint)
+    p = participant("fmu", scenarios["fmu"])
+    got = []
+    t = threading.Thread(target=lambda: got.append(_serve_catch(p, host, key, scenario_id(scenarios["fmu"]))),
+                         daemon=True)
+    t.start()
+    try:
+        r = Remote(master, key, "fmu", 5.0, endpoint, identity=scenario_id(scenarios["other"]))
+        r.wait()
+        with pytest.raises(RunError, match=r"fmu: refused to join run 'hyg-refuse-host'.*learnB.yaml.*fmu.yaml"):
+            r.init({"L0": [0.3], "v0": [0.0]})
+        t.join(timeout=5)
+        assert not t.is_alive() and isinstance(got[0], Refused)
+        assert p.instances == {}  # it never initialised for the wrong scenario
+    finally:
+        host.close()
+        master.close()
+
+
+def _serve_catch(p, session, key, ident):
+    try:
+        serve(p, session, key, 5.0, identity=ident)
+    except BaseException as e:
+        return e
+    return None
+
+
+def test_worker_of_another_scenario_is_refused_and_not_used(scenarios):
+    """A `cosim worker` for scenario A joins the bus of a learner of scenario B (same key): the hello is
+    refused, the learner logs it and never gives it a trial (no worker joined: a clear error), and
+    the worker exits with code 1 and the reason."""
+    a, b = scenarios["worker"], scenarios["other"]
+    endpoint, key = ep(), "hyg-refuse-worker"
+    master = open_session(listen=endpoint)
+    proc = subprocess.Popen([sys.executable, "-m", "cosim", "worker", str(a.source), "--connect", endpoint,
+                             "--key", key, "--id", "7", "--timeout", "60"],
+                            stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    logs = []
+    try:
+        pool = Pool(master, key, 8.0, 30.0, log=logs.append, identity=scenario_id(b))
+        with pytest.raises(RunError, match=r"no trial worker joined.*worker/7 refused: .*refused to join"):
+            pool.wait_for(1)
+        assert list(pool.refused) == [f"cosim/{key}/worker/7"] and pool.workers == []
+        assert any("refused this run" in m and "learnA.yaml" in m for m in logs), logs
+        assert pool.run([]) == []  # nothing to run: and it never asked the refused worker
+        pool.close()
+        code = proc.wait(timeout=10)
+        err = proc.stderr.read()
+        assert code == 1 and "refused to join" in err and "learnB.yaml" in err and "Traceback" not in err, err
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        master.close()
+
+
+def test_worker_on_another_run_key_is_not_seen(scenarios):
+    """Other runs' key spaces are not mixed in: a worker serving key A is invisible to a learner on key B."""
+    endpoint = ep()
+    master, host = open_session(listen=endpoint), open_session(connect=endpoint)
+    w = participant("worker", scenarios["worker"])
+    t = threading.Thread(target=_serve_catch, args=(w, host, "run-A", scenario_id(scenarios["worker"])), daemon=True)
+    t.start()
+    try:
+        seen_a = Pool(master, "run-A", 5.0, 30.0, log=lambda m: None, identity=scenario_id(scenarios["worker"]))
+        seen_a.wait_for(1)
+        assert seen_a.workers == seen_a.discover() == ["cosim/run-A/worker/0"]
+        assert Pool(master, "run-B", 5.0, 30.0, log=lambda m: None).discover() == []
+        seen_a.close()
+        t.join(timeout=5)
+        assert not t.is_alive()
+    finally:
+        host.close()
+        master.close()
