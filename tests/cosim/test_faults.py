@@ -1,0 +1,157 @@
+"""Faults during runs: a split-mode participant killed mid-run is reported at once (who, how it died),
+a trial whose physics goes non-finite is recorded as failed with its reason while the learning run goes
+on, and workers whose learner was killed exit by themselves within their timeout."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cosim.master import free_endpoint
+from cosim.scenario import load_scenario
+
+
+def _children(pid: int) -> list[int]:
+    try:
+        return [int(x) for x in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    except OSError:
+        return []
+
+
+def _cmdline(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode()
+    except OSError:
+        return ""
+
+
+@pytest.mark.parametrize("role", ["fmu", "body"])
+def test_killed_split_participant_is_reported_quickly(role, scenario_file, tmp_path):
+    """`cosim run --split fmu` (or body): SIGKILL the child mid-run. The master stops within a few
+    seconds (far below bus.timeout_s = 30 s) with exit 1 and one line naming the participant, its
+    process and the signal; summary.json says failed after some steps."""
+    path = scenario_file("single_muscle_2d", duration=120.0, bus__timeout_s=30.0, logging__rrd=False)
+    master = subprocess.Popen([sys.executable, "-m", "cosim", "run", str(path), "--out", str(tmp_path),
+                               "--split", role, "--no-progress"], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                              text=True)
+    try:
+        deadline = time.monotonic() + 60
+        child = None
+        while time.monotonic() < deadline and child is None:
+            if (tmp_path / "summary.json").exists():  # written once both participants are initialised
+                child = next((c for c in _children(master.pid) if f"host {role}" in _cmdline(c)), None)
+            time.sleep(0.1)
+        assert child is not None, "the split participant never started"
+        time.sleep(1.0)  # well into the step loop
+        import os
+
+        os.kill(child, signal.SIGKILL)
+        t0 = time.monotonic()
+        err = master.communicate(timeout=60)[1]
+        took = time.monotonic() - t0
+    finally:
+        if master.poll() is None:
+            master.kill()
+            master.wait()
+    assert master.returncode == 1, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert f"participant '{role}' (process {child}) was killed by signal 9 during step" in lines[0], err
+    assert took < 8.0, f"reported after {took:.1f} s"
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["status"] == "failed" and s["steps"] > 0 and f"participant '{role}'" in s["error"]
+
+
+class LocalPool:
+    """The Pool's interface over TrialRunners in this process; chosen trials (by their running number)
+    go to a runner whose motor integrator is unstable (internal step 3 ms): its RK4 blows up to a
+    non-finite state, deterministically, and doStep fails."""
+
+    def __init__(self, good, bad, bad_trials):
+        from learner.action import Action
+
+        self.Action, self.good, self.bad, self.bad_trials = Action, good, bad, set(bad_trials)
+        self.lost, self.reissued, self.count = [], 0, 0
+
+    def run(self, jobs):
+        out = []
+        for job in jobs:
+            runner = self.bad if self.count in self.bad_trials else self.good
+            self.count += 1
+            r = runner.run(job["target"], self.Action.from_dict(job["action"]))
+            out.append({**r, "worker": "local/bad" if runner is self.bad else "local/good"})
+        return out
+
+
+def test_a_trial_whose_physics_blows_up_is_recorded_and_the_run_goes_on(scenario_file, tmp_path):
+    from cosim.learner_proc import LearningRun
+    from cosim.trial import TrialRunner
+
+    def short(**changes):
+        return load_scenario(scenario_file("reach_learning_2d", learning__presentations=2, duration=1.5,
+                                           learning__config={"trial_max_s": 1.5}, **changes))
+
+    sc = short()
+    bad = TrialRunner(short(name="bad.yaml", muscles__parameters={"gearbox": {"N": 53, "eta": 0.6},
+                                                                  "cable": {"k": 5000, "c": 20},
+                                                                  "motor": {"h_int": 0.003}}))
+    pool = LocalPool(TrialRunner(sc), bad, bad_trials=[3, 31])  # a seed trial and the first learning proposal
+    s = LearningRun(sc, tmp_path, pool, progress=False).run()
+    assert s["status"] == "completed" and s["presentations"] == 2
+    rows = [json.loads(x) for x in (tmp_path / "trials.jsonl").read_text().splitlines()]
+    failed = [k for k, r in enumerate(rows) if r["failed"]]
+    assert failed == [3, 31] and s["failed_trials"] == 2 and s["trials"] == len(rows) == pool.count
+    for k in failed:
+        r = rows[k]
+        assert r["worker"] == "local/bad" and "fmi2DoStep" in r["reason"] and ".motor" in r["reason"], r
+        assert r["outcome"] == "none" and r["steps"] == 0
+    ok = [r for r in rows if not r["failed"]]
+    assert all(np.all(np.isfinite(r["hand_path"])) and np.isfinite(r["reward"]) for r in ok)
+    assert all(r["reason"] is None for r in ok)
+    assert json.loads((tmp_path / "store.json").read_text())  # the store is written and valid JSON
+
+
+def test_workers_exit_by_themselves_when_the_learner_is_killed(scenario_file, tmp_path):
+    """SIGKILL the learner mid-run: each worker notices the silence and exits (code 1, one line saying
+    the master went silent) within its --timeout (4 s) plus the trial it may be finishing."""
+    path = scenario_file("reach_learning_2d", learning__presentations=200, duration=1.5,
+                         learning__config={"trial_max_s": 1.5})
+    endpoint, key = free_endpoint("tcp/127.0.0.1:0"), "faults-learner-killed"
+    py = [sys.executable, "-m", "cosim"]
+    workers = [subprocess.Popen(py + ["worker", str(path), "--connect", endpoint, "--key", key, "--id", str(i),
+                                      "--timeout", "4"], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+               for i in range(2)]
+    learner = subprocess.Popen(py + ["learner", str(path), "--out", str(tmp_path), "--listen", endpoint, "--key", key,
+                                     "--workers", "2", "--no-progress"], stdin=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 90
+        done = 0
+        while time.monotonic() < deadline and done < 2:
+            try:
+                done = json.loads((tmp_path / "checkpoint.json").read_text())["presentations_done"]
+            except (OSError, ValueError, KeyError):
+                pass
+            time.sleep(0.05)
+        assert done >= 2, "the learning run did not get going"
+        learner.send_signal(signal.SIGKILL)
+        learner.wait()
+        t0 = time.monotonic()
+        for w in workers:
+            err = w.communicate(timeout=30)[1]
+            assert w.returncode == 1, err
+            assert "the master went silent for 4 s" in err and "Traceback" not in err, err
+        took = time.monotonic() - t0
+        assert took < 4.0 + 6.0, f"workers exited {took:.1f} s after the learner died"
+    finally:
+        for p in workers + [learner]:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
