@@ -1,8 +1,15 @@
-"""Real-time factor of a torso run at a 3 ms step, in one process and with the FMU host split off.
+"""Real-time factor of a torso run at a 3 ms step, in one process and with the FMU host split off,
+and where the time of a step goes.
 
-Runs the same scenario twice in one invocation (side by side, so the ratio is meaningful on a
-shared machine): all participants in one process, then the FMU host in its own process over
-zenoh tcp loopback. Prints a table; `--json FILE` writes `rtf_in_process`, `rtf_split`.
+Runs the same scenario side by side in one invocation (so the ratios are meaningful on a shared
+machine): all participants in one process, then the FMU host in its own process over zenoh tcp
+loopback; then once more in one process with timers around each part of a step (FMUs, body
+kinematics, muscle paths, applying the muscle forces, DART's world.step, task trackers, the
+rerun log, the master's own loop). `--reference` does all of it twice: with the compiled path
+kernel (body/src/paths.c: forward kinematics, paths, J^T forces; the default) and with the numpy
+reference (`body.paths.COMPILED = False`: DART's per-bone readings, numpy paths, per-bone
+external forces), i.e. before/after. Prints tables; `--json FILE` writes `rtf_in_process`,
+`rtf_split`, `breakdown_us` (and the same under `reference` with `--reference`).
 """
 
 from __future__ import annotations
@@ -11,19 +18,112 @@ import argparse
 import json
 import sys
 import tempfile
+import time
+from contextlib import contextmanager
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+import body.paths  # noqa: E402
 from cosim.master import run  # noqa: E402
 from cosim.scenario import load_scenario  # noqa: E402
+
+PARTS = ["fmus", "kinematics", "muscle paths", "apply forces", "DART world.step", "task trackers",
+         "body host rest", "rrd logging", "master loop rest"]
+
+
+class _Timers:
+    def __init__(self):
+        self.s = dict.fromkeys(PARTS, 0.0)
+
+    def wrap(self, fn, part):
+        s = self.s
+
+        def timed(*a, **k):
+            t0 = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                s[part] += time.perf_counter() - t0
+        return timed
+
+
+class _World:
+    """A dartpy World whose step() is timed (everything else passes through)."""
+
+    def __init__(self, world, timers):
+        self._w, self.step = world, timers.wrap(world.step, "DART world.step")
+
+    def __getattr__(self, name):
+        return getattr(self._w, name)
+
+
+@contextmanager
+def _instrumented(timers: _Timers):
+    """Timers around each part of a step, for one run (class attributes patched, then restored)."""
+    from cosim import body_host, fmu_host, rrdlog
+    from body import cpaths, dart_body, paths
+
+    patches = [(fmu_host.FmuHost, "step", "fmus"), (dart_body.DartBody, "kinematics", "kinematics"),
+               (paths.MusclePaths, "evaluate", "muscle paths"), (paths.MusclePaths, "wrench", "muscle paths"),
+               (paths.MusclePaths, "draw_points", "muscle paths"), (cpaths.Kernel, "joint_forces", "apply forces"),
+               (dart_body.DartBody, "_apply_and_advance", "_apply"), (dart_body.DartBody, "observe", "task trackers"),
+               (body_host.BodyHost, "step", "_body"), (rrdlog.RrdLogger, "on_step", "rrd logging")]
+    saved = [(cls, name, cls.__dict__[name]) for cls, name, _ in patches]
+    extra = {"_apply": 0.0, "_body": 0.0}
+    timers.s.update(extra)
+    for cls, name, part in patches:
+        setattr(cls, name, timers.wrap(cls.__dict__[name], part))
+    init = body_host.BodyHost.__init__
+
+    def host_init(self, *a, **k):
+        init(self, *a, **k)
+        if hasattr(self.body, "world"):
+            self.body.world = _World(self.body.world, timers)
+    body_host.BodyHost.__init__ = host_init
+    try:
+        yield
+    finally:
+        body_host.BodyHost.__init__ = init
+        for cls, name, fn in saved:
+            setattr(cls, name, fn)
+
+
+def _breakdown(timers: _Timers, summary: dict) -> dict:
+    s, n = dict(timers.s), summary["steps"]
+    apply, host = s.pop("_apply"), s.pop("_body")
+    # the wrappers nest: apply = J^T + setForces (or the per-bone loop) + world.step
+    s["apply forces"] = apply - s["DART world.step"]
+    inner = s["kinematics"] + s["muscle paths"] + apply + s["task trackers"]
+    s["body host rest"] = host - inner
+    s["master loop rest"] = summary["loop_wall_time_s"] - host - s["fmus"] - s["rrd logging"]
+    out = {k: s[k] / n * 1e6 for k in PARTS}
+    out["total"] = summary["loop_wall_time_s"] / n * 1e6
+    return out
+
+
+def measure(sc, steps: int) -> dict:
+    out: dict = {}
+    for label, procs in (("in_process", []), ("split", ["fmu"])):
+        with tempfile.TemporaryDirectory() as d:
+            s = run(sc, Path(d), processes=procs, progress=False, rrd=False)
+        out[f"rtf_{label}"] = s["real_time_factor"]
+        out[f"loop_rtf_{label}"] = steps * sc.step / s["loop_wall_time_s"]
+        out[f"participants_{label}"] = s["participant_wall_time_s"]
+        out[f"metrics_{label}"] = s.get("metrics", {})
+    timers = _Timers()
+    with _instrumented(timers), tempfile.TemporaryDirectory() as d:
+        s = run(sc, Path(d), processes=[], progress=False, rrd=True)
+    out["breakdown_us"] = _breakdown(timers, s)
+    return out
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--scenario", default=str(ROOT / "scenarios" / "torso_reach_scripted.yaml"))
     ap.add_argument("--duration", type=float, default=3.0, help="simulated seconds per run")
+    ap.add_argument("--reference", action="store_true", help="also run the numpy reference (before/after)")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
     path = Path(args.scenario)
@@ -33,18 +133,24 @@ def main() -> None:
     steps = int(round(args.duration / sc.step))
     sc = sc.model_copy(update={"duration": steps * sc.step})
     out = {"scenario": sc.name, "step_s": sc.step, "sim_time_s": steps * sc.step}
-    rows = []
-    for label, procs in (("in_process", []), ("split", ["fmu"])):
-        with tempfile.TemporaryDirectory() as d:
-            s = run(sc, Path(d), processes=procs, progress=False, rrd=False)
-        out[f"rtf_{label}"] = s["real_time_factor"]
-        out[f"participants_{label}"] = s["participant_wall_time_s"]
-        rows.append((label, s["real_time_factor"], s["participant_wall_time_s"]))
-    print(f"{sc.name}: {steps} steps of {sc.step * 1e3:g} ms ({sc.body.engine}, {s['body']['dofs']} DOF, "
-          f"{s['body']['muscles']} muscles)")
-    print(f"{'mode':<12}{'x real time':>12}   wall per participant (s)")
-    for label, rtf, parts in rows:
-        print(f"{label:<12}{rtf:>12.2f}   " + ", ".join(f"{k} {v:.2f}" for k, v in parts.items()))
+    modes = [("compiled", True)] + ([("reference", False)] if args.reference else [])
+    res = {}
+    try:
+        for label, compiled in modes:
+            body.paths.COMPILED = compiled
+            res[label] = measure(sc, steps)
+    finally:
+        body.paths.COMPILED = True
+    out.update(res["compiled"])
+    if "reference" in res:
+        out["reference"] = res["reference"]
+    print(f"{sc.name}: {steps} steps of {sc.step * 1e3:g} ms ({sc.body.engine})")
+    print(f"{'':<22}" + "".join(f"{m:>14}" for m in res))
+    for key in ("rtf_in_process", "rtf_split", "loop_rtf_in_process", "loop_rtf_split"):
+        print(f"{key:<22}" + "".join(f"{res[m][key]:>14.2f}" for m in res))
+    print("µs per step (in process, rrd on):")
+    for part in PARTS + ["total"]:
+        print(f"  {part:<20}" + "".join(f"{res[m]['breakdown_us'][part]:>14.1f}" for m in res))
     if args.json:
         args.json.write_text(json.dumps(out, indent=2) + "\n")
 

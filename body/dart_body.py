@@ -65,6 +65,7 @@ class DartBody(Body):
             self._add_target(target, target.place(seed))
         self._q0 = self.skel.getPositions().copy()
         self._time_step = None
+        self._shape_names: dict = {}  # for contacts()
         self._kin = None
         self.joint_forces = True  # muscle wrenches as one J^T generalized force (compiled paths only)
         if self.paths.kernel is not None and self.paths.kernel.n_dofs != self.skel.getNumDofs():
@@ -220,10 +221,18 @@ class DartBody(Body):
     def contacts(self) -> list[tuple[str, str]]:
         """Pairs of body-node names in contact after the last step."""
         out = []
+        names = self._shape_names  # shape -> bone name: getName() costs ~7 µs a call in dartpy
         for c in self.world.getLastCollisionResult().getContacts():
-            a = c.collisionObject1.getShapeFrame().getName().split("/")[0]
-            b = c.collisionObject2.getShapeFrame().getName().split("/")[0]
-            out.append((a, b))
+            pair = []
+            for obj in (c.collisionObject1, c.collisionObject2):
+                shape = obj.getShape()  # a shared_ptr: holding it is safe, and hands back the same object
+                name = names.get(shape)
+                if name is None:
+                    if len(names) > 256:  # shapes not handed back as the same objects: don't grow
+                        names.clear()
+                    name = names[shape] = obj.getShapeFrame().getName().split("/")[0]
+                pair.append(name)
+            out.append((pair[0], pair[1]))
         return out
 
     def bone_velocity(self, i: int) -> np.ndarray:
