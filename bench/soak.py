@@ -1,0 +1,167 @@
+"""Soak: a long learning run of the 2D scenario on one worker, watching the processes' memory.
+
+Runs the learner and one trial worker as processes (as `cosim run` does), about N trials in all (every
+presentation is two trials, a proposal and its reappraisal: the scenario's 30 seed presentations, then
+enough learning presentations), and samples the
+resident set size (VmRSS from /proc/<pid>/status) of both every --sample-s seconds together with the
+number of trials written so far. Reports, per process, the RSS once 10 % of the trials are done and at
+the end of the trials, and their ratio (growth), and the peak (which includes the learner's figures at exit); plus trials, failed trials, trials per second and exit codes.
+
+    python bench/soak.py                      # 2000 trials
+    python bench/soak.py --trials 100 --json soak.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+SEED_PRESENTATIONS = 30  # planar_arm.seeds.yaml: 10 designed + 20 variations
+TRIALS_PER_PRESENTATION = 2  # a proposal and its reappraisal
+
+
+def rss_mb(pid: int) -> float | None:
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        return None
+    return None
+
+
+def scenario_for(src: Path, trials: int, trial_max_s: float | None, out: Path) -> Path:
+    data = yaml.safe_load(src.read_text())
+    learning = data.setdefault("learning", {})
+    learning["presentations"] = max(1, math.ceil(trials / TRIALS_PER_PRESENTATION) - SEED_PRESENTATIONS)
+    learning["replays"] = 0
+    learning["workers"] = 1
+    if trial_max_s is not None:
+        learning.setdefault("config", {})["trial_max_s"] = trial_max_s
+        data["duration"] = trial_max_s
+    seeds = learning.get("seeds")
+    if seeds and not Path(seeds).is_absolute():
+        for base in (src.parent, ROOT / "body" / "models"):
+            if (base / seeds).is_file():
+                learning["seeds"] = str((base / seeds).resolve())
+                break
+    model = data["body"]["model"]
+    if ("/" in model or model.endswith(".yaml")) and not Path(model).is_absolute():
+        data["body"]["model"] = str((src.parent / model).resolve())
+    path = out / "soak_scenario.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+class LineCounter:
+    def __init__(self, path: Path):
+        self.path, self.offset, self.n = path, 0, 0
+
+    def __call__(self) -> int:
+        try:
+            with self.path.open("rb") as f:
+                f.seek(self.offset)
+                chunk = f.read()
+        except OSError:
+            return self.n
+        self.n += chunk.count(b"\n")
+        self.offset += len(chunk)
+        return self.n
+
+
+def soak(trials: int, scenario: Path, trial_max_s: float | None, sample_s: float, out: Path) -> dict:
+    from cosim.master import free_endpoint
+
+    out.mkdir(parents=True, exist_ok=True)
+    path = scenario_for(scenario, trials, trial_max_s, out)
+    endpoint, key = free_endpoint("tcp/127.0.0.1:0"), f"soak-{int(time.time())}"
+    py = [sys.executable, "-m", "cosim"]
+    t0 = time.perf_counter()
+    worker = subprocess.Popen(py + ["worker", str(path), "--connect", endpoint, "--key", key, "--id", "0"],
+                              stdin=subprocess.DEVNULL)
+    learner = subprocess.Popen(py + ["learner", str(path), "--out", str(out / "run"), "--listen", endpoint,
+                                     "--key", key, "--workers", "1", "--no-progress"], stdin=subprocess.DEVNULL)
+    count = LineCounter(out / "run" / "trials.jsonl")
+    samples: list[dict] = []
+    try:
+        while learner.poll() is None:
+            r_l, r_w = rss_mb(learner.pid), rss_mb(worker.pid)
+            if r_l is not None and r_w is not None:
+                samples.append({"t_s": time.perf_counter() - t0, "trials": count(), "learner_mb": r_l, "worker_mb": r_w})
+            time.sleep(sample_s)
+    finally:
+        try:
+            worker.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            worker.kill()
+            worker.wait()
+        if learner.poll() is None:
+            learner.kill()
+            learner.wait()
+    wall = time.perf_counter() - t0
+    done = count()
+    summary_path = out / "run" / "summary.json"
+    s = json.loads(summary_path.read_text()) if summary_path.is_file() else {}
+    total = s.get("trials", done)
+    at10 = next((x for x in samples if x["trials"] >= 0.1 * total), samples[0] if samples else None)
+    # the end: the last sample while trials were still being written (after it come the learner's
+    # figures and rrd, then the processes' teardown, when RSS means nothing)
+    last = next((x for x in reversed(samples) if x["trials"] < total), samples[-1] if samples else None)
+
+    def figures(proc: str) -> dict:
+        if at10 is None or last is None:
+            return {}
+        a, b = at10[f"{proc}_mb"], last[f"{proc}_mb"]
+        return {"rss_mb_at_10pct": round(a, 1), "rss_mb_end": round(b, 1),
+                "rss_mb_peak": round(max(x[f"{proc}_mb"] for x in samples), 1), "growth_ratio": round(b / a, 4)}
+
+    return {
+        "trials_requested": trials, "trials": total, "errors": s.get("failed_trials"),
+        "learner_exit": learner.returncode, "worker_exit": worker.returncode, "status": s.get("status", "no summary"),
+        "presentations": s.get("presentations"), "wall_s": round(wall, 1),
+        "trials_per_s": round(total / wall, 2) if wall > 0 else None,
+        "sample_at_10pct": at10, "sample_end": last, "samples": len(samples),
+        "learner": figures("learner"), "worker": figures("worker"),
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--trials", type=int, default=2000, help="Trials in all (default 2000).")
+    ap.add_argument("--scenario", type=Path, default=ROOT / "scenarios" / "reach_learning_2d.yaml")
+    ap.add_argument("--trial-max-s", type=float, default=None, help="Shorter trials (default: the scenario's).")
+    ap.add_argument("--sample-s", type=float, default=0.5, help="Seconds between memory samples.")
+    ap.add_argument("--out", type=Path, default=None, help="Folder for the run (default: a temporary one).")
+    ap.add_argument("--json", type=Path, default=None, help="Also write the figures to this JSON file.")
+    a = ap.parse_args()
+    if a.out is None:
+        with tempfile.TemporaryDirectory(prefix="soak-") as d:
+            r = soak(a.trials, a.scenario, a.trial_max_s, a.sample_s, Path(d))
+    else:
+        r = soak(a.trials, a.scenario, a.trial_max_s, a.sample_s, a.out)
+    print(f"soak: {r['trials']} trials ({r['errors']} failed), status {r['status']}, exits learner {r['learner_exit']} "
+          f"worker {r['worker_exit']}, {r['wall_s']} s, {r['trials_per_s']} trials/s")
+    print(f"{'process':8} {'rss@10% MB':>11} {'rss end MB':>11} {'peak MB':>8} {'growth':>7}")
+    for proc in ("learner", "worker"):
+        f = r[proc]
+        if f:
+            print(f"{proc:8} {f['rss_mb_at_10pct']:>11.1f} {f['rss_mb_end']:>11.1f} {f['rss_mb_peak']:>8.1f} "
+                  f"{f['growth_ratio']:>7.3f}")
+    if a.json:
+        a.json.write_text(json.dumps(r, indent=2) + "\n")
+    sys.exit(0 if r["learner_exit"] == 0 and r["status"] == "completed" else 1)
+
+
+if __name__ == "__main__":
+    main()
