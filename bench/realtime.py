@@ -34,18 +34,25 @@ PARTS = ["fmus", "kinematics", "muscle paths", "apply forces", "DART world.step"
 
 
 class _Timers:
+    """Exclusive times per part: a timed call inside another is taken out of the outer one's part."""
+
     def __init__(self):
         self.s = dict.fromkeys(PARTS, 0.0)
+        self._stack: list[float] = []  # time spent in nested timed calls, per open call
 
     def wrap(self, fn, part):
-        s = self.s
+        s, stack = self.s, self._stack
 
         def timed(*a, **k):
+            stack.append(0.0)
             t0 = time.perf_counter()
             try:
                 return fn(*a, **k)
             finally:
-                s[part] += time.perf_counter() - t0
+                dt = time.perf_counter() - t0
+                s[part] += dt - stack.pop()
+                if stack:
+                    stack[-1] += dt
         return timed
 
 
@@ -63,16 +70,15 @@ class _World:
 def _instrumented(timers: _Timers):
     """Timers around each part of a step, for one run (class attributes patched, then restored)."""
     from cosim import body_host, fmu_host, rrdlog
-    from body import cpaths, dart_body, paths
+    from body import dart_body, paths
 
     patches = [(fmu_host.FmuHost, "step", "fmus"), (dart_body.DartBody, "kinematics", "kinematics"),
                (paths.MusclePaths, "evaluate", "muscle paths"), (paths.MusclePaths, "wrench", "muscle paths"),
-               (paths.MusclePaths, "draw_points", "muscle paths"), (cpaths.Kernel, "joint_forces", "apply forces"),
-               (dart_body.DartBody, "_apply_and_advance", "_apply"), (dart_body.DartBody, "observe", "task trackers"),
-               (body_host.BodyHost, "step", "_body"), (rrdlog.RrdLogger, "on_step", "rrd logging")]
+               (paths.MusclePaths, "draw_points", "muscle paths"), (dart_body.DartBody, "_pull", "apply forces"),
+               (dart_body.DartBody, "_apply_and_advance", "apply forces"),
+               (dart_body.DartBody, "observe", "task trackers"), (body_host.BodyHost, "step", "body host rest"),
+               (rrdlog.RrdLogger, "on_step", "rrd logging")]
     saved = [(cls, name, cls.__dict__[name]) for cls, name, _ in patches]
-    extra = {"_apply": 0.0, "_body": 0.0}
-    timers.s.update(extra)
     for cls, name, part in patches:
         setattr(cls, name, timers.wrap(cls.__dict__[name], part))
     init = body_host.BodyHost.__init__
@@ -91,31 +97,32 @@ def _instrumented(timers: _Timers):
 
 
 def _breakdown(timers: _Timers, summary: dict) -> dict:
-    s, n = dict(timers.s), summary["steps"]
-    apply, host = s.pop("_apply"), s.pop("_body")
-    # the wrappers nest: apply = J^T + setForces (or the per-bone loop) + world.step
-    s["apply forces"] = apply - s["DART world.step"]
-    inner = s["kinematics"] + s["muscle paths"] + apply + s["task trackers"]
-    s["body host rest"] = host - inner
-    s["master loop rest"] = summary["loop_wall_time_s"] - host - s["fmus"] - s["rrd logging"]
+    s, n = timers.s, summary["steps"]
+    inner = sum(v for k, v in s.items() if k != "master loop rest")
+    s["master loop rest"] = summary["loop_wall_time_s"] - inner
     out = {k: s[k] / n * 1e6 for k in PARTS}
     out["total"] = summary["loop_wall_time_s"] / n * 1e6
     return out
 
 
-def measure(sc, steps: int) -> dict:
+def measure(sc, steps: int, repeat: int = 1) -> dict:
+    """Best of `repeat` runs: the highest real-time factors, per part the lowest time per step
+    (a shared machine preempts runs now and then: one 100 ms pause is 100 µs a step over 1000)."""
     out: dict = {}
-    for label, procs in (("in_process", []), ("split", ["fmu"])):
-        with tempfile.TemporaryDirectory() as d:
-            s = run(sc, Path(d), processes=procs, progress=False, rrd=False)
-        out[f"rtf_{label}"] = s["real_time_factor"]
-        out[f"loop_rtf_{label}"] = steps * sc.step / s["loop_wall_time_s"]
-        out[f"participants_{label}"] = s["participant_wall_time_s"]
-        out[f"metrics_{label}"] = s.get("metrics", {})
-    timers = _Timers()
-    with _instrumented(timers), tempfile.TemporaryDirectory() as d:
-        s = run(sc, Path(d), processes=[], progress=False, rrd=True)
-    out["breakdown_us"] = _breakdown(timers, s)
+    for _ in range(repeat):
+        for label, procs in (("in_process", []), ("split", ["fmu"])):
+            with tempfile.TemporaryDirectory() as d:
+                s = run(sc, Path(d), processes=procs, progress=False, rrd=False)
+            if s["real_time_factor"] > out.get(f"rtf_{label}", 0.0):
+                out[f"rtf_{label}"] = s["real_time_factor"]
+                out[f"loop_rtf_{label}"] = steps * sc.step / s["loop_wall_time_s"]
+                out[f"participants_{label}"] = s["participant_wall_time_s"]
+                out[f"metrics_{label}"] = s.get("metrics", {})
+        timers = _Timers()
+        with _instrumented(timers), tempfile.TemporaryDirectory() as d:
+            s = run(sc, Path(d), processes=[], progress=False, rrd=True)
+        b = _breakdown(timers, s)
+        out["breakdown_us"] = {k: min(v, out.get("breakdown_us", b)[k]) for k, v in b.items()}
     return out
 
 
@@ -124,6 +131,7 @@ def main() -> None:
     ap.add_argument("--scenario", default=str(ROOT / "scenarios" / "torso_reach_scripted.yaml"))
     ap.add_argument("--duration", type=float, default=3.0, help="simulated seconds per run")
     ap.add_argument("--reference", action="store_true", help="also run the numpy reference (before/after)")
+    ap.add_argument("--repeat", type=int, default=1, help="runs per mode; the best of them is reported")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
     path = Path(args.scenario)
@@ -132,13 +140,13 @@ def main() -> None:
     sc = load_scenario(path)
     steps = int(round(args.duration / sc.step))
     sc = sc.model_copy(update={"duration": steps * sc.step})
-    out = {"scenario": sc.name, "step_s": sc.step, "sim_time_s": steps * sc.step}
+    out = {"scenario": sc.name, "step_s": sc.step, "sim_time_s": steps * sc.step, "repeat": args.repeat}
     modes = [("compiled", True)] + ([("reference", False)] if args.reference else [])
     res = {}
     try:
         for label, compiled in modes:
             body.paths.COMPILED = compiled
-            res[label] = measure(sc, steps)
+            res[label] = measure(sc, steps, args.repeat)
     finally:
         body.paths.COMPILED = True
     out.update(res["compiled"])
@@ -148,7 +156,7 @@ def main() -> None:
     print(f"{'':<22}" + "".join(f"{m:>14}" for m in res))
     for key in ("rtf_in_process", "rtf_split", "loop_rtf_in_process", "loop_rtf_split"):
         print(f"{key:<22}" + "".join(f"{res[m][key]:>14.2f}" for m in res))
-    print("µs per step (in process, rrd on):")
+    print("µs per step (in process, rrd on; each part and the total: the best of the runs):")
     for part in PARTS + ["total"]:
         print(f"  {part:<20}" + "".join(f"{res[m]['breakdown_us'][part]:>14.1f}" for m in res))
     if args.json:

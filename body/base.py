@@ -68,10 +68,14 @@ class Body(ABC):
 
     def step(self, tension: np.ndarray, h: float) -> None:
         """Pull every muscle with its tension (N) for one step."""
-        force, torque = self.paths.wrench(np.asarray(tension, dtype=float), self.path_state())
-        self._apply_and_advance(force, torque, h)
+        self._pull(np.asarray(tension, dtype=float), self.path_state(), h)
         self._state = None
         self.observe(h)
+
+    def _pull(self, tension: np.ndarray, state: PathState, h: float) -> None:
+        """Apply the muscles' pull for one step and advance (a backend may do it its own way)."""
+        force, torque = self.paths.wrench(tension, state)
+        self._apply_and_advance(force, torque, h)
 
     def observe(self, h: float) -> None:
         """Called after every step: task trackers (head drift, hand-target distance) update here."""

@@ -69,7 +69,7 @@ def library() -> ctypes.CDLL:
             lib = ctypes.CDLL(str(library_path()))
             vp = c_void_p
             for fn, args in (("cp_fk", [vp] * 7), ("cp_evaluate", [vp] * 6), ("cp_wrench", [vp] * 5),
-                             ("cp_joint_forces", [vp] * 6), ("cp_draw", [vp] * 3)):
+                             ("cp_joint_forces", [vp] * 6), ("cp_draw", [vp] * 3), ("cp_generalized", [vp] * 8)):
                 getattr(lib, fn).argtypes = args
                 getattr(lib, fn).restype = None
             lib.cp_buffer_size.argtypes = [vp]
@@ -140,7 +140,9 @@ class Kernel:
                         (W,), (W,), (W,), (W,), (W,)]
         self.B = B
         self._fk, self._eval, self._wrench = self.lib.cp_fk, self.lib.cp_evaluate, self.lib.cp_wrench
-        self._jf, self._draw = self.lib.cp_joint_forces, self.lib.cp_draw
+        self._jf, self._draw, self._gen = self.lib.cp_joint_forces, self.lib.cp_draw, self.lib.cp_generalized
+        self._scratch = np.empty((2, max(B, 1), 3))
+        self._scratch_addr = _addr(self._scratch)
 
     # ------------------------------------------------------------------------------------------
     def fk(self, q: np.ndarray, qd: np.ndarray):
@@ -179,6 +181,18 @@ class Kernel:
         f, t = np.array(force, dtype=np.float64), np.array(torque, dtype=np.float64)
         tau = np.zeros(max(self.n_dofs, 1))
         self._jf(self.ref, _addr(R), _addr(p), _addr(f), _addr(t), _addr(tau))
+        return tau[:self.n_dofs]
+
+    def generalized_forces(self, tension: np.ndarray, buf: np.ndarray, R, p) -> np.ndarray:
+        """joint_forces(R, p, *wrench(tension, buf)) in one C call (the wrenches stay internal)."""
+        if "parent" not in self._arrays:
+            raise ValueError("generalized_forces needs the kernel built with the model")
+        t, R, p = _f64(tension), _f64(R), _f64(p)
+        if t.shape != (self.plan.n_muscles,):
+            raise ValueError(f"expected {self.plan.n_muscles} tensions, got shape {t.shape}")
+        tau = np.empty(max(self.n_dofs, 1))
+        a = self._scratch_addr
+        self._gen(self.ref, _addr(t), _addr(buf), _addr(R), _addr(p), a, a + 24 * max(self.B, 1), _addr(tau))
         return tau[:self.n_dofs]
 
     def draw(self, buf: np.ndarray, n_draw: int) -> np.ndarray:

@@ -178,10 +178,23 @@ class DartBody(Body):
             self._state = self.paths.evaluate(*self._kin)
         return self._state
 
-    def _apply_and_advance(self, force, torque, h):
+    def _pull(self, tension, state, h):
+        k = self.paths.kernel
+        if k is None or not self.joint_forces or state.buf is None:
+            return super()._pull(tension, state, h)
+        # compiled: the muscles' J^T generalized force in one C call, set in one dartpy call (DART
+        # clears it, like external forces, after the step)
+        self._set_time_step(h)
+        self.skel.setForces(k.generalized_forces(tension, state.buf, self._kin[0], self._kin[1]))
+        self.world.step()
+
+    def _set_time_step(self, h):
         if self._time_step != h:
             self.world.setTimeStep(h)
             self._time_step = h
+
+    def _apply_and_advance(self, force, torque, h):
+        self._set_time_step(h)
         k = self.paths.kernel
         if k is not None and self.joint_forces:
             # one generalized force J^T (force, torque) instead of two dartpy calls per bone; DART

@@ -313,3 +313,10 @@ EXPORT void cp_draw(const Plan *P, const double *buf, double *out) {
         }
     }
 }
+
+/* cp_wrench then cp_joint_forces in one call: tau (n_dofs) from tensions; force/torque are scratch (B,3). */
+EXPORT void cp_generalized(const Plan *P, const double *tension, const double *buf, const double *R, const double *p,
+                           double *force, double *torque, double *tau) {
+    cp_wrench(P, tension, buf, force, torque);
+    cp_joint_forces(P, R, p, force, torque, tau);
+}
