@@ -6,6 +6,9 @@ Peer mode, scouting off, explicit endpoints: the master listens, hosts connect. 
   figures as JSON) · J + JSON (a request, e.g. a trial) · C (close) · P (ping).
 A reply is O + body, or E + UTF-8 error text. Hosts take queries on zenoh's callback thread and
 hand them to their main thread through a queue, so zenoh never waits on our work.
+The master's init (and the learner's hello to a worker) carries a `cosim` block: the run key and the
+scenario's identity (`scenario_id`: name, file, sha256 of its content). A host or worker started for
+another run or scenario replies with the reason and stops (`Refused`): it is never mixed into a run.
 """
 
 from __future__ import annotations
