@@ -115,7 +115,6 @@ def measure(sc, steps: int, repeat: int = 1) -> dict:
                 s = run(sc, Path(d), processes=procs, progress=False, rrd=False)
             if s["real_time_factor"] > out.get(f"rtf_{label}", 0.0):
                 out[f"rtf_{label}"] = s["real_time_factor"]
-                out[f"loop_rtf_{label}"] = steps * sc.step / s["loop_wall_time_s"]
                 out[f"participants_{label}"] = s["participant_wall_time_s"]
                 out[f"metrics_{label}"] = s.get("metrics", {})
         timers = _Timers()
@@ -153,8 +152,8 @@ def main() -> None:
     if "reference" in res:
         out["reference"] = res["reference"]
     print(f"{sc.name}: {steps} steps of {sc.step * 1e3:g} ms ({sc.body.engine})")
-    print(f"{'':<22}" + "".join(f"{m:>14}" for m in res))
-    for key in ("rtf_in_process", "rtf_split", "loop_rtf_in_process", "loop_rtf_split"):
+    print(f"{'x real time (loop)':<22}" + "".join(f"{m:>14}" for m in res))
+    for key in ("rtf_in_process", "rtf_split"):
         print(f"{key:<22}" + "".join(f"{res[m][key]:>14.2f}" for m in res))
     print("µs per step (in process, rrd on; each part and the total: the best of the runs):")
     for part in PARTS + ["total"]:
