@@ -1,7 +1,12 @@
 """The DART backend (dartpy 6.20): builds the skeleton of a model file and steps it.
 
-Muscle forces enter as one external force and torque per bone (cleared by DART every step).
-Joint friction is DART's Coulomb friction, limits are enforced by its constraint solver.
+With the compiled path kernel (the default, body/src/paths.c) the bones' poses and velocities
+come from forward kinematics of skel.getPositions()/getVelocities() along the joint tree, and the
+muscle forces enter as one generalized force J^T F (skel.setForces, cleared by DART every step).
+With `MusclePaths(compiled=False)` (the reference) poses are DART's per-bone readings and the
+forces one external force and torque per bone. The two agree to round-off (tests/body/test_cpaths.py).
+Joint friction is DART's Coulomb friction, limits are enforced by its constraint solver (the
+friction's 50-row LCP is most of a torso step: bench/README.md).
 
 Collisions use DART's own detector (FCL in dartpy 6.20 silently turns capsules into spheres).
 Only bones marked `collide` get collision geometry; self-collision is on, with every parent/child
