@@ -47,10 +47,6 @@ def scenario_id(scenario) -> dict | None:
     return {"name": scenario.name, "sha256": digest, "file": Path(src).name}
 
 
-#: This process's scenario identity, for a Pool built without one (the learner process: cosim.cli sets it).
-PROCESS_IDENTITY: dict | None = None
-
-
 def _ident_text(ident: dict | None) -> str:
     return "unknown" if not ident else f"'{ident.get('name')}' ({ident.get('file')}, sha256 {ident.get('sha256')})"
 

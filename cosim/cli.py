@@ -110,13 +110,11 @@ def host(role, scenario, connect, key, timeout) -> None:
 @click.option("--no-progress", is_flag=True)
 def learner(scenario, out, listen, key, workers, seed, resume, no_progress) -> None:
     """Run the learner of a learning SCENARIO (its own process; it never imports the physics)."""
-    from cosim import bus
     from cosim.learner_proc import main_learner
 
     sc = _scenario(scenario, seed, physics=False)
     if sc.learning is None:
         raise InputError(scenario, "learning", "expected a learning block in a scenario for the learner")
-    bus.PROCESS_IDENTITY = bus.scenario_id(sc)  # its Pool says hello with it; other scenarios' workers refuse
     main_learner(sc, Path(out), listen, key, workers, resume, progress=not no_progress)
 
 

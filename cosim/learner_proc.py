@@ -290,13 +290,14 @@ def _jsonable(x):
 
 def main_learner(scenario, out_dir: Path, endpoint: str, run_key: str, workers: int, resume: bool,
                  progress: bool = True) -> dict:
-    from cosim.bus import open_session
-    from cosim.pool import Pool
     import click
+
+    from cosim.bus import open_session, scenario_id
+    from cosim.pool import Pool
 
     session = open_session(listen=endpoint)
     pool = Pool(session, run_key, scenario.bus.timeout_s, scenario.learning.trial_timeout_s,
-                log=lambda m: click.echo(m, err=True))
+                log=lambda m: click.echo(m, err=True), identity=scenario_id(scenario))
     try:
         pool.wait_for(workers)
         return LearningRun(scenario, out_dir, pool, resume=resume, progress=progress, batch=workers).run()

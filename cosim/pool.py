@@ -24,7 +24,7 @@ class Pool:
         self.session, self.run_key = session, run_key
         self.timeout, self.trial_timeout = timeout_s, trial_timeout_s
         self.log = log
-        self.identity = identity if identity is not None else bus.PROCESS_IDENTITY
+        self.identity = identity  # the scenario's (bus.scenario_id): workers of another scenario refuse
         self.workers: list[str] = []
         self.lost: list[str] = []
         self.refused: dict[str, str] = {}  # worker -> why it would not join
