@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import os
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +22,7 @@ from cosim.errors import InputError, RunError
 from cosim.master import write_json
 from learner.action import Action
 from learner.loop import Learner, TrialResult
+from learner.mirror import Mirror
 from learner.seeds import SeedTemplate, build_seed_actions
 from learner.synergies import SynergyBasis
 from learner.synergy_learner import SynergyLearner
@@ -83,6 +85,8 @@ class LearningRun:
         self.planar = scenario.body.engine == "pymunk"
         self.progress = progress
         self.batch_size = self.spec.batch or batch  # fixed by the request, not by who joined: reproducible
+        self.mirror = (Mirror.for_body(self.names, self.zone_c[1])
+                       if self.spec.nearest_hand == "mirror" and not self.planar else None)
         self.trials_path = self.out / "trials.jsonl"
         ck = self.out / CHECKPOINT
         if resume and ck.is_file():
@@ -98,6 +102,8 @@ class LearningRun:
             seed = scenario.seed
             self.rng = np.random.default_rng([seed, 7])
             seeds = load_seeds(scenario, self.names, self.cfg, np.random.default_rng([seed, 11]))
+            if seeds is not None and self.mirror is not None:
+                seeds = [replace(s, action=self.mirror.to_canonical_seed(s.action)) for s in seeds]
             if self.spec.synergies is not None:  # phase 2: the same learner over fixed synergies
                 try:
                     basis = SynergyBasis.load(self.spec.synergies)
@@ -113,25 +119,37 @@ class LearningRun:
         self.log = RunLog(self.out, self.trials_path, self.spec.replays)
 
     # one batch of presentations ---------------------------------------------------------------
-    def _results(self, trials: list) -> tuple[list[TrialResult], list[dict]]:
-        raws = self.pool.run([{"target": np.asarray(t).tolist(), "action": a.to_dict()} for t, a in trials])
+    def _results(self, trials: list, flips: list[bool]) -> tuple[list[TrialResult], list[dict]]:
+        """Run (canonical target, action) trials, each on the mirrored side where `flips` says."""
+        m = self.mirror
+        jobs = [{"target": (m.point(t) if f else np.asarray(t)).tolist(), "action": (m.action(a) if f else a).to_dict()}
+                for (t, a), f in zip(trials, flips)]
+        raws = self.pool.run(jobs)
         results = []
-        for raw in raws:
+        for raw, f in zip(raws, flips):
             c = raw.get("contact")
+            raw["mirrored"] = f
+            hands = np.array(raw.get("hand_positions") or [], dtype=float).reshape(-1, 3)
             results.append(TrialResult.failure(raw.get("reason") or "trial failed") if raw.get("failed") else
                            TrialResult(distances=np.array(raw["distances"]),
                                        contact_speed=None if c is None else c["speed_m_s"],
-                                       hand_positions=np.array(raw["hand_positions"]).reshape(-1, 3)))
+                                       hand_positions=m.point(hands) if f else hands))
         return results, raws
 
     def batch(self, size: int) -> list[dict]:
         """`size` presentations from one store snapshot, their trials spread over the workers."""
         L = self.learner
-        targets = [sample_target(self.rng, self.zone_c, self.zone_r, self.planar) for _ in range(size)]
+        world = [sample_target(self.rng, self.zone_c, self.zone_r, self.planar) for _ in range(size)]
+        if self.mirror is None:
+            targets, flips = world, [False] * size
+        else:  # the learner sees canonical targets; proposals play on the target's own side
+            targets, flips = (list(x) for x in zip(*(self.mirror.canonical(t) for t in world)))
         raws: list[list[dict]] = []
 
         def run_trials(trials):
-            results, raw = self._results(trials)
+            # first call: the proposals, in item order; second: the reappraisals, whose targets the
+            # learner chose in canonical space (by symmetry either side serves: the canonical one)
+            results, raw = self._results(trials, flips if not raws else [False] * len(trials))
             raws.append(raw)
             return results
 
@@ -145,7 +163,8 @@ class LearningRun:
             d.update({"outcome": rec.outcome, "reward": float(rec.reward.total), "worker": raw.get("worker"),
                       "contact": raw.get("contact"), "wall_s": raw.get("wall_s"), "steps": raw.get("steps"),
                       "hand_path": raw.get("hand_positions"), "failed": bool(raw.get("failed")),
-                      "reason": raw.get("reason")})
+                      "reason": raw.get("reason"), "mirrored": raw.get("mirrored", False),
+                      "world_target": list(self.mirror.point(rec.target)) if raw.get("mirrored") else list(rec.target)})
             out.append(_jsonable(d))
         return out
 
@@ -203,7 +222,8 @@ class LearningRun:
             "presentations": self.learner.presentations, "seed_presentations": self.learner.seed_trials,
             "trials": len(rows), "failed_trials": sum(r["failed"] for r in rows),
             "outcomes_by_stage": stages, "store": "store.json", "muscles": self.names,
-            "learner": "synergies" if self.spec.synergies is not None else "muscles", "store_size": len(self.learner.store),
+            "learner": "synergies" if self.spec.synergies is not None else "muscles",
+            "nearest_hand": "mirror" if self.mirror is not None else "as_is", "store_size": len(self.learner.store),
             "workers_lost": list(self.pool.lost), "trials_reissued": self.pool.reissued,
             "wall_time_s": self.wall_before + wall, "trials_per_s": trials / wall if wall > 0 else 0.0,
             "learning_rrd": "learning.rrd", "figure8": "figure8.png",
@@ -254,7 +274,8 @@ class RunLog:
             if self.replays and len(span):
                 best = max((first[i] for i in span), key=lambda r: r["reward"])
                 self.rrd.replay(f"presentation_{best['presentation']}_{best['outcome']}", best["hand_path"],
-                                best["target"], zonal_radius=zonal_radius, index=best["presentation"])
+                                best.get("world_target", best["target"]), zonal_radius=zonal_radius,
+                                index=best["presentation"])
         self.rrd.close()
 
 

@@ -158,6 +158,9 @@ class LearningSpec(Strict):
     trial_timeout_s: Positive = 120.0
     replays: Annotated[int, Field(ge=0)] = 6
     synergies: Path | None = None  # drive a phase-2 run through these synergies (cosim synergies)
+    # The nearest hand: `mirror` learns one repertoire for both arms (learner.mirror) on a body with
+    # _l/_r muscle pairs; `as_is` plays every action as stored, whichever hand is nearer.
+    nearest_hand: Literal["mirror", "as_is"] = "mirror"
 
     @field_validator("seeds", "synergies", mode="before")
     @classmethod
