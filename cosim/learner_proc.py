@@ -81,7 +81,11 @@ class LearningRun:
         self.out.mkdir(parents=True, exist_ok=True)
         self.names = muscle_names(scenario)
         self.zone_c, self.zone_r = target_zone(scenario)
-        self.cfg = self.spec.config.model_copy(update={"target_zone_diameter_m": 2 * self.zone_r})
+        # The zone is the problem-state space: proximity is scaled by its diameter, and reappraisal
+        # may only pair an action with a target inside it (else the learner would "serve" the
+        # hand's resting place with a bottle put where the hand already is).
+        self.cfg = self.spec.config.model_copy(update={"target_zone_diameter_m": 2 * self.zone_r,
+                                                       "target_zone_center_m": tuple(float(x) for x in self.zone_c)})
         self.planar = scenario.body.engine == "pymunk"
         self.progress = progress
         self.batch_size = self.spec.batch or batch  # fixed by the request, not by who joined: reproducible
