@@ -44,11 +44,14 @@ class RrdLogger:
         self.bones = body_info["bones"]
         self.starts = np.array(body_info["path_starts"])
         self.slot_index = {s: k for k, s in enumerate(slots)}
+        self.rows = np.array([self.slot_index[f"{SIGNALS[s][0]}.{SIGNALS[s][1]}"] for s in self.signals], dtype=np.intp)
         self.buf_t: list[float] = []
-        self.buf: dict[str, list[np.ndarray]] = {s: [] for s in self.signals}
+        self.buf: list[np.ndarray] = []  # each step's slot table (S, M), kept as is: sliced at flush
         self.pose_t: list[float] = []
         self.pose_p: list[np.ndarray] = []
         self.pose_q: list[np.ndarray] = []
+        self.pose_x: list[np.ndarray] = []
+        self.pose_T: list[np.ndarray] = []
         self.flush_every, self.last_flush = flush_every_s, time.monotonic()
         self._static(body_info)
 
@@ -72,38 +75,42 @@ class RrdLogger:
         for s in self.signals:
             for m in self.muscles:
                 rr.log(f"signals/{s}/{m}", rr.SeriesLines(names=m), static=True, recording=self.rec)
+        # muscle names and widths once; their paths and colours come as columns, per drawn step
+        rr.log("world/muscles", rr.LineStrips3D.from_fields(labels=self.muscles, radii=[0.004] * len(self.muscles)),
+               static=True, recording=self.rec)
 
     def on_step(self, t: float, slots: np.ndarray, drawing: tuple | None, tension: np.ndarray) -> None:
         """Buffer this step's signals; draw the body when drawing data came with the step."""
         self.buf_t.append(t)
-        for s in self.signals:
-            e, v, _ = SIGNALS[s]
-            self.buf[s].append(slots[self.slot_index[f"{e}.{v}"]].copy())
+        self.buf.append(slots[self.rows])  # a fancy index: a copy of just the logged signals
         if drawing is not None:
             p, q, x = drawing
             self.pose_t.append(t)
             self.pose_p.append(p)
             self.pose_q.append(q)
-            self.rec.set_time("sim_time", duration=t)
-            strips = [x[a:b] for a, b in zip(self.starts[:-1], self.starts[1:])]
-            rr.log("world/muscles", rr.LineStrips3D(strips, colors=tension_colors(tension), radii=0.004,
-                                                     labels=self.muscles), recording=self.rec)
+            self.pose_x.append(x)
+            self.pose_T.append(np.array(tension))
         if time.monotonic() - self.last_flush > self.flush_every:
             self.flush()
 
     def flush(self) -> None:
         if self.buf_t:
             times = rr.TimeColumn("sim_time", duration=np.array(self.buf_t))
-            for s in self.signals:
-                data = np.array(self.buf[s])
+            data = np.stack(self.buf)  # (steps, signals, muscles)
+            for j, s in enumerate(self.signals):
                 for k, m in enumerate(self.muscles):
-                    rr.send_columns(f"signals/{s}/{m}", indexes=[times], columns=rr.Scalars.columns(scalars=data[:, k]),
+                    rr.send_columns(f"signals/{s}/{m}", indexes=[times], columns=rr.Scalars.columns(scalars=data[:, j, k]),
                                     recording=self.rec)
-                self.buf[s] = []
-            self.buf_t = []
+            self.buf, self.buf_t = [], []
         if self.pose_t:
             times = rr.TimeColumn("sim_time", duration=np.array(self.pose_t))
             P, Q = np.array(self.pose_p), np.array(self.pose_q)
+            strips = [x[a:b] for x in self.pose_x for a, b in zip(self.starts[:-1], self.starts[1:])]
+            colors = tension_colors(np.concatenate(self.pose_T))
+            rr.send_columns("world/muscles", indexes=[times],
+                            columns=rr.LineStrips3D.columns(strips=strips, colors=colors).partition([len(self.muscles)] * len(self.pose_t)),
+                            recording=self.rec)
+            self.pose_x, self.pose_T = [], []
             for b, name in enumerate(self.bones):
                 rr.send_columns(f"world/bones/{name}", indexes=[times],
                                 columns=rr.Transform3D.columns(translation=P[:, b], quaternion=Q[:, b]),
