@@ -32,6 +32,10 @@ class BodyHost(Participant):
 
     def step(self, n: int, inputs: np.ndarray, flags: int = 0) -> np.ndarray:
         """inputs: tensions (M). Returns lengths (M), speeds (M), q, and drawing data when flagged."""
+        bad = ~np.isfinite(inputs)
+        if bad.any():  # never let a NaN in: the path kernel's clipping would turn it into slack
+            names = [m for m, b in zip(self.body.muscle_names, bad) if b]
+            raise RunError(f"body ({self.body.engine}): non-finite tension for {', '.join(names)} at t={n * self.h:.3f} s")
         self.body.step(inputs, self.h)
         if not self.body.finite():
             raise RunError(f"body ({self.body.engine}): non-finite state at t={(n + 1) * self.h:.3f} s")

@@ -142,3 +142,15 @@ def test_pretension_stretches_the_cable_at_start(scenario_file, tmp_path):
     path = scenario_file(duration=0.003, drive__waveforms={}, muscles__pretension_N=10.0, logging__rrd=False)
     s = run(load_scenario(path), tmp_path, progress=False)
     assert abs(s["muscle_peak_tension_N"]["flexor"] - 10.0) < 0.2
+
+
+def test_nan_in_the_physics_stops_the_step_with_a_clear_error(scenario_file):
+    from cosim.body_host import BodyHost
+
+    host = BodyHost(load_scenario(scenario_file()))
+    host.init({})
+    with pytest.raises(RunError, match=r"body \(dart\): non-finite tension for flexor at t=0.000 s"):
+        host.step(0, np.array([np.nan]))
+    host.body.skel.setVelocities(np.array([np.inf]))  # a state gone bad inside the engine
+    with pytest.raises(RunError, match=r"body \(dart\): non-finite state at t=0.006 s"):
+        host.step(1, np.array([10.0]))
