@@ -120,7 +120,7 @@ class LearningRun:
                 self.learner = Learner(self.cfg, len(self.names), seed, seed_actions=seeds, motor_names=self.names)
             self.lines, self.done, self.wall_before = 0, 0, 0.0
             self.trials_path.write_text("")
-        self.log = RunLog(self.out, self.trials_path, self.spec.replays)
+        self.log = RunLog(self.out, self.trials_path, self.spec.replays, self.cfg.zonal_radius_m)
 
     # one batch of presentations ---------------------------------------------------------------
     def _results(self, trials: list, flips: list[bool]) -> tuple[list[TrialResult], list[dict]]:
@@ -201,9 +201,11 @@ class LearningRun:
                 self._checkpoint(time.perf_counter() - t0)
                 bar.update(size)
                 bar.set_postfix_str(self.log.postfix())
+        except BaseException:  # a fault or a signal: leave the log of everything checkpointed
+            self.log.write()
+            raise
         finally:
             bar.close()
-            self.log.flush()
         wall = time.perf_counter() - t0
         return self._finish(wall, trials, goal)
 
@@ -232,55 +234,64 @@ class LearningRun:
             "wall_time_s": self.wall_before + wall, "trials_per_s": trials / wall if wall > 0 else 0.0,
             "learning_rrd": "learning.rrd", "figure8": "figure8.png",
         }
-        self.log.finish(rows, stages, self.out / "figure8.png", self.cfg.zonal_radius_m)
+        self.log.finish(stages, self.out / "figure8.png")
         write_json(self.out / "summary.json", summary)
         return summary
 
 
 class RunLog:
-    """Progress figures and the learning.rrd (learner.report): reward per trial, moving averages,
-    outcome shares, per-stage outcome bars, and replays of chosen trials in 3D."""
+    """Progress figures and learning.rrd (learner.report): reward per trial, moving averages,
+    outcome shares, per-stage outcome bars, and replays of chosen trials in 3D.
 
-    def __init__(self, out: Path, trials_path: Path, replays: int):
+    A rerun file is only whole once closed (its footer), and a SIGKILLed learner closes nothing.
+    So learning.rrd is never streamed into: every `every` presentations, and at the end, it is
+    written anew from the trials so far into a temporary file that replaces it atomically. What a
+    killed run leaves is a complete file at most `every` presentations old.
+    """
+
+    def __init__(self, out: Path, trials_path: Path, replays: int, zonal_radius: float, every: int = 10):
         from learner import report
 
-        self.report, self.replays = report, replays
-        self.rewards: list[float] = []
-        self.outcomes: list[str] = []
-        self.rrd = report.LearningLog(out / "learning.rrd")
-        old = [r for r in _read_lines(trials_path) if _learning_first(r)]
-        if old:  # a resumed run rebuilds its log from the trials so far
-            self.rrd.log_history([(r["outcome"], r["reward"]) for r in old])
-            self.rewards += [r["reward"] for r in old]
-            self.outcomes += [r["outcome"] for r in old]
+        self.report, self.replays, self.every = report, replays, every
+        self.path, self.zonal_radius = out / "learning.rrd", zonal_radius
+        self.rows = [r for r in _read_lines(trials_path) if _learning_first(r)]
+        self.since = 0
+        self.write()  # from the start there is a whole file (a resumed run's, rebuilt)
 
     def add(self, rows: list[dict]) -> None:
-        for r in rows:
-            if _learning_first(r):
-                self.rewards.append(r["reward"])
-                self.outcomes.append(r["outcome"])
-                self.rrd.log_trial(r["presentation"], r["reward"], r["outcome"])
+        """One batch of presentations' trials."""
+        self.rows += [r for r in rows if _learning_first(r)]
+        self.since += len({r["presentation"] for r in rows if r["kind"] == "proposal"})
+        if self.since >= self.every:
+            self.write()
 
     def postfix(self) -> str:
-        last = self.outcomes[-100:]
+        last = [r["outcome"] for r in self.rows[-100:]]
         hit = sum(o in ("strike", "touch") for o in last) / max(1, len(last))
-        return f"reward {np.mean(self.rewards[-100:]) if self.rewards else 0:.2f}, strike+touch {hit:.0%}"
+        mean = np.mean([r["reward"] for r in self.rows[-100:]]) if self.rows else 0.0
+        return f"reward {mean:.2f}, strike+touch {hit:.0%}"
 
-    def flush(self) -> None:
-        self.rrd._flush()
-
-    def finish(self, rows: list[dict], stages: list[dict], png: Path, zonal_radius: float) -> None:
-        """Figure 8, the stage bars, and replays: the best trial of each of `replays` equal spans."""
-        self.report.figure8_png(stages, png)
-        self.rrd.log_stages(stages)
-        first = [r for r in rows if _learning_first(r) and r.get("hand_path")]
+    def write(self, stages: list[dict] | None = None) -> None:
+        tmp = self.path.with_name(self.path.name + ".tmp")
+        log = self.report.LearningLog(tmp)
+        if self.rows:
+            log.log_history([(r["outcome"], r["reward"]) for r in self.rows], start=self.rows[0]["presentation"])
+        if stages is not None:
+            log.log_stages(stages)
+        first = [r for r in self.rows if r.get("hand_path")]
         for span in np.array_split(np.arange(len(first)), max(1, min(self.replays, len(first)))):
-            if self.replays and len(span):
+            if self.replays and len(span):  # the best trial of each of `replays` equal spans
                 best = max((first[i] for i in span), key=lambda r: r["reward"])
-                self.rrd.replay(f"presentation_{best['presentation']}_{best['outcome']}", best["hand_path"],
-                                best.get("world_target", best["target"]), zonal_radius=zonal_radius,
-                                index=best["presentation"])
-        self.rrd.close()
+                log.replay(f"presentation_{best['presentation']}_{best['outcome']}", best["hand_path"],
+                           best.get("world_target", best["target"]), zonal_radius=self.zonal_radius,
+                           index=best["presentation"])
+        log.close()
+        os.replace(tmp, self.path)
+        self.since = 0
+
+    def finish(self, stages: list[dict], png: Path) -> None:
+        self.report.figure8_png(stages, png)
+        self.write(stages)
 
 
 def _learning_first(r: dict) -> bool:

@@ -18,7 +18,7 @@ from tests.cosim.conftest import ROOT, SCENARIOS
 PHYSICS = ("dartpy", "pymunk", "fmus", "fmpy")
 
 
-def short(scenario_file, presentations=12, **changes):
+def short(scenario_file, presentations=12, **changes):  # noqa: D103
     """The 2D learning scenario, shortened (trials of 1.5 s)."""
     changes.setdefault("learning__config", {"trial_max_s": 1.5})
     return scenario_file("reach_learning_2d", learning__presentations=presentations, duration=1.5, **changes)
@@ -111,6 +111,9 @@ def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path):
         _wait_checkpoint(out, 34)  # in the middle: 30 seed presentations, then learning
         lp.send_signal(signal.SIGKILL)
         lp.wait()
+        verify = subprocess.run([sys.executable, "-m", "rerun", "rrd", "verify", str(out / "learning.rrd")],
+                                capture_output=True, text=True)
+        assert verify.returncode == 0, verify.stderr  # the log a SIGKILL leaves is whole (if a bit old)
         lp = _learner(path, out, ep, key, resume=True)
         assert lp.wait(timeout=300) == 0, lp.stderr.read()
     finally:
