@@ -12,12 +12,7 @@ built in a temporary directory renamed into place (concurrent processes don't co
 from __future__ import annotations
 
 import ctypes
-import hashlib
 import importlib
-import os
-import platform
-import subprocess
-import tempfile
 import threading
 from ctypes import Structure, c_char, c_int, c_void_p
 from pathlib import Path
@@ -31,28 +26,7 @@ _lib: list[ctypes.CDLL] = []
 
 def library_path(source: Path = SOURCE, name: str = "paths") -> Path:
     """Compile `source` into a cached shared library (built on first use) and return its path."""
-    _build = importlib.import_module("fmus.build")
-    cc = _build._compiler()
-    h = hashlib.sha256()
-    h.update(repr((cc, _build.CFLAGS, _build.LIBS, platform.machine(), platform.system())).encode())
-    h.update(_build._compiler_version(cc).encode())
-    h.update(source.read_bytes())
-    out = _build._cache_root().parent / name / h.hexdigest()[:20] / (name + _build.shared_library_suffix())
-    if out.is_file():
-        return out
-    out.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix=f"{name}-build-", dir=out.parent) as tmp:
-        lib = Path(tmp) / out.name
-        cmd = [*cc, *_build.CFLAGS, "-o", str(lib), str(source), *_build.LIBS]
-        try:
-            r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-        except (OSError, subprocess.SubprocessError) as e:
-            raise _build.BuildError(f"building {source.name}: cannot run the C compiler: {e}") from e
-        if r.returncode != 0:
-            raise _build.BuildError(f"building {source.name} failed (exit {r.returncode}):\n"
-                                    f"$ {' '.join(cmd)}\n{r.stderr.strip()}")
-        os.replace(lib, out)
-    return out
+    return importlib.import_module("fmus.build").build_library(source, name)
 
 
 class _Plan(Structure):

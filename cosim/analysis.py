@@ -150,7 +150,7 @@ def read_trials(run_dir: str | Path) -> list[dict[str, Any]]:
 def run_synergies(run_dir: str | Path, method: str = "fa", out_dir: str | Path | None = None, seed: int = 0,
                   k: int | None = None, n_iter: int = 200) -> dict[str, Any]:
     """Synergies of a run's final store; writes synergies.json, two PNGs and synergies.rrd to out_dir."""
-    from learner.synergies import analyse_store, save_synergies
+    from learner.synergies import analyse_store
 
     path, store, muscles = load_store(run_dir)
     out = Path(out_dir) if out_dir is not None else Path(run_dir)

@@ -14,8 +14,6 @@ from cosim.master import free_endpoint
 
 def _wait(learner: subprocess.Popen, workers: list[subprocess.Popen]) -> int:
     """The learner's exit code; if every worker died before it finished, stop it (it would wait)."""
-    import time
-
     while True:
         try:
             return learner.wait(timeout=0.5)

@@ -18,9 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from cosim.errors import InputError, RunError
+from cosim.errors import InputError
 from cosim.master import write_json
-from learner.action import Action
 from learner.loop import Learner, TrialResult
 from learner.mirror import Mirror
 from learner.seeds import SeedTemplate, build_seed_actions

@@ -13,7 +13,6 @@ import json
 import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 
-from cosim import bus
 from cosim.bus import key
 from cosim.errors import RunError
 

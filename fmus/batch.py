@@ -14,12 +14,7 @@ The C file is compiled with the same compiler and flags as the FMUs, into
 from __future__ import annotations
 
 import ctypes
-import hashlib
 import importlib
-import os
-import platform
-import subprocess
-import tempfile
 import threading
 from ctypes import Structure, byref, c_double, c_int, c_int32, c_void_p
 from pathlib import Path
@@ -28,7 +23,7 @@ from typing import Sequence
 import numpy as np
 
 from .metadata import SRC_DIR
-from .slave import FMUError, Slave
+from .slave import Slave
 
 _build = importlib.import_module("fmus.build")  # the module (fmus.build is also a function)
 SOURCE = SRC_DIR / "batch.c"
@@ -56,27 +51,7 @@ _lib: list[ctypes.CDLL] = []
 
 def library_path() -> Path:
     """The compiled batch stepper, built on first use (cached per source hash)."""
-    cc = _build._compiler()
-    h = hashlib.sha256()
-    h.update(repr((cc, _build.CFLAGS, _build.LIBS, platform.machine(), platform.system())).encode())
-    h.update(_build._compiler_version(cc).encode())
-    h.update(SOURCE.read_bytes())
-    out = _build._cache_root().parent / "batch" / h.hexdigest()[:20] / ("batch" + _build.shared_library_suffix())
-    if out.is_file():
-        return out
-    out.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix="batch-build-", dir=out.parent) as tmp:
-        lib = Path(tmp) / out.name
-        cmd = [*cc, *_build.CFLAGS, "-o", str(lib), str(SOURCE), *_build.LIBS]
-        try:
-            r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-        except (OSError, subprocess.SubprocessError) as e:
-            raise _build.BuildError(f"building the batch stepper: cannot run the C compiler: {e}") from e
-        if r.returncode != 0:
-            raise _build.BuildError(f"building the batch stepper failed (exit {r.returncode}):\n"
-                                    f"$ {' '.join(cmd)}\n{r.stderr.strip()}")
-        os.replace(lib, out)
-    return out
+    return _build.build_library(SOURCE, "batch")
 
 
 def _library() -> ctypes.CDLL:

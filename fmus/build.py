@@ -242,3 +242,32 @@ def fmu_path(name: str, version: int = 2) -> Path:
         if p.name == target:
             return p
     raise BuildError(f"{target} missing after the build")  # pragma: no cover
+
+
+def build_library(source: Path, name: str) -> Path:
+    """Compile one C file into a shared library cached like the FMUs: under
+    ``$XDG_CACHE_HOME/cosim/<name>/<hash>/``, keyed by the source, the flags and the compiler,
+    built in a temporary directory renamed into place (concurrent processes don't collide).
+    The project's own compiled helpers (the FMU batch stepper, the muscle-path kernel) use it."""
+    source = Path(source)
+    cc = _compiler()
+    h = hashlib.sha256()
+    h.update(repr((cc, CFLAGS, LIBS, platform.machine(), platform.system())).encode())
+    h.update(_compiler_version(cc).encode())
+    h.update(source.read_bytes())
+    out = _cache_root().parent / name / h.hexdigest()[:20] / (name + shared_library_suffix())
+    if out.is_file():
+        return out
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=f"{name}-build-", dir=out.parent) as tmp:
+        lib = Path(tmp) / out.name
+        cmd = [*cc, *CFLAGS, "-o", str(lib), str(source), *LIBS]
+        try:
+            r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+        except (OSError, subprocess.SubprocessError) as e:
+            raise BuildError(f"building {source.name}: cannot run the C compiler: {e}") from e
+        if r.returncode != 0:
+            raise BuildError(f"building {source.name} failed (exit {r.returncode}):\n"
+                             f"$ {' '.join(cmd)}\n{r.stderr.strip()}")
+        os.replace(lib, out)
+    return out
