@@ -25,7 +25,12 @@ class BodyHost(Participant):
                 "bones": self.body.bone_names, "L0": L.tolist(), "v0": v.tolist(),
                 "q0": self.body.positions().tolist(),
                 "shapes": [b.shape.model_dump(mode="json") | {"color": list(b.color)} for b in self.body.model.bones],
-                "path_starts": self.body.paths.draw_starts.tolist()}  # muscle polylines, wrap arcs sampled
+                "path_starts": self.body.paths.draw_starts.tolist(),  # muscle polylines, wrap arcs sampled
+                "task": self._has_task()}
+
+    def _has_task(self) -> bool:
+        """A target and a hand to watch: drawing data then carry the bottle and the nearest hand."""
+        return getattr(self.body, "target_position", lambda: None)() is not None and bool(self.body.model.task.hands)
 
     def finish(self) -> dict:
         return self.body.metrics()
@@ -44,4 +49,6 @@ class BodyHost(Participant):
         if flags & LOG_FLAG:
             p, q = self.body.bone_poses()
             parts += [p.ravel(), q.ravel(), self.body.paths.draw_points(self.body.path_state()).ravel()]
+            if self._has_task():
+                parts += [self.body.target_position(), np.asarray(self.body.task_state()["hand_pos"], dtype=float)]
         return np.concatenate(parts)

@@ -146,6 +146,9 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
                         o = 2 * M + info["dofs"]
                         drawing = (b[o:o + 3 * B].reshape(B, 3), b[o + 3 * B:o + 7 * B].reshape(B, 4),
                                    b[o + 7 * B:o + 7 * B + 3 * P].reshape(P, 3))
+                        if info.get("task"):  # the bottle's centre and the nearest hand's
+                            o += 7 * B + 3 * P
+                            drawing += (b[o:o + 3], b[o + 3:o + 6])
                     slot_vals = fmu_out[M:].reshape(S, M)
                     logger.on_step((n + 1) * h, slot_vals, drawing, T)
                 if n % 50 == 0:

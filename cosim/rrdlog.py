@@ -1,4 +1,5 @@
-"""Rerun logging of a run: bones and cables in 3D (cables coloured by tension) and time series.
+"""Rerun logging of a run: bones and cables in 3D (cables coloured by tension), the bottle, the
+nearest hand and its path, and time series.
 
 Time series are buffered and sent as columns (`send_columns`), not one call per sample: logging is
 a small share of a run. The file is flushed every few seconds of wall time so a run that stops
@@ -52,6 +53,10 @@ class RrdLogger:
         self.pose_q: list[np.ndarray] = []
         self.pose_x: list[np.ndarray] = []
         self.pose_T: list[np.ndarray] = []
+        self.task_t: list[float] = []
+        self.target: list[np.ndarray] = []
+        self.hand: list[np.ndarray] = []
+        self.hand_path: list[np.ndarray] = []  # the whole run's, drawn once at the end
         self.flush_every, self.last_flush = flush_every_s, time.monotonic()
         self._static(body_info)
 
@@ -75,6 +80,10 @@ class RrdLogger:
         for s in self.signals:
             for m in self.muscles:
                 rr.log(f"signals/{s}/{m}", rr.SeriesLines(names=m), static=True, recording=self.rec)
+        rr.log("world/target", rr.Points3D.from_fields(radii=[0.035], colors=[[250, 250, 250]], labels=["bottle"]),
+               static=True, recording=self.rec)
+        rr.log("world/hand", rr.Points3D.from_fields(radii=[0.02], colors=[[40, 200, 90]], labels=["hand"]),
+               static=True, recording=self.rec)
         # muscle names and widths once; their paths and colours come as columns, per drawn step
         rr.log("world/muscles", rr.LineStrips3D.from_fields(labels=self.muscles, radii=[0.004] * len(self.muscles)),
                static=True, recording=self.rec)
@@ -84,7 +93,12 @@ class RrdLogger:
         self.buf_t.append(t)
         self.buf.append(slots[self.rows])  # a fancy index: a copy of just the logged signals
         if drawing is not None:
-            p, q, x = drawing
+            p, q, x = drawing[:3]
+            if len(drawing) == 5:
+                self.task_t.append(t)
+                self.target.append(drawing[3].copy())
+                self.hand.append(drawing[4].copy())
+                self.hand_path.append(drawing[4].copy())
             self.pose_t.append(t)
             self.pose_p.append(p)
             self.pose_q.append(q)
@@ -111,6 +125,14 @@ class RrdLogger:
                             columns=rr.LineStrips3D.columns(strips=strips, colors=colors).partition([len(self.muscles)] * len(self.pose_t)),
                             recording=self.rec)
             self.pose_x, self.pose_T = [], []
+            if self.task_t:
+                tt = rr.TimeColumn("sim_time", duration=np.array(self.task_t))
+                one = [1] * len(self.task_t)
+                rr.send_columns("world/target", indexes=[tt], columns=rr.Points3D.columns(
+                    positions=np.array(self.target)).partition(one), recording=self.rec)
+                rr.send_columns("world/hand", indexes=[tt], columns=rr.Points3D.columns(
+                    positions=np.array(self.hand)).partition(one), recording=self.rec)
+                self.task_t, self.target, self.hand = [], [], []
             for b, name in enumerate(self.bones):
                 rr.send_columns(f"world/bones/{name}", indexes=[times],
                                 columns=rr.Transform3D.columns(translation=P[:, b], quaternion=Q[:, b]),
@@ -121,6 +143,9 @@ class RrdLogger:
 
     def close(self) -> None:
         self.flush()
+        if len(self.hand_path) > 1:
+            rr.log("world/hand_path", rr.LineStrips3D([np.array(self.hand_path)], colors=[[40, 200, 90]], radii=0.003),
+                   static=True, recording=self.rec)
         self.rec.disconnect()
 
 
