@@ -28,8 +28,21 @@ def main() -> None:
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
-    sc = load_scenario(Path(args.scenario))
-    sc = sc.model_copy(update={"learning": sc.learning.model_copy(update={"presentations": args.presentations})})
+    # the learner and workers read the scenario file: write the shortened one next to the original
+    import yaml
+
+    src = Path(args.scenario).resolve()
+    data = yaml.safe_load(src.read_text())
+    data["learning"]["presentations"] = args.presentations
+    short = src.with_name(f".{src.stem}.throughput.yaml")
+    short.write_text(yaml.safe_dump(data))
+    try:
+        run(args, load_scenario(short))
+    finally:
+        short.unlink(missing_ok=True)
+
+
+def run(args, sc) -> None:
     out: dict = {"scenario": sc.name, "presentations": args.presentations, "trials_per_s": {}, "wall_s": {}}
     for n in args.workers:
         with tempfile.TemporaryDirectory() as d:
