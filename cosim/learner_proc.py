@@ -242,55 +242,80 @@ class RunLog:
     """Progress figures and learning.rrd (learner.report): reward per trial, moving averages,
     outcome shares, per-stage outcome bars, and replays of chosen trials in 3D.
 
-    A rerun file is only whole once closed (its footer), and a SIGKILLed learner closes nothing.
-    So learning.rrd is never streamed into: every `every` presentations, and at the end, it is
-    written anew from the trials so far into a temporary file that replaces it atomically. What a
-    killed run leaves is a complete file at most `every` presentations old.
+    A rerun file is only whole once closed (its footer), and a SIGKILLed learner closes nothing;
+    so learning.rrd is never streamed into. Every `every` presentations it is written anew from
+    trials.jsonl into a temporary file that replaces it atomically, by a short-lived child process
+    (each rerun recording costs its process memory it never gives back: the learner's stays flat).
+    What a killed run leaves is a complete file at most `every` presentations old.
     """
 
     def __init__(self, out: Path, trials_path: Path, replays: int, zonal_radius: float, every: int = 10):
         from learner import report
 
         self.report, self.replays, self.every = report, replays, every
-        self.path, self.zonal_radius = out / "learning.rrd", zonal_radius
-        self.rows = [r for r in _read_lines(trials_path) if _learning_first(r)]
+        self.out, self.trials_path, self.zonal_radius = out, trials_path, zonal_radius
+        self.recent = [r for r in _read_lines(trials_path) if _learning_first(r)][-100:]
         self.since = 0
-        self.write()  # from the start there is a whole file (a resumed run's, rebuilt)
+        self.child = None
+        self.write_soon()  # from the start there is a whole file (a resumed run's, rebuilt)
 
     def add(self, rows: list[dict]) -> None:
-        """One batch of presentations' trials."""
-        self.rows += [r for r in rows if _learning_first(r)]
+        """One batch of presentations' trials (already appended to trials.jsonl)."""
+        self.recent = (self.recent + [r for r in rows if _learning_first(r)])[-100:]
         self.since += len({r["presentation"] for r in rows if r["kind"] == "proposal"})
         if self.since >= self.every:
-            self.write()
+            self.write_soon()
 
     def postfix(self) -> str:
-        last = [r["outcome"] for r in self.rows[-100:]]
+        last = [r["outcome"] for r in self.recent]
         hit = sum(o in ("strike", "touch") for o in last) / max(1, len(last))
-        mean = np.mean([r["reward"] for r in self.rows[-100:]]) if self.rows else 0.0
+        mean = np.mean([r["reward"] for r in self.recent]) if self.recent else 0.0
         return f"reward {mean:.2f}, strike+touch {hit:.0%}"
 
-    def write(self, stages: list[dict] | None = None) -> None:
-        tmp = self.path.with_name(self.path.name + ".tmp")
-        log = self.report.LearningLog(tmp)
-        if self.rows:
-            log.log_history([(r["outcome"], r["reward"]) for r in self.rows], start=self.rows[0]["presentation"])
-        if stages is not None:
-            log.log_stages(stages)
-        first = [r for r in self.rows if r.get("hand_path")]
-        for span in np.array_split(np.arange(len(first)), max(1, min(self.replays, len(first)))):
-            if self.replays and len(span):  # the best trial of each of `replays` equal spans
-                best = max((first[i] for i in span), key=lambda r: r["reward"])
-                log.replay(f"presentation_{best['presentation']}_{best['outcome']}", best["hand_path"],
-                           best.get("world_target", best["target"]), zonal_radius=self.zonal_radius,
-                           index=best["presentation"])
-        log.close()
-        os.replace(tmp, self.path)
+    def write_soon(self) -> None:
+        """Rewrite learning.rrd in a child process, unless the last one is still at it."""
+        import subprocess
+        import sys
+
+        if self.child is not None and self.child.poll() is None:
+            return
+        self.child = subprocess.Popen([sys.executable, "-m", "cosim.learner_proc", str(self.out), str(self.replays),
+                                       str(self.zonal_radius)], stdin=subprocess.DEVNULL)
         self.since = 0
+
+    def wait(self) -> None:
+        if self.child is not None:
+            self.child.wait()
+
+    def write(self, stages: list[dict] | None = None) -> None:
+        self.wait()
+        write_learning_rrd(self.out, self.replays, self.zonal_radius, stages)
 
     def finish(self, stages: list[dict], png: Path) -> None:
         self.report.figure8_png(stages, png)
         self.write(stages)
+
+
+def write_learning_rrd(out: Path, replays: int, zonal_radius: float, stages: list[dict] | None = None) -> None:
+    """learning.rrd anew from out/trials.jsonl: history, stage bars, replays; atomically."""
+    from learner import report
+
+    rows = [r for r in _read_lines(Path(out) / "trials.jsonl") if _learning_first(r)]
+    path = Path(out) / "learning.rrd"
+    tmp = path.with_name(path.name + f".{os.getpid()}.tmp")
+    log = report.LearningLog(tmp)
+    if rows:
+        log.log_history([(r["outcome"], r["reward"]) for r in rows], start=rows[0]["presentation"])
+    if stages is not None:
+        log.log_stages(stages)
+    first = [r for r in rows if r.get("hand_path")]
+    for span in np.array_split(np.arange(len(first)), max(1, min(replays, len(first)))):
+        if replays and len(span):  # the best trial of each of `replays` equal spans
+            best = max((first[i] for i in span), key=lambda r: r["reward"])
+            log.replay(f"presentation_{best['presentation']}_{best['outcome']}", best["hand_path"],
+                       best.get("world_target", best["target"]), zonal_radius=zonal_radius, index=best["presentation"])
+    log.close()
+    os.replace(tmp, path)
 
 
 def _learning_first(r: dict) -> bool:
@@ -298,9 +323,14 @@ def _learning_first(r: dict) -> bool:
 
 
 def _read_lines(path: Path) -> list[dict]:
+    """The trials so far; a last line still being written (no newline yet) is left out."""
     if not path.is_file():
         return []
-    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    text = path.read_text()
+    lines = text.splitlines()
+    if lines and not text.endswith("\n"):
+        lines = lines[:-1]
+    return [json.loads(line) for line in lines if line.strip()]
 
 
 def _truncate_lines(path: Path, n: int) -> None:
@@ -339,3 +369,9 @@ def main_learner(scenario, out_dir: Path, endpoint: str, run_key: str, workers: 
     finally:
         pool.close()
         session.close()
+
+
+if __name__ == "__main__":  # the child process that rewrites learning.rrd (RunLog.write_soon)
+    import sys
+
+    write_learning_rrd(Path(sys.argv[1]), int(sys.argv[2]), float(sys.argv[3]))
