@@ -341,7 +341,7 @@ class Slave:
                            instance=self._name, model=self.model_name, function="set parameters")
         self.set_real(self.vrs(names), np.array([float(self._params[n]) for n in names]))
 
-    def _initialize(self) -> None:
+    def _enter_initialization(self) -> None:
         inst = self._inst
         if self.fmi_version == 2:
             self._check(self._f_setup(inst, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")
@@ -349,7 +349,10 @@ class Slave:
         else:
             self._check(self._f_enter(inst, False, 0.0, 0.0, False, 0.0),
                         "fmi3EnterInitializationMode")
-        self._check(self._f_exit(inst), self._fn("ExitInitializationMode"))
+
+    def _initialize(self) -> None:
+        self._enter_initialization()
+        self._check(self._f_exit(self._inst), self._fn("ExitInitializationMode"))
         self._time = 0.0
 
     def _check_description(self) -> None:
@@ -359,12 +362,7 @@ class Slave:
         as instantiated. A lying modelDescription is an FMUError naming the file and the variable,
         not an error or NaN later."""
         inst = self._inst
-        if self.fmi_version == 2:
-            self._check(self._f_setup(inst, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")
-            self._check(self._f_enter(inst), "fmi2EnterInitializationMode")
-        else:
-            self._check(self._f_enter(inst, False, 0.0, 0.0, False, 0.0),
-                        "fmi3EnterInitializationMode")
+        self._enter_initialization()
         def probe(names, write):
             vrs = np.array([self._vars[n][0] for n in names], dtype=np.uint32)
             try:
