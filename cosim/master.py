@@ -8,8 +8,6 @@ Observers (the rerun log, the summary) see every step; nothing they wrote is los
 
 from __future__ import annotations
 
-import json
-import os
 import socket
 import subprocess
 import sys
@@ -36,10 +34,10 @@ def free_endpoint(endpoint: str) -> str:
 
 
 def write_json(path: Path, data: dict) -> None:
-    """Atomically: a reader sees the old file or the new one, never half of one."""
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")
-    os.replace(tmp, path)
+    """A summary or checkpoint, atomically and readable (a run's figures may be NaN or inf)."""
+    from learner.store import atomic_write_json
+
+    atomic_write_json(path, data, end="\n", indent=2, sort_keys=True, allow_nan=True)
 
 
 def make_participants(scenario, stack: ExitStack, processes: list[str], external: list[str], endpoint: str,
