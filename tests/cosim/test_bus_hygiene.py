@@ -34,26 +34,12 @@ def usage():
 @pytest.fixture(scope="module")
 def scenarios(tmp_path_factory):
     """single_muscle (FMU host), its pymunk twin (body host), the 2D learning scenario with short trials (worker)."""
-    import yaml
-
-    from tests.cosim.conftest import ROOT, SCENARIOS
+    from tests.cosim.conftest import write_variant
 
     d = tmp_path_factory.mktemp("hygiene")
 
     def make(base, name, **top):
-        data = yaml.safe_load((SCENARIOS / f"{base}.yaml").read_text())
-        data["body"]["model"] = str(ROOT / "body" / "models" / f"{data['body']['model']}.yaml")
-        if data.get("learning", {}).get("seeds"):
-            data["learning"]["seeds"] = str(ROOT / "body" / "models" / data["learning"]["seeds"])
-        for k, v in top.items():
-            node = data
-            *parents, last = k.split("__")
-            for p in parents:
-                node = node.setdefault(p, {})
-            node[last] = v
-        p = d / name
-        p.write_text(yaml.safe_dump(data))
-        return load_scenario(p)
+        return load_scenario(write_variant(d, base, name, **top))
 
     return {
         "fmu": make("single_muscle", "fmu.yaml", logging__rrd=False),
