@@ -33,6 +33,7 @@ class FmuHost(Participant):
         self.slot = {s: k for k, s in enumerate(self.slots)}
         self.values = np.zeros((len(self.slots), len(self.muscles)))
         self.instances: dict[str, list] = {}
+        self._made_with = None  # (FMI version, parameters) the instances were made with
         self.h = scenario.step
         self.n = 0
 
@@ -52,15 +53,25 @@ class FmuHost(Participant):
         return params
 
     def init(self, info: dict) -> dict:
-        self.close()
+        """Instances at t = 0 with the parameters for these start lengths. Instances that already
+        have exactly those parameters (the next trial from the same ready pose) are reset with
+        fmiReset rather than made anew: same results, no instantiation, the compiled plan kept."""
         L0 = np.asarray(info["L0"], dtype=float)
         v0 = np.asarray(info.get("v0", np.zeros_like(L0)), dtype=float)
-        paths = {e: fmus.fmu_path(model, version=int(info.get("fmi_version", 2)))
-                 for e, model in self.wiring.elements.items()}
-        for e in self.wiring.elements:
-            self.instances[e] = [fmus.Slave(paths[e], f"{m}.{e}", self._params(m, e, L0[k]))
-                                 for k, m in enumerate(self.muscles)]
-        self._compile()
+        version = int(info.get("fmi_version", 2))
+        params = {e: [self._params(m, e, L0[k]) for k, m in enumerate(self.muscles)] for e in self.wiring.elements}
+        if self.instances and (version, params) == self._made_with:
+            for insts in self.instances.values():
+                for s in insts:
+                    s.reset()
+        else:
+            self.close()
+            paths = {e: fmus.fmu_path(model, version=version) for e, model in self.wiring.elements.items()}
+            for e in self.wiring.elements:
+                self.instances[e] = [fmus.Slave(paths[e], f"{m}.{e}", p)
+                                     for m, p in zip(self.muscles, params[e])]
+            self._compile()
+            self._made_with = (version, params)
         self.values[:] = 0.0
         self.values[self.slot[("body", "length")]] = L0
         self.values[self.slot[("body", "speed")]] = v0
@@ -138,3 +149,4 @@ class FmuHost(Participant):
             for s in insts:
                 s.close()
         self.instances = {}
+        self._made_with = None
