@@ -206,14 +206,14 @@ class LearningRun:
         finally:
             bar.close()
         wall = time.perf_counter() - t0
-        return self._finish(wall, trials, goal)
+        return self._finish(wall, trials)
 
     def _checkpoint(self, wall: float) -> None:
         write_json(self.out / CHECKPOINT, {
             "learner": self.learner.state_dict(), "targets_rng": self.rng.bit_generator.state,
             "trials_written": self.lines, "presentations_done": self.done, "wall_s": self.wall_before + wall})
 
-    def _finish(self, wall: float, trials: int, goal: int) -> dict:
+    def _finish(self, wall: float, trials: int) -> dict:
         motor_store = getattr(self.learner, "motor_store", None)
         (motor_store() if motor_store else self.learner.store).save(self.out / "store.json")  # motor weights
         if motor_store:

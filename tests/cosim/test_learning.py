@@ -1,14 +1,12 @@
 """Learning runs end to end: learner process, worker processes over zenoh, outputs, resume, faults."""
 
 import json
-import os
 import signal
 import subprocess
 import sys
 import time
 
 import numpy as np
-import pytest
 
 from cosim.launch import run_learning
 from cosim.master import free_endpoint
