@@ -55,6 +55,30 @@ def library() -> ctypes.CDLL:
 _JTYPES = {"weld": 0, "revolute": 1, "ball": 2}
 
 
+def joint_tree(model) -> dict:
+    """The model's joint tree as the C kernels take it: per bone its parent (-1: the world), joint
+    type, first DOF, joint frame in the parent (R0, o) and revolute axis (unit; z otherwise);
+    plus `n_dofs`. Bones come parents first (the model file's order)."""
+    from body.model import rpy_matrix
+
+    names = [b.name for b in model.bones]
+    parent, jtype, dof, R0, o, axis = [], [], [], [], [], []
+    n = 0
+    for bone in model.bones:
+        j = bone.joint
+        parent.append(-1 if bone.parent == "world" else names.index(bone.parent))
+        jtype.append(_JTYPES[j.type])
+        dof.append(n)
+        n += j.dofs
+        R0.append(rpy_matrix(j.rpy))
+        o.append(np.asarray(j.origin, dtype=float))
+        a = np.asarray(j.axis if j.type == "revolute" else (0.0, 0.0, 1.0), dtype=float)
+        axis.append(a / np.linalg.norm(a))
+    i32 = lambda a: np.ascontiguousarray(a, dtype=np.int32).reshape(-1)  # noqa: E731
+    f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64).reshape(-1)  # noqa: E731
+    return dict(parent=i32(parent), jtype=i32(jtype), dof=i32(dof), R0=f64(R0), o=f64(o), axis=f64(axis), n_dofs=n)
+
+
 def _addr(a: np.ndarray) -> int:
     """Address of a C-contiguous float64 array's data (3x cheaper than a.ctypes.data when writable)."""
     try:
@@ -86,21 +110,9 @@ class Kernel:
                       w_radius=f64(paths.w_radius), work=np.zeros(3 * max(len(paths.bone), 1)))
         self.n_dofs = 0
         if model is not None:
-            from body.model import rpy_matrix
-
-            names = [b.name for b in model.bones]
-            parent, jtype, dof, R0, o, axis = [], [], [], [], [], []
-            for bone in model.bones:
-                j = bone.joint
-                parent.append(-1 if bone.parent == "world" else names.index(bone.parent))
-                jtype.append(_JTYPES[j.type])
-                dof.append(self.n_dofs)
-                self.n_dofs += j.dofs
-                R0.append(rpy_matrix(j.rpy))
-                o.append(np.asarray(j.origin, dtype=float))
-                a = np.asarray(j.axis if j.type == "revolute" else (0.0, 0.0, 1.0), dtype=float)
-                axis.append(a / np.linalg.norm(a))
-            arrays.update(parent=i32(parent), jtype=i32(jtype), dof=i32(dof), R0=f64(R0), o=f64(o), axis=f64(axis))
+            tree = joint_tree(model)
+            self.n_dofs = tree.pop("n_dofs")
+            arrays.update(tree)
         self._arrays = {k: a if len(a) else np.zeros(1, a.dtype) for k, a in arrays.items()}
         ptr = {k: a.ctypes.data for k, a in self._arrays.items()}
         self.plan = _Plan(B, len(paths.bone), len(paths.fixed), len(paths.seg_a), paths.n_wraps, paths.n_muscles,

@@ -5,8 +5,10 @@ come from forward kinematics of skel.getPositions()/getVelocities() along the jo
 muscle forces enter as one generalized force J^T F (skel.setForces, cleared by DART every step).
 With `MusclePaths(compiled=False)` (the reference) poses are DART's per-bone readings and the
 forces one external force and torque per bone. The two agree to round-off (tests/body/test_cpaths.py).
-Joint friction is DART's Coulomb friction, limits are enforced by its constraint solver (the
-friction's 50-row LCP is most of a torso step: bench/README.md).
+Joint Coulomb friction is solved by body.joint_friction (the same impulses as DART's friction
+constraints, without its LCP, which was most of a torso step: bench/README.md) and applied as a
+generalized force before DART's step; `friction="dart"` keeps DART's own (the reference). Limits
+and contacts are DART's constraint solver's.
 
 Collisions use DART's own detector (FCL in dartpy 6.20 silently turns capsules into spheres).
 Only bones marked `collide` get collision geometry; self-collision is on, with every parent/child
@@ -46,8 +48,15 @@ def _shape_rotation(axis: str) -> np.ndarray:
 class DartBody(Body):
     engine = "dart"
 
-    def __init__(self, model: BodyModel, target: Target | None = None, seed: int = 0):
+    def __init__(self, model: BodyModel, target: Target | None = None, seed: int = 0, friction: str = "solve"):
         super().__init__(model)
+        if friction not in ("solve", "dart"):
+            raise ValueError(f"friction must be 'solve' or 'dart', not {friction!r}")
+        self.joint_friction = None
+        if friction == "solve":
+            from body.joint_friction import JointFriction
+
+            self.joint_friction = JointFriction(model)
         self.world = dart.simulation.World()
         self.world.setGravity(np.array(model.gravity, dtype=float))
         solver = self.world.getConstraintSolver()
@@ -140,7 +149,7 @@ class DartBody(Body):
             joint.setSpringStiffness(d, j.stiffness)
             joint.setRestPosition(d, float(q0) if j.stiffness > 0 else 0.0)
             joint.setDampingCoefficient(d, j.damping)
-            joint.setCoulombFriction(d, j.friction)
+            joint.setCoulombFriction(d, j.friction if self.joint_friction is None else 0.0)
             if j.lower is not None:
                 joint.setPositionLowerLimit(d, j.lower)
             if j.upper is not None:
@@ -191,7 +200,7 @@ class DartBody(Body):
         # clears it, like external forces, after the step)
         self._set_time_step(h)
         self.skel.setForces(k.generalized_forces(tension, state.buf, self._kin[0], self._kin[1]))
-        self.world.step()
+        self._advance(h)
 
     def _set_time_step(self, h):
         if self._time_step != h:
@@ -212,6 +221,21 @@ class DartBody(Body):
                 if f.any() or t.any():
                     node.addExtForce(f, zero, False, True)
                     node.addExtTorque(t, False)
+        self._advance(h)
+
+    def _advance(self, h):
+        """DART's step, after the joint friction impulses (for the velocities the step would reach
+        without them) are added to the generalized forces as impulse / h."""
+        jf = self.joint_friction
+        if jf is not None:
+            skel = self.skel
+            skel.computeForwardDynamics()
+            v_free = skel.getVelocities() + h * skel.getAccelerations()
+            if self.paths.kernel is not None and self._kin is not None:
+                M = jf.mass_matrix(self._kin[0], self._kin[1], h)
+            else:
+                M = skel.getAugMassMatrix()
+            skel.setForces(skel.getForces() + jf.impulses(M, v_free, h) / h)
         self.world.step()
 
     def reset(self):
@@ -223,6 +247,8 @@ class DartBody(Body):
             self.bottle.setVelocities(np.zeros(6))
         self.world.setTime(0.0)
         self._state = None
+        if self.joint_friction is not None:
+            self.joint_friction.reset()
         self.tracker.reset()
 
     def observe(self, h: float) -> None:
@@ -234,7 +260,7 @@ class DartBody(Body):
     def target_position(self) -> np.ndarray | None:
         if self.bottle is None:
             return None
-        return np.asarray(self.bottle.getBodyNode(0).getWorldTransform().translation())
+        return self.bottle.getPositions()[3:]  # a free joint's translation: the bottle's origin, its centre
 
     def contacts(self) -> list[tuple[str, str]]:
         """Pairs of body-node names in contact after the last step."""

@@ -44,6 +44,16 @@ class Shape(Strict):
                 raise ValueError(f"a {self.type} needs '{f}'")
         return self
 
+    def bounding_radius(self) -> float:
+        """Radius of a sphere about `center` that holds the whole shape."""
+        if self.type == "sphere":
+            return self.radius
+        if self.type == "box":
+            return math.hypot(*self.size) / 2
+        if self.type == "capsule":
+            return self.length / 2 + self.radius
+        return math.hypot(self.length / 2, self.radius)
+
 
 class Joint(Strict):
     type: Literal["weld", "revolute", "ball"]

@@ -8,9 +8,13 @@
 - `state()`: the same, now (the nearest hand, its distance and position), for the learner's ticks.
 
 Distances are to the bottle's current centre (where it stands, or wherever a strike sent it).
+Contacts are only looked up while a hand is near enough to touch: its centre of mass within its
+shape's reach plus the bottle's (bounding spheres, with a 1 cm margin for the collision detector).
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -23,6 +27,14 @@ class Tracker:
         task = body.model.task
         self.head = None if task.head is None else body.bone_names.index(task.head)
         self.hands = [body.bone_names.index(h) for h in task.hands]
+        target = body.target_spec
+        self.touch_range = {}  # hand -> centre distance beyond which it cannot touch the bottle
+        for h in self.hands:
+            bone = body.model.bones[h]
+            reach = math.dist(bone.com, bone.shape.center) + bone.shape.bounding_radius()
+            if target is not None:
+                reach += math.hypot(target.height / 2, target.radius) + 0.01
+            self.touch_range[h] = reach
         self.reset()
 
     def reset(self) -> None:
@@ -38,13 +50,16 @@ class Tracker:
         b = self.body
         self.t_end = t
         if self.head is not None:
-            self.drift = max(self.drift, float(np.linalg.norm(b.bone_com(self.head) - self.head0)))
+            self.drift = max(self.drift, math.dist(b.bone_com(self.head), self.head0))
         target = b.target_position()
         if target is None or not self.hands:
             return
+        near = False
         for h in self.hands:
-            self.min_dist = min(self.min_dist, float(np.linalg.norm(b.bone_com(h) - target)))
-        if contacts and self.contact is None:
+            d = math.dist(b.bone_com(h), target)
+            self.min_dist = min(self.min_dist, d)
+            near = near or d <= self.touch_range[h]
+        if contacts and near and self.contact is None:
             names = {b.bone_names[h] for h in self.hands}
             for a, c in b.contacts():
                 hand = a if a in names and c == "target" else c if c in names and a == "target" else None

@@ -70,6 +70,8 @@ def model_header(spec: dict[str, Any], token: str) -> str:
         lines.append(
             f"    double {v['name'] + ';':<{width + 1}} /* [{unit}] {v['causality']}: {v['description']} */"
         )
+    for f in spec.get("internal", []):  # C-only working data (not FMI variables), zeroed at instantiation
+        lines.append(f"    double {f['name']}[{int(f['size'])}]; /* internal: {f['description']} */")
     lines += ["} ModelData;", "", "/* start values; outputs are calculated */",
               "static inline void model_set_start_values(ModelData *m) {"]
     for v in vs:

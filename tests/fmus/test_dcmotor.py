@@ -127,3 +127,34 @@ def test_start_values(slave, version):
     i, w, th, tau, P = m.get_real(m.vrs(["i", "omega", "theta", "tau_em", "P_elec"]))
     assert (i, w, th) == (1.5, -2.0, 3.0)
     assert tau == pytest.approx(0.014 * 1.5) and P == 0.0
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_exact_step_locked_rotor_at_the_communication_step(slave, version):
+    """The default (h_int = 0) step is exact: the current rise at 3 ms steps, with L/R = 0.15 ms."""
+    R, L, V = 0.8, 1.2e-4, 12.0
+    m = slave("DCMotor", version, {"J": 1e6, "b": 0.0})
+    m.set_real(m.vrs(["V", "tau_load"]), [V, 0.0])
+    for t, h in ((1e-4, 1e-4), (3.1e-3, 3e-3)):  # from 0.67 to 20 electrical time constants
+        m.do_step(t - h, h)
+        (i,) = m.get_real(m.vrs(["i"]))
+        assert i == pytest.approx(V / R * (1.0 - math.exp(-t * R / L)), rel=1e-9)
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_exact_step_is_a_flow(slave, version):
+    """exp(A h1) exp(A h2) = exp(A (h1 + h2)): one 3 ms step equals 3 steps of 1 ms (RK4 could not
+    do this to round-off), and both match RK4 at a tiny sub-step."""
+    p = dict(omega_start=-300.0, i_start=2.0, theta_start=0.5)
+    a = slave("DCMotor", version, p, instance="a")
+    b = slave("DCMotor", version, p, instance="b")
+    c = slave("DCMotor", version, p | {"h_int": 1e-7}, instance="c")
+    vin, vout = a.vrs(["V", "tau_load"]), a.vrs(["i", "omega", "theta"])
+    for s in (a, b, c):
+        s.set_real(vin, [9.0, 2e-3])
+    a.do_step(0.0, 3e-3)
+    c.do_step(0.0, 3e-3)
+    for k in range(3):
+        b.do_step(k * 1e-3, 1e-3)
+    np.testing.assert_allclose(a.get_real(vout), b.get_real(vout), rtol=1e-12)
+    np.testing.assert_allclose(a.get_real(vout), c.get_real(vout), rtol=1e-9)

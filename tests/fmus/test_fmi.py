@@ -156,7 +156,7 @@ def test_fmpy_reads_units_and_structure(fmu_file):
 @pytest.mark.parametrize("name,version,bad", [
     ("DCMotor", 2, {"R": -1.0}), ("DCMotor", 3, {"L": 0.0}), ("DCMotor", 2, {"J": float("nan")}),
     ("DCMotor", 3, {"k_t": 0.0}), ("DCMotor", 2, {"k_e": -0.1}), ("DCMotor", 3, {"b": -1.0}),
-    ("DCMotor", 2, {"h_int": 0.0}), ("DCMotor", 3, {"i_start": float("inf")}),
+    ("DCMotor", 2, {"h_int": -1e-4}), ("DCMotor", 3, {"i_start": float("inf")}),
     ("Gearbox", 2, {"N": 0.0}), ("Gearbox", 3, {"eta": 1.2}), ("Gearbox", 2, {"eta": 0.0}),
     ("Gearbox", 3, {"P_eps": -1e-3}), ("ElasticCable", 2, {"r_s": 0.0}),
     ("ElasticCable", 3, {"L_rest": -0.3}), ("ElasticCable", 2, {"k": 0.0}),
