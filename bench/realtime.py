@@ -2,14 +2,18 @@
 and where the time of a step goes.
 
 Runs the same scenario side by side in one invocation (so the ratios are meaningful on a shared
-machine): all participants in one process, then the FMU host in its own process over zenoh tcp
-loopback; then once more in one process with timers around each part of a step (FMUs, body
-kinematics, muscle paths, applying the muscle forces, DART's world.step, task trackers, the
-rerun log, the master's own loop). `--reference` does all of it twice: with the compiled path
-kernel (body/src/paths.c: forward kinematics, paths, J^T forces; the default) and with the numpy
-reference (`body.paths.COMPILED = False`: DART's per-bone readings, numpy paths, per-bone
-external forces), i.e. before/after. Prints tables; `--json FILE` writes `rtf_in_process`,
-`rtf_split`, `breakdown_us` (and the same under `reference` with `--reference`).
+machine): all participants in one process; the FMU host in its own process over zenoh tcp
+loopback, on the master's CPU (`bus.cpus: shared`, the default) and free (`rtf_split_free`);
+then once more in one process with timers around each part of a step (FMUs, body kinematics,
+muscle paths, applying the muscle forces, the joint friction solve, DART's world.step, task
+trackers, the rerun log, the master's own loop).
+
+`--before` repeats all of it as the first session left it: DART's own joint friction LCP
+(`body.joint_friction: dart`), the DC motors' RK4 at h_int = 1e-4 s, split processes free.
+`--reference` repeats it with the numpy reference paths (`body.paths.COMPILED = False`: DART's
+per-bone readings, numpy paths, per-bone external forces). Prints tables; `--json FILE` writes
+`rtf_in_process`, `rtf_split`, `rtf_split_free`, `breakdown_us` (and the same under `before`
+and `reference`).
 """
 
 from __future__ import annotations
@@ -29,8 +33,10 @@ import body.paths  # noqa: E402
 from cosim.master import run  # noqa: E402
 from cosim.scenario import load_scenario  # noqa: E402
 
-PARTS = ["fmus", "kinematics", "muscle paths", "apply forces", "DART world.step", "task trackers",
-         "body host rest", "rrd logging", "master loop rest"]
+PARTS = ["fmus", "kinematics", "muscle paths", "apply forces", "joint friction", "DART world.step",
+         "task trackers", "body host rest", "rrd logging", "master loop rest"]
+BEFORE = {"body": {"joint_friction": "dart"}, "muscles": {"parameters": {"motor": {"h_int": 1e-4}}},
+          "bus": {"cpus": "free"}}
 
 
 class _Timers:
@@ -76,6 +82,7 @@ def _instrumented(timers: _Timers):
                (paths.MusclePaths, "evaluate", "muscle paths"), (paths.MusclePaths, "wrench", "muscle paths"),
                (paths.MusclePaths, "draw_points", "muscle paths"), (dart_body.DartBody, "_pull", "apply forces"),
                (dart_body.DartBody, "_apply_and_advance", "apply forces"),
+               (dart_body.DartBody, "_advance", "joint friction"),
                (dart_body.DartBody, "observe", "task trackers"), (body_host.BodyHost, "step", "body host rest"),
                (rrdlog.RrdLogger, "on_step", "rrd logging")]
     saved = [(cls, name, cls.__dict__[name]) for cls, name, _ in patches]
@@ -105,31 +112,50 @@ def _breakdown(timers: _Timers, summary: dict) -> dict:
     return out
 
 
-def measure(sc, steps: int, repeat: int = 1) -> dict:
+def measure(sc, repeat: int = 1) -> dict:
     """Best of `repeat` runs: the highest real-time factors, per part the lowest time per step
     (a shared machine preempts runs now and then: one 100 ms pause is 100 µs a step over 1000)."""
     out: dict = {}
-    for _ in range(repeat):
-        for label, procs in (("in_process", []), ("split", ["fmu"])):
-            with tempfile.TemporaryDirectory() as d:
-                s = run(sc, Path(d), processes=procs, progress=False, rrd=False)
-            if s["real_time_factor"] > out.get(f"rtf_{label}", 0.0):
-                out[f"rtf_{label}"] = s["real_time_factor"]
-                out[f"participants_{label}"] = s["participant_wall_time_s"]
-                out[f"metrics_{label}"] = s.get("metrics", {})
-        timers = _Timers()
-        with _instrumented(timers), tempfile.TemporaryDirectory() as d:
-            s = run(sc, Path(d), processes=[], progress=False, rrd=True)
-        b = _breakdown(timers, s)
-        out["breakdown_us"] = {k: min(v, out.get("breakdown_us", b)[k]) for k, v in b.items()}
+    free = variant(sc, {"bus": {"cpus": "free"}}, "free")
+    try:
+        for _ in range(repeat):
+            for label, s_, procs in (("in_process", sc, []), ("split", sc, ["fmu"]), ("split_free", free, ["fmu"])):
+                with tempfile.TemporaryDirectory() as d:
+                    s = run(s_, Path(d), processes=procs, progress=False, rrd=False)
+                if s["real_time_factor"] > out.get(f"rtf_{label}", 0.0):
+                    out[f"rtf_{label}"] = s["real_time_factor"]
+                    out[f"participants_{label}"] = s["participant_wall_time_s"]
+                    out[f"metrics_{label}"] = s.get("metrics", {})
+            timers = _Timers()
+            with _instrumented(timers), tempfile.TemporaryDirectory() as d:
+                s = run(sc, Path(d), processes=[], progress=False, rrd=True)
+            b = _breakdown(timers, s)
+            out["breakdown_us"] = {k: min(v, out.get("breakdown_us", b)[k]) for k, v in b.items()}
+    finally:
+        Path(free.source).unlink(missing_ok=True)
     return out
+
+
+def _merge(a: dict, b: dict) -> dict:
+    return {**a, **{k: _merge(a.get(k) or {}, v) if isinstance(v, dict) else v for k, v in b.items()}}
+
+
+def variant(sc, changes: dict, label: str):
+    """The scenario with `changes` merged in, from a file beside it (split hosts read the file)."""
+    import yaml
+
+    src = Path(sc.source)
+    path = src.with_name(f".{src.stem}.{label}.yaml")
+    path.write_text(yaml.safe_dump(_merge(yaml.safe_load(src.read_text()), changes)))
+    return load_scenario(path).model_copy(update={"duration": sc.duration})
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--scenario", default=str(ROOT / "scenarios" / "torso_reach_scripted.yaml"))
     ap.add_argument("--duration", type=float, default=3.0, help="simulated seconds per run")
-    ap.add_argument("--reference", action="store_true", help="also run the numpy reference (before/after)")
+    ap.add_argument("--before", action="store_true", help="also run as the first session left it")
+    ap.add_argument("--reference", action="store_true", help="also run the numpy reference paths")
     ap.add_argument("--repeat", type=int, default=1, help="runs per mode; the best of them is reported")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
@@ -140,20 +166,27 @@ def main() -> None:
     steps = int(round(args.duration / sc.step))
     sc = sc.model_copy(update={"duration": steps * sc.step})
     out = {"scenario": sc.name, "step_s": sc.step, "sim_time_s": steps * sc.step, "repeat": args.repeat}
-    modes = [("compiled", True)] + ([("reference", False)] if args.reference else [])
     res = {}
-    try:
-        for label, compiled in modes:
-            body.paths.COMPILED = compiled
-            res[label] = measure(sc, steps, args.repeat)
-    finally:
-        body.paths.COMPILED = True
-    out.update(res["compiled"])
-    if "reference" in res:
-        out["reference"] = res["reference"]
+    res["now"] = measure(sc, args.repeat)
+    if args.before:
+        before = variant(sc, BEFORE, "before")
+        try:
+            res["before"] = measure(before, args.repeat)
+        finally:
+            Path(before.source).unlink(missing_ok=True)
+    if args.reference:
+        body.paths.COMPILED = False
+        try:
+            res["reference"] = measure(sc, args.repeat)
+        finally:
+            body.paths.COMPILED = True
+    out.update(res["now"])
+    for label in ("before", "reference"):
+        if label in res:
+            out[label] = res[label]
     print(f"{sc.name}: {steps} steps of {sc.step * 1e3:g} ms ({sc.body.engine})")
     print(f"{'x real time (loop)':<22}" + "".join(f"{m:>14}" for m in res))
-    for key in ("rtf_in_process", "rtf_split"):
+    for key in ("rtf_in_process", "rtf_split", "rtf_split_free"):
         print(f"{key:<22}" + "".join(f"{res[m][key]:>14.2f}" for m in res))
     print("µs per step (in process, rrd on; each part and the total: the best of the runs):")
     for part in PARTS + ["total"]:

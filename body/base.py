@@ -132,15 +132,16 @@ def _quat_xyzw(R: np.ndarray) -> np.ndarray:
     return q
 
 
-def load_body(model_path: Path, engine: str = "dart", target=None, seed: int = 0) -> Body:
+def load_body(model_path: Path, engine: str = "dart", target=None, seed: int = 0, friction: str = "solve") -> Body:
     """Read a model file and build it in the named engine ('dart' or 'pymunk'); a target
-    (body.model.Target; default: the model's own `target` block) is placed by the seed."""
+    (body.model.Target; default: the model's own `target` block) is placed by the seed.
+    `friction` picks DART's joint friction solver ('solve': body.joint_friction, or 'dart')."""
     model = load_model(Path(model_path))
     target = target if target is not None else model.target
     if engine == "dart":
         from body.dart_body import DartBody
 
-        return DartBody(model, target=target, seed=seed)
+        return DartBody(model, target=target, seed=seed, friction=friction)
     if engine == "pymunk":
         from body.pymunk_body import PymunkBody
 

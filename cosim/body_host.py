@@ -15,7 +15,7 @@ class BodyHost(Participant):
     def __init__(self, scenario):
         self.sc = scenario
         self.body = load_body(scenario.body.model, scenario.body.engine, target=scenario.body.target,
-                              seed=scenario.seed)
+                              seed=scenario.seed, friction=scenario.body.joint_friction)
         self.h = scenario.step
 
     def init(self, info: dict) -> dict:

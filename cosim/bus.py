@@ -4,8 +4,11 @@ Peer mode, scouting off, explicit endpoints: the master listens, hosts connect. 
 `cosim/<run key>/<participant>`. A message is one op byte then its body:
   I + JSON (init) · S + int64 step + int32 flags + float64 values (step) · F (finish: end-of-run
   figures as JSON) · J + JSON (a request, e.g. a trial) · C (close) · P (ping).
-A reply is O + body, or E + UTF-8 error text. Hosts take queries on zenoh's callback thread and
-hand them to their main thread through a queue, so zenoh never waits on our work.
+A reply is O + body, or E + UTF-8 error text. Everything but steps is a zenoh query on the
+participant's key, answered on the host's main thread. Steps, the hot path, are published on
+`<key>/step` and answered on `<key>/out` (O + int64 step + float64 values, or E + text), by the
+host on zenoh's callback thread: a put/subscribe round trip costs about 2/3 of a query's here.
+A silent host is caught by a watchdog thread that ends the master's wait with a timeout mark.
 The master's init (and the learner's hello to a worker) carries a `cosim` block: the run key and the
 scenario's identity (`scenario_id`: name, file, sha256 of its content). A host or worker started for
 another run or scenario replies with the reason and stops (`Refused`): it is never mixed into a run.
@@ -16,6 +19,7 @@ from __future__ import annotations
 import json
 import queue
 import struct
+import threading
 import time
 from pathlib import Path
 
@@ -26,6 +30,7 @@ from cosim.errors import RunError
 from cosim.participant import Participant
 
 _HDR = struct.Struct("<qi")
+_STEP = struct.Struct("<q")
 
 
 class Refused(RunError):
@@ -96,6 +101,28 @@ class Remote:
         self.process = process  # a child process (subprocess.Popen) we started for it, if any
         self.wall_s = 0.0
         self._querier = session.declare_querier(self.key, timeout=timeout_s)
+        self._step_pub = session.declare_publisher(self.key + "/step")
+        self._out = session.declare_subscriber(self.key + "/out")  # a FIFO: recv() in step()
+        self._waiting = 0.0  # monotonic time step() started waiting, 0 when not
+        self._step_n = -1  # the step it waits for (a mark names it: a late one is ignored)
+        self._closed = threading.Event()
+        self._mark = session.declare_publisher(self.key + "/out")
+        self._left = session.liveliness().declare_subscriber(self.key, self._on_liveliness)
+        threading.Thread(target=self._watch, name=f"watch-{name}", daemon=True).start()
+
+    def _on_liveliness(self, sample) -> None:
+        """The host's token vanished (zenoh saw its link drop): end a step's wait now."""
+        if sample.kind == zenoh.SampleKind.DELETE and self._waiting:
+            self._mark.put(b"T" + _STEP.pack(self._step_n))
+
+    def _watch(self) -> None:
+        """End a step's wait that outlasts the timeout, or whose host process exited: recv() has
+        no timeout, so a mark on /out does it."""
+        while not self._closed.wait(0.25):
+            since = self._waiting
+            if since and (time.monotonic() - since > self.timeout
+                          or (self.process is not None and self.process.poll() is not None)):
+                self._mark.put(b"T" + _STEP.pack(self._step_n))
 
     def _gone(self, what: str) -> RunError:
         """No reply: say whether the participant's process died (and how), else that it is silent."""
@@ -143,10 +170,22 @@ class Remote:
 
     def step(self, n: int, inputs: np.ndarray, flags: int = 0) -> np.ndarray:
         t0 = time.perf_counter()
-        body = self._ask(b"S" + _HDR.pack(n, flags) + np.ascontiguousarray(inputs, dtype=np.float64).tobytes(),
-                         f"step {n}")
-        self.wall_s += time.perf_counter() - t0
-        return np.frombuffer(body, dtype=np.float64)
+        self._step_n, self._waiting = n, time.monotonic()
+        self._step_pub.put(b"S" + _HDR.pack(n, flags) + np.ascontiguousarray(inputs, dtype=np.float64).tobytes())
+        try:
+            while True:
+                body = self._out.recv().payload.to_bytes()
+                if body[:1] == b"O":
+                    if _STEP.unpack_from(body, 1)[0] != n:
+                        continue  # an answer to an earlier step that timed out
+                    self.wall_s += time.perf_counter() - t0
+                    return np.frombuffer(body, dtype=np.float64, offset=1 + _STEP.size)
+                if body[:1] == b"E":
+                    raise RunError(body[1:].decode("utf-8", "replace"))
+                if body[:1] == b"T" and _STEP.unpack_from(body, 1)[0] == n:
+                    raise self._gone(f"step {n}")
+        finally:
+            self._waiting = 0.0
 
     def finish(self) -> dict:
         return json.loads(self._ask(b"F", "finish"))
@@ -156,68 +195,103 @@ class Remote:
             self._ask(b"C", "close", timeout=min(self.timeout, 2.0))
         except RunError:
             pass
-        try:
-            self._querier.undeclare()
-        except Exception:
-            pass
+        self._closed.set()
+        for entity in (self._left, self._querier, self._step_pub, self._out, self._mark):
+            try:
+                entity.undeclare()
+            except Exception:
+                pass
 
 
 def serve(participant: Participant, session: zenoh.Session, run_key: str, timeout_s: float,
           identity: dict | None = None) -> None:
     """Answer the master's queries until it says close; give up if it is silent for timeout_s.
     A master whose init (or hello request) names another run key or scenario than `identity` is
-    refused: the reply is the error, then serve raises it (Refused) and the participant stops."""
+    refused: the reply is the error, then serve raises it (Refused) and the participant stops.
+    Steps (short: the hot path) are answered on zenoh's callback thread, with no hand-over;
+    queries (init, trials, finish: maybe long, and zenoh's thread must not stall) come to this
+    thread through a queue. A lock keeps the participant to one message at a time (the master
+    asks one at a time anyway)."""
     inbox: queue.Queue = queue.Queue()
-    token = session.liveliness().declare_token(key(run_key, participant.name))
-    qable = session.declare_queryable(key(run_key, participant.name), inbox.put)
+    lock = threading.Lock()
+    state = {"joined": False, "last": time.monotonic()}
+
+    def reply(q, msg: bytes) -> bool:
+        """Answer one query; True when serving should stop (close, or a refused master)."""
+        try:
+            out, stop = _handle(participant, msg, run_key, identity, state)
+        except Refused as e:  # tell the master why, then stop: we are not part of its run
+            q.reply(q.key_expr, b"E" + str(e).encode("utf-8", "replace"))
+            q.drop()
+            raise
+        except Exception as e:  # reported to the master, which stops the run with it
+            out, stop = b"E" + str(e).encode("utf-8", "replace"), False
+        q.reply(q.key_expr, out)
+        q.drop()
+        return stop
+
+    k = key(run_key, participant.name)
+    out = session.declare_publisher(k + "/out")
+
+    def on_step(sample) -> None:
+        msg = sample.payload.to_bytes()
+        state["last"] = time.monotonic()
+        with lock:
+            try:
+                n, flags = _HDR.unpack_from(msg, 1)
+                values = np.frombuffer(msg, dtype=np.float64, offset=1 + _HDR.size)
+                res = b"O" + _STEP.pack(n) + participant.step(n, values, flags).tobytes()
+            except Exception as e:  # reported to the master, which stops the run with it
+                res = b"E" + str(e).encode("utf-8", "replace")
+            out.put(res)
+
+    def on_query(q) -> None:
+        state["last"] = time.monotonic()
+        inbox.put((q, q.payload.to_bytes() if q.payload is not None else b""))
+
+    token = session.liveliness().declare_token(k)
+    qable = session.declare_queryable(k, on_query)
+    steps = session.declare_subscriber(k + "/step", on_step)
     try:
-        joined = False
         while True:
             try:
-                q = inbox.get(timeout=timeout_s)
+                item = inbox.get(timeout=min(timeout_s, 0.5))
             except queue.Empty:
-                state = "went silent" if joined else "never asked"
-                raise RunError(f"{participant.name} host: the master {state} for {timeout_s:g} s on key "
-                               f"{key(run_key, participant.name)}; stopping") from None
-            msg = q.payload.to_bytes() if q.payload is not None else b""
-            op = msg[:1]
-            try:
-                if op == b"P":
-                    out = b"O"
-                elif op == b"I":
-                    info = json.loads(msg[1:])
-                    check_identity(participant.name, run_key, identity, info.pop("cosim", None))
-                    joined = True
-                    out = b"O" + json.dumps(participant.init(info)).encode()
-                elif op == b"S":
-                    n, flags = _HDR.unpack_from(msg, 1)
-                    values = np.frombuffer(msg, dtype=np.float64, offset=1 + _HDR.size)
-                    out = b"O" + participant.step(n, values, flags).tobytes()
-                elif op == b"J":
-                    req = json.loads(msg[1:])
-                    check_identity(participant.name, run_key, identity, req.pop("cosim", None))
-                    joined = True
-                    out = b"O" + json.dumps(participant.request(req)).encode()
-                elif op == b"F":
-                    out = b"O" + json.dumps(participant.finish()).encode()
-                elif op == b"C":
-                    q.reply(q.key_expr, b"O")
-                    q.drop()
+                if time.monotonic() - state["last"] <= timeout_s:
+                    continue
+                how = "went silent" if state["joined"] else "never asked"
+                raise RunError(f"{participant.name} host: the master {how} for {timeout_s:g} s on key "
+                               f"{k}; stopping") from None
+            with lock:
+                if reply(*item):
                     return
-                else:
-                    out = b"E" + f"{participant.name} host: unknown message op {op!r}".encode()
-            except Refused as e:  # tell the master why, then stop: we are not part of its run
-                q.reply(q.key_expr, b"E" + str(e).encode("utf-8", "replace"))
-                q.drop()
-                raise
-            except Exception as e:  # reported to the master, which stops the run with it
-                out = b"E" + str(e).encode("utf-8", "replace")
-            q.reply(q.key_expr, out)
-            q.drop()
     finally:
-        for entity in (qable, token):
+        for entity in (steps, qable, out, token):
             try:
                 entity.undeclare()
             except Exception:
                 pass
-        participant.close()
+        with lock:
+            participant.close()
+
+
+def _handle(participant: Participant, msg: bytes, run_key: str, identity: dict | None, state: dict) -> tuple[bytes, bool]:
+    """One message: (the reply, whether to stop serving)."""
+    op = msg[:1]
+    if op == b"S":
+        n, flags = _HDR.unpack_from(msg, 1)
+        values = np.frombuffer(msg, dtype=np.float64, offset=1 + _HDR.size)
+        return b"O" + participant.step(n, values, flags).tobytes(), False
+    if op == b"P":
+        return b"O", False
+    if op in (b"I", b"J"):
+        req = json.loads(msg[1:])
+        check_identity(participant.name, run_key, identity, req.pop("cosim", None))
+        state["joined"] = True
+        out = participant.init(req) if op == b"I" else participant.request(req)
+        return b"O" + json.dumps(out).encode(), False
+    if op == b"F":
+        return b"O" + json.dumps(participant.finish()).encode(), False
+    if op == b"C":
+        return b"O", True
+    return b"E" + f"{participant.name} host: unknown message op {op!r}".encode(), False

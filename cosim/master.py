@@ -49,7 +49,9 @@ def make_participants(scenario, stack: ExitStack, processes: list[str], external
     remote = set(processes) | set(external)
     out = {}
     session = None
+    spawned: list[int] = []
     if remote:
+        from cosim.affinity import share_one_cpu
         from cosim.bus import Remote, open_session, scenario_id
 
         identity = scenario_id(scenario)
@@ -75,6 +77,12 @@ def make_participants(scenario, stack: ExitStack, processes: list[str], external
             proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL)
             stack.callback(_reap, proc)
         r = Remote(session, run_key, name, scenario.bus.timeout_s, endpoint, process=proc, identity=identity)
+        if proc is not None:
+            spawned.append(proc.pid)
+            if scenario.bus.cpus == "shared":  # now, before it opens its session: its threads inherit the CPU
+                restore = share_one_cpu(spawned)
+                if restore is not None:
+                    stack.callback(restore)
         r.wait(proc)
         stack.callback(r.close)
         out[name] = r

@@ -64,6 +64,9 @@ class BodySpec(Strict):
     #: Per-muscle cable pretension (N) in the initial pose: sets that cable's L_rest to
     #: L0 - T/k (L0 the path length in the model's initial pose, k the cable stiffness).
     pretension_N: dict[str, Annotated[float, Field(ge=0, allow_inf_nan=False)]] = Field(default_factory=dict)
+    #: Joint Coulomb friction (DART): solved by body.joint_friction, or by DART's own LCP (slower;
+    #: its impulses ignore the implicit dampers and springs, see body/joint_friction.py).
+    joint_friction: Literal["solve", "dart"] = "solve"
 
     @field_validator("model", mode="before")
     @classmethod
@@ -132,6 +135,8 @@ class BusSpec(Strict):
     endpoint: str = "tcp/127.0.0.1:0"
     processes: list[Literal["fmu", "body"]] = Field(default_factory=list)
     timeout_s: Positive = 10.0
+    # "shared": the master and the hosts it starts run on one CPU (cosim.affinity); "free": anywhere
+    cpus: Literal["shared", "free"] = "shared"
 
     @field_validator("endpoint")
     @classmethod

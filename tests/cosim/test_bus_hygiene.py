@@ -9,6 +9,7 @@ import subprocess
 import sys
 import threading
 import time
+from contextlib import contextmanager
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ import pytest
 from cosim.bus import Refused, Remote, check_identity, open_session, scenario_id, serve
 from cosim.errors import RunError
 from cosim.master import free_endpoint
+from cosim.participant import Participant
 from cosim.pool import Pool
 from cosim.scenario import load_scenario
 
@@ -179,21 +181,30 @@ def test_check_identity():
 def test_host_of_another_scenario_refuses_the_master(scenarios):
     """An FMU host started for scenario A, a master running B under the same key: init is refused,
     the master gets the host's reason, and the host's serve loop stops with it."""
-    endpoint, key = ep(), "hyg-refuse-host"
-    master, host = open_session(listen=endpoint), open_session(connect=endpoint)
+    key = "hyg-refuse-host"
     p = participant("fmu", scenarios["fmu"])
-    got = []
-    t = threading.Thread(target=lambda: got.append(_serve_catch(p, host, key, scenario_id(scenarios["fmu"]))),
-                         daemon=True)
-    t.start()
-    try:
+    with served(p, key, scenario_id(scenarios["fmu"])) as (master, endpoint, got):
         r = Remote(master, key, "fmu", 5.0, endpoint, identity=scenario_id(scenarios["other"]))
         r.wait()
         with pytest.raises(RunError, match=r"fmu: refused to join run 'hyg-refuse-host'.*learnB.yaml.*fmu.yaml"):
             r.init({"L0": [0.3], "v0": [0.0]})
+    assert isinstance(got[0], Refused)
+    assert p.instances == {}  # it never initialised for the wrong scenario
+
+
+@contextmanager
+def served(p, key, ident=None):
+    """A master session, and `p` served (cosim.bus.serve) on a host session in a thread; yields
+    (master, endpoint, [what serve raised or None]) and checks that serve has ended."""
+    endpoint = ep()
+    master, host = open_session(listen=endpoint), open_session(connect=endpoint)
+    got: list = []
+    t = threading.Thread(target=lambda: got.append(_serve_catch(p, host, key, ident)), daemon=True)
+    t.start()
+    try:
+        yield master, endpoint, got
         t.join(timeout=5)
-        assert not t.is_alive() and isinstance(got[0], Refused)
-        assert p.instances == {}  # it never initialised for the wrong scenario
+        assert not t.is_alive()
     finally:
         host.close()
         master.close()
@@ -238,19 +249,46 @@ def test_worker_of_another_scenario_is_refused_and_not_used(scenarios):
 
 def test_worker_on_another_run_key_is_not_seen(scenarios):
     """Other runs' key spaces are not mixed in: a worker serving key A is invisible to a learner on key B."""
-    endpoint = ep()
-    master, host = open_session(listen=endpoint), open_session(connect=endpoint)
     w = participant("worker", scenarios["worker"])
-    t = threading.Thread(target=_serve_catch, args=(w, host, "run-A", scenario_id(scenarios["worker"])), daemon=True)
-    t.start()
-    try:
+    with served(w, "run-A", scenario_id(scenarios["worker"])) as (master, _, _):
         seen_a = Pool(master, "run-A", 5.0, 30.0, log=lambda m: None, identity=scenario_id(scenarios["worker"]))
         seen_a.wait_for(1)
         assert seen_a.workers == seen_a.discover() == ["cosim/run-A/worker/0"]
         assert Pool(master, "run-B", 5.0, 30.0, log=lambda m: None).discover() == []
         seen_a.close()
-        t.join(timeout=5)
-        assert not t.is_alive()
-    finally:
-        host.close()
-        master.close()
+
+
+class _Slow(Participant):
+    """Answers step n with [n]; the steps listed in `slow` take 1.6 s."""
+
+    name = "slow"
+
+    def __init__(self, slow):
+        self.slow = slow
+
+    def init(self, info):
+        return {}
+
+    def step(self, n, inputs, flags=0):
+        if n in self.slow:
+            time.sleep(1.6)
+        return np.array([float(n)])
+
+
+def test_a_step_that_outlasts_the_timeout_fails_and_its_late_answer_is_dropped():
+    """Steps go by put/subscribe (no query timeout of their own): the master's watchdog ends a
+    wait longer than bus.timeout_s with a clear error naming the step; the late answer that
+    arrives afterwards is not taken for the next step's."""
+    key = "hyg-slow-step"
+    with served(_Slow({3}), key) as (master, endpoint, _):
+        r = Remote(master, key, "slow", 1.0, endpoint)
+        r.wait()
+        r.init({})
+        assert [r.step(n, np.zeros(2))[0] for n in range(3)] == [0.0, 1.0, 2.0]
+        t0 = time.monotonic()
+        with pytest.raises(RunError, match=r"participant 'slow' did not answer step 3 within 1 s"):
+            r.step(3, np.zeros(2))
+        assert time.monotonic() - t0 < 1.6
+        time.sleep(0.5)  # step 3's answer arrives now
+        assert r.step(4, np.zeros(2))[0] == 4.0
+        r.close()
