@@ -1,9 +1,11 @@
 """Learning throughput: trials per second against the number of trial workers, side by side.
 
 Runs the same short learning run (the 30 seed presentations plus a few learning ones, two trials
-each) with 1 worker and with 2, in one invocation, and projects N machines from the measured
-per-worker rate and the learner's own time per trial (its serial share). Prints a table; `--json
-FILE` writes `trials_per_s` by worker count, the speed-up and the projection.
+each) with 1 worker and with 2, alternately, `--repeat` times in one invocation (the best rate per
+worker count is kept: a shared machine only ever slows a run down), and projects N machines from
+the measured per-worker rate. The runs use the same batch (`--batch`, default 2 presentations per
+store snapshot), so they run the very same trials and only the worker count differs. Prints a
+table; `--json FILE` writes `trials_per_s` by worker count, the speed-up and the projection.
 """
 
 from __future__ import annotations
@@ -26,6 +28,8 @@ def main() -> None:
     ap.add_argument("--scenario", default=str(ROOT / "scenarios" / "reach_learning.yaml"))
     ap.add_argument("--presentations", type=int, default=4, help="learning presentations after the seeds")
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--batch", type=int, default=2, help="presentations per store snapshot, for every worker count")
+    ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
     # the learner and workers read the scenario file: write the shortened one next to the original
@@ -34,6 +38,7 @@ def main() -> None:
     src = Path(args.scenario).resolve()
     data = yaml.safe_load(src.read_text())
     data["learning"]["presentations"] = args.presentations
+    data["learning"]["batch"] = args.batch
     short = src.with_name(f".{src.stem}.throughput.yaml")
     short.write_text(yaml.safe_dump(data))
     try:
@@ -43,13 +48,16 @@ def main() -> None:
 
 
 def run(args, sc) -> None:
-    out: dict = {"scenario": sc.name, "presentations": args.presentations, "trials_per_s": {}, "wall_s": {}}
-    for n in args.workers:
-        with tempfile.TemporaryDirectory() as d:
-            s = run_learning(sc, Path(d), workers=n, progress=False)
-        out["trials_per_s"][str(n)] = s["trials_per_s"]
-        out["wall_s"][str(n)] = s["wall_time_s"]
-        out["trials"] = s["trials"]
+    out: dict = {"scenario": sc.name, "presentations": args.presentations, "batch": args.batch,
+                 "repeat": args.repeat, "trials_per_s": {}, "wall_s": {}}
+    for _ in range(args.repeat):
+        for n in args.workers:
+            with tempfile.TemporaryDirectory() as d:
+                s = run_learning(sc, Path(d), workers=n, progress=False)
+            if s["trials_per_s"] > out["trials_per_s"].get(str(n), 0.0):
+                out["trials_per_s"][str(n)] = s["trials_per_s"]
+                out["wall_s"][str(n)] = s["wall_time_s"]
+            out["trials"] = s["trials"]
     base = out["trials_per_s"][str(args.workers[0])]
     out["speedup"] = {k: v / base for k, v in out["trials_per_s"].items()}
     per_worker = base / args.workers[0]

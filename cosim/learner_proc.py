@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
@@ -20,6 +21,7 @@ import numpy as np
 
 from cosim.errors import InputError
 from cosim.master import write_json
+from learner.store import atomic_write_text
 from learner.loop import Learner, TrialResult
 from learner.mirror import Mirror
 from learner.seeds import SeedTemplate, build_seed_actions
@@ -120,48 +122,56 @@ class LearningRun:
             self.lines, self.done, self.wall_before = 0, 0, 0.0
             self.trials_path.write_text("")
         self.log = RunLog(self.out, self.trials_path, self.spec.replays, self.cfg.zonal_radius_m)
+        self._writer = ThreadPoolExecutor(max_workers=1, thread_name_prefix="checkpoint")
+        self._writing = None
 
     # one batch of presentations ---------------------------------------------------------------
-    def _results(self, trials: list, flips: list[bool]) -> tuple[list[TrialResult], list[dict]]:
-        """Run (canonical target, action) trials, each on the mirrored side where `flips` says."""
+    def _job(self, target, action, flip: bool) -> dict:
         m = self.mirror
-        jobs = [{"target": (m.point(t) if f else np.asarray(t)).tolist(), "action": (m.action(a) if f else a).to_dict()}
-                for (t, a), f in zip(trials, flips)]
-        raws = self.pool.run(jobs)
-        results = []
-        for raw, f in zip(raws, flips):
-            c = raw.get("contact")
-            raw["mirrored"] = f
-            hands = np.array(raw.get("hand_positions") or [], dtype=float).reshape(-1, 3)
-            results.append(TrialResult.failure(raw.get("reason") or "trial failed") if raw.get("failed") else
-                           TrialResult(distances=np.array(raw["distances"]),
-                                       contact_speed=None if c is None else c["speed_m_s"],
-                                       hand_positions=m.point(hands) if f else hands))
-        return results, raws
+        return {"target": (m.point(target) if flip else np.asarray(target)).tolist(),
+                "action": (m.action(action) if flip else action).to_dict()}
+
+    def _result(self, raw: dict, flip: bool) -> TrialResult:
+        """A worker's reply as the learner sees it (mirrored back to the canonical side)."""
+        raw["mirrored"] = flip
+        if raw.get("failed"):
+            return TrialResult.failure(raw.get("reason") or "trial failed")
+        c = raw.get("contact")
+        hands = np.array(raw.get("hand_positions") or [], dtype=float).reshape(-1, 3)
+        return TrialResult(distances=np.array(raw["distances"]), contact_speed=None if c is None else c["speed_m_s"],
+                           hand_positions=self.mirror.point(hands) if flip else hands)
 
     def batch(self, size: int) -> list[dict]:
-        """`size` presentations from one store snapshot, their trials spread over the workers."""
+        """`size` presentations from one store snapshot, their trials spread over the workers (each
+        reappraisal starts as soon as its first trial is back)."""
         L = self.learner
         world = [sample_target(self.rng, self.zone_c, self.zone_r, self.planar) for _ in range(size)]
         if self.mirror is None:
             targets, flips = world, [False] * size
         else:  # the learner sees canonical targets; proposals play on the target's own side
             targets, flips = (list(x) for x in zip(*(self.mirror.canonical(t) for t in world)))
-        raws: list[list[dict]] = []
+        raws: list = []
 
-        def run_trials(trials):
-            # first call: the proposals, in item order; second: the reappraisals, whose targets the
-            # learner chose in canonical space (by symmetry either side serves: the canonical one)
-            results, raw = self._results(trials, flips if not raws else [False] * len(trials))
-            raws.append(raw)
-            return results
+        def run_trials(jobs, follow):
+            # proposals play on their target's side; a reappraisal, whose target the learner chose
+            # in canonical space, plays there (by symmetry either side serves)
+            def follow_raw(i, raw):
+                req = follow(i, self._result(raw, flips[i]))
+                return None if req is None else self._job(*req, False)
+
+            first, second = self.pool.run([self._job(t, a, f) for (t, a), f in zip(jobs, flips)], follow_raw)
+            raws.extend([first, second])
+            return ([self._result(r, f) for r, f in zip(first, flips)],
+                    [None if r is None else self._result(r, False) for r in second])
 
         records = L.run_batch(targets, run_trials)
-        first = raws[0]
-        second = iter(raws[1] if len(raws) > 1 else [])
-        out = []
-        for k, rec in enumerate(records):
-            raw = first.pop(0) if rec.kind == "proposal" else next(second)
+        first, second = raws
+        out, k = [], 0
+        for rec in records:
+            if rec.kind == "proposal":
+                raw, k = first[k], k + 1
+            else:
+                raw = second[k - 1]
             d = rec.to_dict()
             d.update({"outcome": rec.outcome, "reward": float(rec.reward.total), "worker": raw.get("worker"),
                       "contact": raw.get("contact"), "wall_s": raw.get("wall_s"), "steps": raw.get("steps"),
@@ -205,13 +215,27 @@ class LearningRun:
             raise
         finally:
             bar.close()
+            self._checkpoint_done()  # also on a fault: the last checkpoint is on disk before we stop
         wall = time.perf_counter() - t0
         return self._finish(wall, trials)
 
     def _checkpoint(self, wall: float) -> None:
-        write_json(self.out / CHECKPOINT, {
+        """The state after this batch, serialised now and written (fsync, atomic replace: ~10 ms)
+        by a background thread while the next batch's trials run; one write at a time, in order.
+        A crash mid-write leaves the previous checkpoint, which resume handles (trials.jsonl is
+        cut back to the lines it counts)."""
+        text = json.dumps({
             "learner": self.learner.state_dict(), "targets_rng": self.rng.bit_generator.state,
-            "trials_written": self.lines, "presentations_done": self.done, "wall_s": self.wall_before + wall})
+            "trials_written": self.lines, "presentations_done": self.done, "wall_s": self.wall_before + wall},
+            allow_nan=True)  # as summaries: a NaN figure is written, not fatal
+        self._checkpoint_done()
+        self._writing = self._writer.submit(atomic_write_text, self.out / CHECKPOINT, text)
+
+    def _checkpoint_done(self) -> None:
+        """Wait for the checkpoint being written (and raise its error, if any)."""
+        if self._writing is not None:
+            self._writing.result()
+            self._writing = None
 
     def _finish(self, wall: float, trials: int) -> dict:
         motor_store = getattr(self.learner, "motor_store", None)
@@ -243,16 +267,20 @@ class RunLog:
     outcome shares, per-stage outcome bars, and replays of chosen trials in 3D.
 
     A rerun file is only whole once closed (its footer), and a SIGKILLed learner closes nothing;
-    so learning.rrd is never streamed into. Every `every` presentations it is written anew from
-    trials.jsonl into a temporary file that replaces it atomically, by a short-lived child process
-    (each rerun recording costs its process memory it never gives back: the learner's stays flat).
-    What a killed run leaves is a complete file at most `every` presentations old.
+    so learning.rrd is never streamed into. Every `every` presentations, but at most once per
+    `min_interval_s`, it is written anew from trials.jsonl into a temporary file that replaces it
+    atomically, by a short-lived child process (each rerun recording costs its process memory it
+    never gives back: the learner's stays flat). A rewrite costs about a CPU-second (half of it
+    the child's start-up), which trial workers on the same machine would otherwise lose: hence the
+    interval. What a killed run leaves is a complete file at most that old.
     """
 
-    def __init__(self, out: Path, trials_path: Path, replays: int, zonal_radius: float, every: int = 10):
+    def __init__(self, out: Path, trials_path: Path, replays: int, zonal_radius: float, every: int = 10,
+                 min_interval_s: float = 30.0):
         from learner import report
 
-        self.report, self.replays, self.every = report, replays, every
+        self.report, self.replays, self.every, self.min_interval = report, replays, every, min_interval_s
+        self.last_write = -float("inf")
         self.out, self.trials_path, self.zonal_radius = out, trials_path, zonal_radius
         self.recent = [r for r in _read_lines(trials_path) if _learning_first(r)][-100:]
         self.since = 0
@@ -263,7 +291,7 @@ class RunLog:
         """One batch of presentations' trials (already appended to trials.jsonl)."""
         self.recent = (self.recent + [r for r in rows if _learning_first(r)])[-100:]
         self.since += len({r["presentation"] for r in rows if r["kind"] == "proposal"})
-        if self.since >= self.every:
+        if self.since >= self.every and time.monotonic() - self.last_write >= self.min_interval:
             self.write_soon()
 
     def postfix(self) -> str:
@@ -281,7 +309,7 @@ class RunLog:
             return
         self.child = subprocess.Popen([sys.executable, "-m", "cosim.learner_proc", str(self.out), str(self.replays),
                                        str(self.zonal_radius)], stdin=subprocess.DEVNULL)
-        self.since = 0
+        self.since, self.last_write = 0, time.monotonic()
 
     def wait(self) -> None:
         if self.child is not None:

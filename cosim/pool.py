@@ -78,26 +78,31 @@ class Pool:
             return json.loads(body[1:])
         return None  # no reply: the worker is gone (or timed out)
 
-    def run(self, jobs: list[dict]) -> list[dict]:
-        """Run every job ({'target', 'action'}) on the pool; results in job order."""
+    def run(self, jobs: list[dict], follow=None) -> list[dict] | tuple[list[dict], list[dict | None]]:
+        """Run every job ({'target', 'action'}) on the pool; results in job order. With `follow`,
+        as soon as job i's result is in, `follow(i, result)` may give its follow-up job, which
+        goes to the next free worker ahead of the jobs not yet started; then the first results
+        and the follow-ups' (None where there was none) are returned."""
         found = self.discover()
         if found:
             self.workers = found  # workers that joined (or came back) since the last batch
-        results: list[dict | None] = [None] * len(jobs)
-        pending = list(range(len(jobs)))
+        n = len(jobs)
+        results: list[dict | None] = [None] * (2 * n)  # slot i: job i; slot n + i: its follow-up
+        todo = {i: job for i, job in enumerate(jobs)}
+        pending = list(range(n))
         running: dict = {}
         idle = list(self.workers)
         while pending or running:
             while pending and idle:
                 i, w = pending.pop(0), idle.pop(0)
-                payload = b"J" + json.dumps({"op": "trial", "trial": i, **jobs[i]}).encode()
+                payload = b"J" + json.dumps({"op": "trial", "trial": i, **todo[i]}).encode()
                 running[self._exec.submit(self._ask, w, payload)] = (i, w)
             if not running:
                 self._recover()
                 idle = [w for w in self.workers]
                 continue
             done, _ = wait(list(running), return_when=FIRST_COMPLETED)
-            for f in done:
+            for f in sorted(done, key=lambda f: running[f][0]):
                 i, w = running.pop(f)
                 res = f.result()
                 if res is None:
@@ -106,10 +111,16 @@ class Pool:
                     self.lost.append(w)
                     self.workers = [x for x in self.workers if x != w]
                     pending.insert(0, i)
-                else:
-                    results[i] = res
-                    idle.append(w)
-        return results  # type: ignore[return-value]
+                    continue
+                results[i] = res
+                idle.append(w)
+                nxt = follow(i, res) if follow is not None and i < n else None
+                if nxt is not None:
+                    todo[n + i] = nxt
+                    pending.insert(0, n + i)
+        if follow is None:
+            return results[:n]  # type: ignore[return-value]
+        return results[:n], results[n:]  # type: ignore[return-value]
 
     def _recover(self) -> None:
         """Every worker is gone: wait for any to (re)appear, else stop the run."""

@@ -11,10 +11,10 @@ No physics here. Each presentation of a target is two trials, run by the caller:
         r2 = run_trial(target2, action2)
         learner.record_reappraisal(target2, action2, r2)         # store the SAR, prune
 
-(`run_presentation` does exactly this with a callable.) For parallel trial workers the batch
-forms `propose_batch` -> run trials -> `reappraise_batch` -> run trials -> `record_batch` (or
-`run_batch`) do the same for several presentations blended from one store snapshot; with a
-batch of one they are the sequential algorithm bit for bit. While seed actions remain, `propose`
+(`run_presentation` does exactly this with a callable.) For parallel trial workers `run_batch`
+does the same for several presentations blended from one store snapshot (`propose_batch`, the
+mutations, the trials with each reappraisal started as soon as its first trial ends, then
+`record_batch`); with a batch of one it is the sequential algorithm bit for bit. While seed actions remain, `propose`
 returns the next seed with no contributors, and it is stored unmutated through the same
 reappraisal step, as the paper trials and stores its 30 seeds "by the same algorithm".
 
@@ -302,11 +302,12 @@ class Learner:
 
         Seed actions are not mutated. Uses the Generator, so call it once per presentation.
         """
+        # the mutation is drawn even after a failure: the Generator then advances once per learning
+        # presentation whatever its trials do, so a batch can draw it before they run (run_batch)
+        new_action = action if self.seeding else mutate(action, self.rng, self.cfg)
         if result.failed:
             return None
-        new_target = best_target(np.asarray(target, dtype=float), result, self.cfg)
-        new_action = action if self.seeding else mutate(action, self.rng, self.cfg)
-        return new_target, new_action
+        return best_target(np.asarray(target, dtype=float), result, self.cfg), new_action
 
     def record_reappraisal(self, target: Any, action: Action, result: TrialResult) -> TrialRecord:
         """Digest the second trial: store its SAR (Q = its reward), prune, end the presentation."""
@@ -350,25 +351,6 @@ class Learner:
                 out.append((blend(acts, omega, self.cfg), [(i, float(w)) for i, w in zip(ids, omega) if w > 0.0]))
         return out
 
-    def reappraise_batch(
-        self, targets: Any, proposals: list[tuple[Action, Contributions]], results: list[TrialResult]
-    ) -> list[tuple[np.ndarray, Action] | None]:
-        """`reappraise` for a batch from `propose_batch`, in presentation order (draws the Generator).
-
-        Items that were seeds are not mutated; a failed first trial gives None.
-        """
-        if not len(targets) == len(proposals) == len(results):
-            raise ValueError("targets, proposals and results must have the same length")
-        n_seed = len(self.pending_seeds)
-        out: list[tuple[np.ndarray, Action] | None] = []
-        for i, (t, (a, _), r) in enumerate(zip(targets, proposals, results)):
-            if r.failed:
-                out.append(None)
-                continue
-            new_target = best_target(np.asarray(t, dtype=float), r, self.cfg)
-            out.append((new_target, a if i < n_seed else mutate(a, self.rng, self.cfg)))
-        return out
-
     def record_batch(
         self,
         targets: Any,
@@ -379,9 +361,10 @@ class Learner:
     ) -> list[TrialRecord]:
         """Digest a batch's trials in presentation order: `record`, then `record_reappraisal`.
 
-        `requests` is `reappraise_batch`'s answer and `reappraisal_results` holds one result per
-        request (None where the request is None). With one item this is exactly the sequential
-        protocol; with more, later items were blended from the store as it was before the batch.
+        `requests` holds each item's reappraisal (None after a failed first trial) and
+        `reappraisal_results` one result per request (None where the request is None). With one
+        item this is exactly the sequential protocol; with more, later items were blended from
+        the store as it was before the batch.
         """
         if not len(targets) == len(proposals) == len(results) == len(requests) == len(reappraisal_results):
             raise ValueError("all batch lists must have the same length")
@@ -395,15 +378,24 @@ class Learner:
             records.append(self.record_reappraisal(req[0], req[1], r2))
         return records
 
-    def run_batch(self, targets: Any, run_trials: Callable[[list[tuple[np.ndarray, Action]]], list[TrialResult]]) -> list[TrialRecord]:
-        """One batch of presentations; `run_trials` runs a list of (target, action) trials (in parallel)."""
+    def run_batch(self, targets: Any, run_trials: "BatchRunner") -> list[TrialRecord]:
+        """One batch of presentations from one store snapshot. `run_trials(jobs, follow)` runs
+        each (target, action) job (in parallel, any order) and, as soon as job i's result r is
+        in, the reappraisal `follow(i, r)` returns (None after a failure); it returns the first
+        results and the reappraisal results (None where there was none), in job order. The
+        mutations are drawn before the trials, in presentation order, so the records do not
+        depend on which trial ends first: a worker that finishes its first trial goes straight on
+        to that presentation's second (no wait for the batch's slowest first trial)."""
         targets = [np.asarray(t, dtype=float).reshape(3) for t in targets]
         props = self.propose_batch(targets)
-        r1 = run_trials([(t, a) for t, (a, _) in zip(targets, props)])
-        reqs = self.reappraise_batch(targets, props, r1)
-        todo = [req for req in reqs if req is not None]
-        done = iter(run_trials(todo) if todo else [])
-        r2 = [next(done) if req is not None else None for req in reqs]
+        n_seed = min(len(self.pending_seeds), len(targets))
+        mutated = [a if i < n_seed else mutate(a, self.rng, self.cfg) for i, (a, _) in enumerate(props)]
+
+        def follow(i: int, result: TrialResult) -> tuple[np.ndarray, Action] | None:
+            return None if result.failed else (best_target(targets[i], result, self.cfg), mutated[i])
+
+        r1, r2 = run_trials([(t, a) for t, (a, _) in zip(targets, props)], follow)
+        reqs = [follow(i, r) for i, r in enumerate(r1)]
         return self.record_batch(targets, props, r1, reqs, r2)
 
     def run_presentation(self, target: Any, run_trial: Callable[[np.ndarray, Action], TrialResult]) -> list[TrialRecord]:
@@ -471,6 +463,23 @@ class Learner:
     def load(cls, path: str | os.PathLike[str]) -> "Learner":
         with open(path, encoding="utf-8") as f:
             return cls.from_state(json.load(f))
+
+
+Job = tuple[np.ndarray, Action]
+BatchRunner = Callable[[list[Job], Callable[[int, TrialResult], Job | None]],
+                       tuple[list[TrialResult], list[TrialResult | None]]]
+
+
+def chained(run_trial: Callable[[np.ndarray, Action], TrialResult]) -> BatchRunner:
+    """A `run_batch` runner from a one-trial callable: each job, then its follow-up, in order."""
+    def run(jobs: list[Job], follow) -> tuple[list[TrialResult], list[TrialResult | None]]:
+        first, second = [], []
+        for i, (t, a) in enumerate(jobs):
+            first.append(run_trial(t, a))
+            req = follow(i, first[-1])
+            second.append(None if req is None else run_trial(*req))
+        return first, second
+    return run
 
 
 def _jsonable(x: Any) -> Any:

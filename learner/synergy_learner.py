@@ -15,13 +15,13 @@ bit (tests/learner/test_synergies.py).
 from __future__ import annotations
 
 import os
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
 from .action import Action
 from .config import LearnerConfig
-from .loop import Contributions, Learner, TrialRecord, TrialResult
+from .loop import BatchRunner, Contributions, Learner, TrialRecord, TrialResult
 from .seeds import SeedAction
 from .store import SARStore, atomic_write_json
 from .synergies import SynergyBasis
@@ -92,9 +92,13 @@ class SynergyLearner:
     # the plain learner's sequence, over this class's decoding propose/record/reappraise
     run_presentation = Learner.run_presentation
 
-    def run_batch(self, targets: Any, run_trials: Callable[[list[tuple[np.ndarray, Action]]], list[TrialResult]]) -> list[TrialRecord]:
+    def run_batch(self, targets: Any, run_trials: BatchRunner) -> list[TrialRecord]:
         """`Learner.run_batch` on the reduced actions; the physics is handed them decoded."""
-        return self.inner.run_batch(targets, lambda trials: run_trials([(t, self.decode(a)) for t, a in trials]))
+        def decoded(job):
+            return None if job is None else (job[0], self.decode(job[1]))
+
+        return self.inner.run_batch(targets, lambda jobs, follow: run_trials(
+            [decoded(j) for j in jobs], lambda i, r: decoded(follow(i, r))))
 
     # --- views ---------------------------------------------------------------------------------
     @property

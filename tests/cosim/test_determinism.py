@@ -68,3 +68,22 @@ def test_learning_run_repeats_exactly(scenario_file, tmp_path):
     for ra, rb in zip(ta, tb):
         assert strip(ra) == strip(rb), (ra.get("presentation"), ra.get("kind"))
     assert (A / "store.json").read_bytes() == (B / "store.json").read_bytes()
+
+
+def test_a_batch_gives_the_same_run_on_one_worker_or_two(scenario_file, tmp_path):
+    """learning.batch 2 on one worker and on two: the same trials, store and summary (the worker
+    names aside). With two, trials end in any order and each reappraisal starts as soon as its
+    first trial is back; the learner's records must not depend on that."""
+    path = scenario_file("reach_learning_2d", learning__presentations=6, learning__batch=2, duration=1.5,
+                         learning__config={"trial_max_s": 1.5})
+    sc = load_scenario(path)
+    for n in (1, 2):
+        s = run_learning(sc, tmp_path / str(n), workers=n, progress=False)
+        assert s["status"] == "completed" and s["presentations"] == 6
+    no_worker = lambda x: {k: v for k, v in strip(x).items() if k not in ("worker", "workers")}  # noqa: E731
+    A, B = tmp_path / "1", tmp_path / "2"
+    assert no_worker(json.loads((A / "summary.json").read_text())) == no_worker(json.loads((B / "summary.json").read_text()))
+    ta, tb = lines(A / "trials.jsonl"), lines(B / "trials.jsonl")
+    assert len(ta) == len(tb) > 30 and {r["worker"] for r in tb} == {"worker/0", "worker/1"}
+    assert [no_worker(r) for r in ta] == [no_worker(r) for r in tb]
+    assert (A / "store.json").read_bytes() == (B / "store.json").read_bytes()

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from learner import Learner, TrialResult, best_target
+from learner.loop import chained
 from learner.reward import OUTCOMES
 from learner.seeds import SeedTemplate, build_seed_actions, random_templates, unused_motors
 
@@ -168,17 +169,13 @@ def test_toy_reward_rises():
     assert learning[-150:].mean() > 1.2 * max(seeding.mean(), learning[:150].mean())
 
 
-def _batch_runner(arm):
-    return lambda trials: [arm(t, a) for t, a in trials]
-
-
 def test_batch_of_one_is_the_sequential_algorithm_bit_for_bit():
     arm = ToyArm(CFG)
     A, B = Learner(CFG, N_MOTORS, seed=5), Learner(CFG, N_MOTORS, seed=5)
     rng = np.random.default_rng(9)
     targets = [sample_target(rng) for _ in range(80)]  # 30 seeds, then 50 learning presentations
     recs_a = [r.to_dict() for t in targets for r in A.run_presentation(t, arm)]
-    recs_b = [r.to_dict() for t in targets for r in B.run_batch([t], _batch_runner(arm))]
+    recs_b = [r.to_dict() for t in targets for r in B.run_batch([t], chained(arm))]
     assert recs_a == recs_b
     assert json.dumps(A.state_dict()) == json.dumps(B.state_dict())
 
@@ -200,7 +197,7 @@ def test_batch_proposals_share_one_snapshot_and_are_deterministic():
         assert c == [(i, float(w)) for i, w in zip(L.store.ids(), omega) if w > 0]
     state = json.dumps(L.state_dict())
     assert json.dumps(L.state_dict()) == state  # proposing changed nothing
-    recs = L.run_batch(ts, _batch_runner(arm))
+    recs = L.run_batch(ts, chained(arm))
     assert L.seed_trials == 30 and L.presentations == 2 and len(recs) == 8
     M = Learner.from_state(json.loads(state))
-    assert [r.to_dict() for r in M.run_batch(ts, _batch_runner(arm))] == [r.to_dict() for r in recs]
+    assert [r.to_dict() for r in M.run_batch(ts, chained(arm))] == [r.to_dict() for r in recs]
