@@ -22,7 +22,7 @@ import numpy as np
 from cosim.errors import InputError
 from cosim.master import write_json
 from learner.store import atomic_write_text
-from learner.loop import Learner, TrialResult
+from learner.loop import Learner, Plan, TrialResult
 from learner.mirror import Mirror
 from learner.seeds import SeedTemplate, build_seed_actions
 from learner.synergies import SynergyBasis
@@ -89,7 +89,8 @@ class LearningRun:
                                                        "target_zone_center_m": tuple(float(x) for x in self.zone_c)})
         self.planar = scenario.body.engine == "pymunk"
         self.progress = progress
-        self.batch_size = self.spec.batch or batch  # fixed by the request, not by who joined: reproducible
+        # presentations in flight: fixed by the request, not by who joined, so runs reproduce
+        self.window = self.spec.batch or batch
         self.mirror = (Mirror.for_body(self.names, self.zone_c[1])
                        if self.spec.nearest_hand == "mirror" and not self.planar else None)
         self.trials_path = self.out / "trials.jsonl"
@@ -102,6 +103,7 @@ class LearningRun:
             self.lines = int(state["trials_written"])
             self.done = int(state["presentations_done"])
             self.wall_before = float(state.get("wall_s", 0.0))
+            self._inflight = [{"plan": Plan.from_dict(e["plan"]), "flip": e["flip"]} for e in state.get("in_flight", [])]
             _truncate_lines(self.trials_path, self.lines)
         else:
             seed = scenario.seed
@@ -120,12 +122,13 @@ class LearningRun:
             else:
                 self.learner = Learner(self.cfg, len(self.names), seed, seed_actions=seeds, motor_names=self.names)
             self.lines, self.done, self.wall_before = 0, 0, 0.0
+            self._inflight = []
             self.trials_path.write_text("")
         self.log = RunLog(self.out, self.trials_path, self.spec.replays, self.cfg.zonal_radius_m)
         self._writer = ThreadPoolExecutor(max_workers=1, thread_name_prefix="checkpoint")
         self._writing = None
 
-    # one batch of presentations ---------------------------------------------------------------
+    # presentations in flight -------------------------------------------------------------------
     def _job(self, target, action, flip: bool) -> dict:
         m = self.mirror
         return {"target": (m.point(target) if flip else np.asarray(target)).tolist(),
@@ -141,37 +144,28 @@ class LearningRun:
         return TrialResult(distances=np.array(raw["distances"]), contact_speed=None if c is None else c["speed_m_s"],
                            hand_positions=self.mirror.point(hands) if flip else hands)
 
-    def batch(self, size: int) -> list[dict]:
-        """`size` presentations from one store snapshot, their trials spread over the workers (each
-        reappraisal starts as soon as its first trial is back)."""
-        L = self.learner
-        world = [sample_target(self.rng, self.zone_c, self.zone_r, self.planar) for _ in range(size)]
-        if self.mirror is None:
-            targets, flips = world, [False] * size
-        else:  # the learner sees canonical targets; proposals play on the target's own side
-            targets, flips = (list(x) for x in zip(*(self.mirror.canonical(t) for t in world)))
-        raws: list = []
+    def _plan(self, ahead: int) -> dict:
+        """The next presentation: its target (the learner sees the canonical side; the proposal
+        plays on the target's own), planned with `ahead` others still in flight."""
+        world = sample_target(self.rng, self.zone_c, self.zone_r, self.planar)
+        target, flip = (world, False) if self.mirror is None else self.mirror.canonical(world)
+        return {"plan": self.learner.plan(target, ahead), "flip": bool(flip)}
 
-        def run_trials(jobs, follow):
-            # proposals play on their target's side; a reappraisal, whose target the learner chose
-            # in canonical space, plays there (by symmetry either side serves)
-            def follow_raw(i, raw):
-                req = follow(i, self._result(raw, flips[i]))
-                return None if req is None else self._job(*req, False)
+    def _submit(self, entry: dict) -> None:
+        L, flip = self.learner, entry["flip"]
 
-            first, second = self.pool.run([self._job(t, a, f) for (t, a), f in zip(jobs, flips)], follow_raw)
-            raws.extend([first, second])
-            return ([self._result(r, f) for r, f in zip(first, flips)],
-                    [None if r is None else self._result(r, False) for r in second])
+        def follow(raw):  # the reappraisal plays in canonical space (by symmetry either side serves)
+            req = L.follow(entry["plan"], self._result(raw, flip))
+            return None if req is None else self._job(*req, False)
 
-        records = L.run_batch(targets, run_trials)
-        first, second = raws
-        out, k = [], 0
-        for rec in records:
-            if rec.kind == "proposal":
-                raw, k = first[k], k + 1
-            else:
-                raw = second[k - 1]
+        entry["ticket"] = self.pool.submit(self._job(*L.first_trial(entry["plan"]), flip), follow)
+
+    def _conclude(self, entry: dict) -> list[dict]:
+        """Wait for the oldest presentation's trials, record them; its trials.jsonl rows."""
+        first, second = self.pool.collect(entry["ticket"])
+        results = (self._result(first, entry["flip"]), None if second is None else self._result(second, False))
+        out = []
+        for rec, raw in zip(self.learner.conclude(entry["plan"], *results), (first, second)):
             d = rec.to_dict()
             d.update({"outcome": rec.outcome, "reward": float(rec.reward.total), "worker": raw.get("worker"),
                       "contact": raw.get("contact"), "wall_s": raw.get("wall_s"), "steps": raw.get("steps"),
@@ -195,20 +189,26 @@ class LearningRun:
                    leave=False, mininterval=1.0)
         trials = 0
         try:
-            B = self.batch_size
-            while self.learner.seeding or self.learner.presentations < self.total():
-                L = self.learner
-                size = min(B, len(L.pending_seeds)) if L.seeding else min(B, self.total() - L.presentations)
-                rows = self.batch(size)
+            inflight = self._inflight
+            for entry in inflight:  # a resumed run's presentations that were under way
+                self._submit(entry)
+            planned = self.done + len(inflight)
+            while self.done < goal:
+                while len(inflight) < self.window and planned < goal:
+                    entry = self._plan(len(inflight))
+                    self._submit(entry)
+                    inflight.append(entry)
+                    planned += 1
+                rows = self._conclude(inflight.pop(0))
                 with self.trials_path.open("a") as f:
                     for r in rows:
                         f.write(json.dumps(r) + "\n")
                 self.lines += len(rows)
-                self.done += size
+                self.done += 1
                 trials += len(rows)
                 self.log.add(rows)
                 self._checkpoint(time.perf_counter() - t0)
-                bar.update(size)
+                bar.update(1)
                 bar.set_postfix_str(self.log.postfix())
         except BaseException:  # a fault or a signal: leave the log of everything checkpointed
             self.log.write()
@@ -220,13 +220,15 @@ class LearningRun:
         return self._finish(wall, trials)
 
     def _checkpoint(self, wall: float) -> None:
-        """The state after this batch, serialised now and written (fsync, atomic replace: ~10 ms)
-        by a background thread while the next batch's trials run; one write at a time, in order.
+        """The state after this presentation (the ones still under way included, as planned),
+        serialised now and written (fsync, atomic replace: ~10 ms) by a background thread while
+        trials run; one write at a time, in order.
         A crash mid-write leaves the previous checkpoint, which resume handles (trials.jsonl is
         cut back to the lines it counts)."""
         text = json.dumps({
             "learner": self.learner.state_dict(), "targets_rng": self.rng.bit_generator.state,
-            "trials_written": self.lines, "presentations_done": self.done, "wall_s": self.wall_before + wall},
+            "trials_written": self.lines, "presentations_done": self.done, "wall_s": self.wall_before + wall,
+            "in_flight": [{"plan": e["plan"].to_dict(), "flip": e["flip"]} for e in self._inflight]},
             allow_nan=True)  # as summaries: a NaN figure is written, not fatal
         self._checkpoint_done()
         self._writing = self._writer.submit(atomic_write_text, self.out / CHECKPOINT, text)
@@ -288,7 +290,7 @@ class RunLog:
         self.write_soon()  # from the start there is a whole file (a resumed run's, rebuilt)
 
     def add(self, rows: list[dict]) -> None:
-        """One batch of presentations' trials (already appended to trials.jsonl)."""
+        """One presentation's trials (already appended to trials.jsonl)."""
         self.recent = (self.recent + [r for r in rows if _learning_first(r)])[-100:]
         self.since += len({r["presentation"] for r in rows if r["kind"] == "proposal"})
         if self.since >= self.every and time.monotonic() - self.last_write >= self.min_interval:

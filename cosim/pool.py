@@ -29,6 +29,9 @@ class Pool:
         self.refused: dict[str, str] = {}  # worker -> why it would not join
         self.reissued = 0
         self._admitted: set[str] = set()
+        self._tickets, self._chains, self._pending, self._running = 0, {}, [], {}
+        self._idle: list[str] = []
+        self._discovered = -float("inf")
         self._exec = ThreadPoolExecutor(max_workers=64, thread_name_prefix="trial")
 
     def discover(self) -> list[str]:
@@ -59,6 +62,7 @@ class Pool:
         deadline = time.monotonic() + self.timeout
         while time.monotonic() < deadline:
             self.workers = self.discover()
+            self._idle, self._discovered = list(self.workers), time.monotonic()
             if len(self.workers) >= n:
                 return
             time.sleep(0.1)
@@ -80,47 +84,75 @@ class Pool:
 
     def run(self, jobs: list[dict], follow=None) -> list[dict] | tuple[list[dict], list[dict | None]]:
         """Run every job ({'target', 'action'}) on the pool; results in job order. With `follow`,
-        as soon as job i's result is in, `follow(i, result)` may give its follow-up job, which
-        goes to the next free worker ahead of the jobs not yet started; then the first results
-        and the follow-ups' (None where there was none) are returned."""
-        found = self.discover()
-        if found:
-            self.workers = found  # workers that joined (or came back) since the last batch
-        n = len(jobs)
-        results: list[dict | None] = [None] * (2 * n)  # slot i: job i; slot n + i: its follow-up
-        todo = {i: job for i, job in enumerate(jobs)}
-        pending = list(range(n))
-        running: dict = {}
-        idle = list(self.workers)
-        while pending or running:
-            while pending and idle:
-                i, w = pending.pop(0), idle.pop(0)
-                payload = b"J" + json.dumps({"op": "trial", "trial": i, **todo[i]}).encode()
-                running[self._exec.submit(self._ask, w, payload)] = (i, w)
-            if not running:
-                self._recover()
-                idle = [w for w in self.workers]
-                continue
-            done, _ = wait(list(running), return_when=FIRST_COMPLETED)
-            for f in sorted(done, key=lambda f: running[f][0]):
-                i, w = running.pop(f)
-                res = f.result()
-                if res is None:
-                    self.log(f"learner: {w} gave no answer (died?); reissuing its trial")
-                    self.reissued += 1
-                    self.lost.append(w)
-                    self.workers = [x for x in self.workers if x != w]
-                    pending.insert(0, i)
-                    continue
-                results[i] = res
-                idle.append(w)
-                nxt = follow(i, res) if follow is not None and i < n else None
-                if nxt is not None:
-                    todo[n + i] = nxt
-                    pending.insert(0, n + i)
+        as soon as job i's result is in, `follow(i, result)` may give its follow-up job (it goes
+        to the next free worker ahead of the jobs not yet started); then the first results and
+        the follow-ups' (None where there was none) are returned."""
+        tickets = [self.submit(job, None if follow is None else (lambda r, i=i: follow(i, r)))
+                   for i, job in enumerate(jobs)]
+        done = [self.collect(t) for t in tickets]
         if follow is None:
-            return results[:n]  # type: ignore[return-value]
-        return results[:n], results[n:]  # type: ignore[return-value]
+            return [first for first, _ in done]
+        return [first for first, _ in done], [second for _, second in done]
+
+    def submit(self, job: dict, follow=None) -> int:
+        """Queue a trial, and with `follow(result) -> job | None` its follow-up; returns a ticket
+        for `collect`. Trials start as workers come free (follow-ups first)."""
+        ticket = self._tickets
+        self._tickets += 1
+        self._chains[ticket] = {"jobs": [job], "follow": follow, "results": [], "done": False}
+        self._pending.append((ticket, 0))
+        return ticket
+
+    def collect(self, ticket: int) -> tuple[dict, dict | None]:
+        """Keep the pool going until this ticket's trial (and follow-up) are done; their results."""
+        if time.monotonic() - self._discovered > 5.0:
+            self._join_new()
+        while not self._chains[ticket]["done"]:
+            self._pump()
+        c = self._chains.pop(ticket)
+        return c["results"][0], (c["results"][1] if len(c["results"]) > 1 else None)
+
+    def _join_new(self) -> None:
+        """Workers that joined (or came back) since we last looked get work too."""
+        self._discovered = time.monotonic()
+        found = self.discover()
+        busy = {w for _, w in self._running.values()}
+        for w in found:
+            if w not in self.workers:
+                self.workers.append(w)
+            if w not in busy and w not in self._idle:
+                self._idle.append(w)
+
+    def _pump(self) -> None:
+        """Start queued trials on idle workers, then wait for one to end and file its result."""
+        while self._pending and self._idle:
+            (ticket, k), w = self._pending.pop(0), self._idle.pop(0)
+            payload = b"J" + json.dumps({"op": "trial", "trial": ticket, **self._chains[ticket]["jobs"][k]}).encode()
+            self._running[self._exec.submit(self._ask, w, payload)] = ((ticket, k), w)
+        if not self._running:
+            self._recover()
+            self._idle = list(self.workers)
+            return
+        done, _ = wait(list(self._running), return_when=FIRST_COMPLETED)
+        for f in sorted(done, key=lambda f: self._running[f][0]):
+            (ticket, k), w = self._running.pop(f)
+            res = f.result()
+            if res is None:
+                self.log(f"learner: {w} gave no answer (died?); reissuing its trial")
+                self.reissued += 1
+                self.lost.append(w)
+                self.workers = [x for x in self.workers if x != w]
+                self._pending.insert(0, (ticket, k))
+                continue
+            self._idle.append(w)
+            c = self._chains[ticket]
+            c["results"].append(res)
+            nxt = c["follow"](res) if k == 0 and c["follow"] is not None else None
+            if nxt is None:
+                c["done"] = True
+            else:
+                c["jobs"].append(nxt)
+                self._pending.insert(0, (ticket, 1))
 
     def _recover(self) -> None:
         """Every worker is gone: wait for any to (re)appear, else stop the run."""

@@ -156,7 +156,9 @@ class LearningSpec(Strict):
 
     presentations: Annotated[int, Field(ge=1)] = 1000
     workers: Annotated[int, Field(ge=1, le=64)] = 1
-    batch: Annotated[int, Field(ge=1, le=64)] | None = None  # presentations per store snapshot; default: workers
+    # presentations under way at once (each planned from the store as it was `batch` records
+    # earlier; 1: the paper's sequential loop); default: the workers asked for
+    batch: Annotated[int, Field(ge=1, le=64)] | None = None
     config: LearnerConfig = Field(default_factory=LearnerConfig)
     seeds: Path | None = None  # designed seed co-activations (learner.seeds.SeedTemplate list)
     zone: Zone | None = None  # where targets are drawn; default: the body's target zone

@@ -11,10 +11,11 @@ No physics here. Each presentation of a target is two trials, run by the caller:
         r2 = run_trial(target2, action2)
         learner.record_reappraisal(target2, action2, r2)         # store the SAR, prune
 
-(`run_presentation` does exactly this with a callable.) For parallel trial workers `run_batch`
-does the same for several presentations blended from one store snapshot (`propose_batch`, the
-mutations, the trials with each reappraisal started as soon as its first trial ends, then
-`record_batch`); with a batch of one it is the sequential algorithm bit for bit. While seed actions remain, `propose`
+(`run_presentation` does exactly this with a callable.) For parallel trial workers, `plan` fixes a
+presentation's proposal and mutation ahead of its trials, `first_trial` / `follow` give the
+trials to run, and `conclude` records them, in plan order: several presentations can be under
+way at once (each planned from the store as it was when it started, the window's worth of
+records earlier); with one at a time this is the sequential algorithm bit for bit. While seed actions remain, `propose`
 returns the next seed with no contributors, and it is stored unmutated through the same
 reappraisal step, as the paper trials and stores its 30 seeds "by the same algorithm".
 
@@ -129,6 +130,26 @@ class TrialRecord:
             "failure_reason": self.failure_reason,
             "sar_id": self.sar_id,
         }
+
+
+@dataclass
+class Plan:
+    """A presentation under way (see `Learner.plan`): its target, the proposal, the contributors
+    and the mutation its reappraisal will play, all fixed when it was planned."""
+
+    target: np.ndarray
+    action: Action
+    contributions: Contributions
+    mutated: Action
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"target": [float(x) for x in self.target], "action": self.action.to_dict(),
+                "contributions": [[int(i), float(w)] for i, w in self.contributions], "mutated": self.mutated.to_dict()}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any], cfg: LearnerConfig | None = None) -> "Plan":
+        return cls(np.asarray(d["target"], dtype=float), Action.from_dict(d["action"], cfg),
+                   [(int(i), float(w)) for i, w in d["contributions"]], Action.from_dict(d["mutated"], cfg))
 
 
 def best_target(
@@ -264,12 +285,14 @@ class Learner:
         target = np.asarray(target, dtype=float).reshape(3)
         if self.seeding:
             return self.pending_seeds[0].action, []
+        return self._blend(target)
+
+    def _blend(self, target: np.ndarray) -> tuple[Action, Contributions]:
         if len(self.store) == 0:
             raise RuntimeError("the store is empty: every seed trial failed")
         omega = weights(target, self.store.targets(), self.store.q_values(), self.cfg.target_zone_diameter_m)
         action = blend(self.store.actions(), omega, self.cfg)
-        contributions = [(i, float(w)) for i, w in zip(self.store.ids(), omega) if w > 0.0]
-        return action, contributions
+        return action, [(i, float(w)) for i, w in zip(self.store.ids(), omega) if w > 0.0]
 
     def record(self, target: Any, action: Action, contributions: Contributions, result: TrialResult) -> TrialRecord:
         """Digest the first trial: reward, outcome, credit to contributors. A failure ends the presentation."""
@@ -332,71 +355,36 @@ class Learner:
         self._finish_presentation()
         return rec
 
-    # --- batches for parallel trial workers ---------------------------------------------------------
-    def propose_batch(self, targets: Any) -> list[tuple[Action, Contributions]]:
-        """`propose` for several targets at once, all from the same store snapshot (pure).
+    # --- presentations in flight (a window of them, each planned ahead of its record) ---------
+    def plan(self, target: Any, ahead: int = 0) -> Plan:
+        """Plan a presentation with `ahead` others planned but not recorded yet: the proposal from
+        the store as it is now (while seeds remain, the seed after those `ahead` take), and its
+        mutation, drawn now so the Generator follows the presentations' order whatever order their
+        trials end in. `plan(t)` then `conclude` is `run_presentation`, bit for bit."""
+        target = np.asarray(target, dtype=float).reshape(3)
+        if ahead < len(self.pending_seeds):
+            action = self.pending_seeds[ahead].action
+            return Plan(target, action, [], action)
+        action, contributions = self._blend(target)
+        return Plan(target, action, contributions, mutate(action, self.rng, self.cfg))
 
-        While seeds remain, item i gets pending seed i; items beyond the remaining seeds are
-        blended from the current store (an empty store raises, as in `propose`).
-        """
-        targets = [np.asarray(t, dtype=float).reshape(3) for t in targets]
-        n_seed = min(len(self.pending_seeds), len(targets))
-        out: list[tuple[Action, Contributions]] = [(self.pending_seeds[i].action, []) for i in range(n_seed)]
-        if len(targets) > n_seed:
-            if len(self.store) == 0:
-                raise RuntimeError("the store is empty: every seed trial failed")
-            st, q, acts, ids = self.store.targets(), self.store.q_values(), self.store.actions(), self.store.ids()
-            for t in targets[n_seed:]:
-                omega = weights(t, st, q, self.cfg.target_zone_diameter_m)
-                out.append((blend(acts, omega, self.cfg), [(i, float(w)) for i, w in zip(ids, omega) if w > 0.0]))
-        return out
+    def first_trial(self, plan: Plan) -> tuple[np.ndarray, Action]:
+        """The (target, action) the physics plays first."""
+        return plan.target, plan.action
 
-    def record_batch(
-        self,
-        targets: Any,
-        proposals: list[tuple[Action, Contributions]],
-        results: list[TrialResult],
-        requests: list[tuple[np.ndarray, Action] | None],
-        reappraisal_results: list[TrialResult | None],
-    ) -> list[TrialRecord]:
-        """Digest a batch's trials in presentation order: `record`, then `record_reappraisal`.
+    def follow(self, plan: Plan, result: TrialResult) -> tuple[np.ndarray, Action] | None:
+        """The reappraisal trial once the first trial's result is in (None after a failure)."""
+        return None if result.failed else (best_target(plan.target, result, self.cfg), plan.mutated)
 
-        `requests` holds each item's reappraisal (None after a failed first trial) and
-        `reappraisal_results` one result per request (None where the request is None). With one
-        item this is exactly the sequential protocol; with more, later items were blended from
-        the store as it was before the batch.
-        """
-        if not len(targets) == len(proposals) == len(results) == len(requests) == len(reappraisal_results):
-            raise ValueError("all batch lists must have the same length")
-        records: list[TrialRecord] = []
-        for t, (a, c), r1, req, r2 in zip(targets, proposals, results, requests, reappraisal_results):
-            records.append(self.record(t, a, c, r1))
-            if r1.failed:
-                continue
-            if req is None or r2 is None:
-                raise ValueError("a successful first trial needs its reappraisal request and result")
-            records.append(self.record_reappraisal(req[0], req[1], r2))
+    def conclude(self, plan: Plan, first: TrialResult, second: TrialResult | None) -> list[TrialRecord]:
+        """Record a planned presentation's trials (presentations must be concluded in plan order)."""
+        records = [self.record(plan.target, plan.action, plan.contributions, first)]
+        req = self.follow(plan, first)
+        if req is not None:
+            if second is None:
+                raise ValueError("a successful first trial needs its reappraisal result")
+            records.append(self.record_reappraisal(req[0], req[1], second))
         return records
-
-    def run_batch(self, targets: Any, run_trials: "BatchRunner") -> list[TrialRecord]:
-        """One batch of presentations from one store snapshot. `run_trials(jobs, follow)` runs
-        each (target, action) job (in parallel, any order) and, as soon as job i's result r is
-        in, the reappraisal `follow(i, r)` returns (None after a failure); it returns the first
-        results and the reappraisal results (None where there was none), in job order. The
-        mutations are drawn before the trials, in presentation order, so the records do not
-        depend on which trial ends first: a worker that finishes its first trial goes straight on
-        to that presentation's second (no wait for the batch's slowest first trial)."""
-        targets = [np.asarray(t, dtype=float).reshape(3) for t in targets]
-        props = self.propose_batch(targets)
-        n_seed = min(len(self.pending_seeds), len(targets))
-        mutated = [a if i < n_seed else mutate(a, self.rng, self.cfg) for i, (a, _) in enumerate(props)]
-
-        def follow(i: int, result: TrialResult) -> tuple[np.ndarray, Action] | None:
-            return None if result.failed else (best_target(targets[i], result, self.cfg), mutated[i])
-
-        r1, r2 = run_trials([(t, a) for t, (a, _) in zip(targets, props)], follow)
-        reqs = [follow(i, r) for i, r in enumerate(r1)]
-        return self.record_batch(targets, props, r1, reqs, r2)
 
     def run_presentation(self, target: Any, run_trial: Callable[[np.ndarray, Action], TrialResult]) -> list[TrialRecord]:
         """One whole presentation with a caller-supplied trial runner; returns its trial records."""
@@ -463,23 +451,6 @@ class Learner:
     def load(cls, path: str | os.PathLike[str]) -> "Learner":
         with open(path, encoding="utf-8") as f:
             return cls.from_state(json.load(f))
-
-
-Job = tuple[np.ndarray, Action]
-BatchRunner = Callable[[list[Job], Callable[[int, TrialResult], Job | None]],
-                       tuple[list[TrialResult], list[TrialResult | None]]]
-
-
-def chained(run_trial: Callable[[np.ndarray, Action], TrialResult]) -> BatchRunner:
-    """A `run_batch` runner from a one-trial callable: each job, then its follow-up, in order."""
-    def run(jobs: list[Job], follow) -> tuple[list[TrialResult], list[TrialResult | None]]:
-        first, second = [], []
-        for i, (t, a) in enumerate(jobs):
-            first.append(run_trial(t, a))
-            req = follow(i, first[-1])
-            second.append(None if req is None else run_trial(*req))
-        return first, second
-    return run
 
 
 def _jsonable(x: Any) -> Any:

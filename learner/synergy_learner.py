@@ -21,13 +21,13 @@ import numpy as np
 
 from .action import Action
 from .config import LearnerConfig
-from .loop import BatchRunner, Contributions, Learner, TrialRecord, TrialResult
+from .loop import Contributions, Learner, Plan, TrialRecord, TrialResult
 from .seeds import SeedAction
 from .store import SARStore, atomic_write_json
 from .synergies import SynergyBasis
 
 STATE_VERSION = 1
-_NOT_DELEGATED = ("propose", "reappraise", "record", "run_")
+_NOT_DELEGATED = ("propose", "reappraise", "record", "run_", "plan", "follow", "first_trial", "conclude")
 
 
 class SynergyLearner:
@@ -92,13 +92,19 @@ class SynergyLearner:
     # the plain learner's sequence, over this class's decoding propose/record/reappraise
     run_presentation = Learner.run_presentation
 
-    def run_batch(self, targets: Any, run_trials: BatchRunner) -> list[TrialRecord]:
-        """`Learner.run_batch` on the reduced actions; the physics is handed them decoded."""
-        def decoded(job):
-            return None if job is None else (job[0], self.decode(job[1]))
+    # planned presentations: the plans hold reduced actions, the trials get them decoded
+    def plan(self, target: Any, ahead: int = 0) -> Plan:
+        return self.inner.plan(target, ahead)
 
-        return self.inner.run_batch(targets, lambda jobs, follow: run_trials(
-            [decoded(j) for j in jobs], lambda i, r: decoded(follow(i, r))))
+    def first_trial(self, plan: Plan) -> tuple[np.ndarray, Action]:
+        return plan.target, self.decode(plan.action)
+
+    def follow(self, plan: Plan, result: TrialResult) -> tuple[np.ndarray, Action] | None:
+        req = self.inner.follow(plan, result)
+        return None if req is None else (req[0], self.decode(req[1]))
+
+    def conclude(self, plan: Plan, first: TrialResult, second: TrialResult | None) -> list[TrialRecord]:
+        return self.inner.conclude(plan, first, second)
 
     # --- views ---------------------------------------------------------------------------------
     @property

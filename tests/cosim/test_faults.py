@@ -78,16 +78,23 @@ class LocalPool:
         from learner.action import Action
 
         self.Action, self.good, self.bad, self.bad_trials = Action, good, bad, set(bad_trials)
-        self.lost, self.reissued, self.count = [], 0, 0
+        self.lost, self.reissued, self.count, self.queued = [], 0, 0, []
 
-    def run(self, jobs):
-        out = []
-        for job in jobs:
-            runner = self.bad if self.count in self.bad_trials else self.good
-            self.count += 1
-            r = runner.run(job["target"], self.Action.from_dict(job["action"]))
-            out.append({**r, "worker": "local/bad" if runner is self.bad else "local/good"})
-        return out
+    def submit(self, job, follow=None):
+        self.queued.append((job, follow))
+        return len(self.queued) - 1
+
+    def collect(self, ticket):
+        job, follow = self.queued[ticket]
+        first = self._run(job)
+        nxt = follow(first) if follow is not None else None
+        return first, None if nxt is None else self._run(nxt)
+
+    def _run(self, job):
+        runner = self.bad if self.count in self.bad_trials else self.good
+        self.count += 1
+        r = runner.run(job["target"], self.Action.from_dict(job["action"]))
+        return {**r, "worker": "local/bad" if runner is self.bad else "local/good"}
 
 
 def test_a_trial_whose_physics_blows_up_is_recorded_and_the_run_goes_on(scenario_file, tmp_path):

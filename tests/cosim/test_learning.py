@@ -7,6 +7,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 
 from cosim.launch import run_learning
 from cosim.master import free_endpoint
@@ -97,8 +98,11 @@ def _wait_checkpoint(out, done, timeout=120):
     raise AssertionError("no checkpoint")
 
 
-def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path):
-    path = short(scenario_file, presentations=8)
+@pytest.mark.parametrize("window", [1, 3])
+def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path, window):
+    """Killed mid-run and resumed, the run reaches the store of an uninterrupted one; with
+    learning.batch 3 the checkpoint holds presentations under way, which resume restarts."""
+    path = short(scenario_file, presentations=8, learning__batch=window)
     full = tmp_path / "full"
     run_learning(load_scenario(path), full, workers=1, progress=False)
     out = tmp_path / "killed"
@@ -109,6 +113,7 @@ def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path):
         _wait_checkpoint(out, 34)  # in the middle: 30 seed presentations, then learning
         lp.send_signal(signal.SIGKILL)
         lp.wait()
+        killed_at = json.loads((out / "checkpoint.json").read_text())
         verify = subprocess.run([sys.executable, "-m", "rerun", "rrd", "verify", str(out / "learning.rrd")],
                                 capture_output=True, text=True)
         assert verify.returncode == 0, verify.stderr  # the log a SIGKILL leaves is whole (if a bit old)
@@ -120,6 +125,7 @@ def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path):
     a = json.loads((full / "store.json").read_text())
     b = json.loads((out / "store.json").read_text())
     assert a == b
+    assert len(killed_at["in_flight"]) == (2 if window == 3 else 0)  # resumed with presentations under way
     assert (full / "trials.jsonl").read_text().count("\n") == (out / "trials.jsonl").read_text().count("\n")
 
 

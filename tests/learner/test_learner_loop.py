@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from learner import Learner, TrialResult, best_target
-from learner.loop import chained
 from learner.reward import OUTCOMES
 from learner.seeds import SeedTemplate, build_seed_actions, random_templates, unused_motors
 
@@ -169,35 +168,52 @@ def test_toy_reward_rises():
     assert learning[-150:].mean() > 1.2 * max(seeding.mean(), learning[:150].mean())
 
 
-def test_batch_of_one_is_the_sequential_algorithm_bit_for_bit():
+def _planned(learner, targets, run_trial, window):
+    """Presentations `window` at a time as cosim's learner process runs them: plan ahead, then
+    conclude the oldest; the trials run as each presentation is concluded (their order does not
+    matter: they are deterministic)."""
+    recs, flight, targets = [], [], list(targets)
+    while targets or flight:
+        while targets and len(flight) < window:
+            flight.append(learner.plan(targets.pop(0), ahead=len(flight)))
+        plan = flight.pop(0)
+        r1 = run_trial(*learner.first_trial(plan))
+        req = learner.follow(plan, r1)
+        recs += learner.conclude(plan, r1, None if req is None else run_trial(*req))
+    return [r.to_dict() for r in recs]
+
+
+def test_one_presentation_at_a_time_is_the_sequential_algorithm_bit_for_bit():
     arm = ToyArm(CFG)
     A, B = Learner(CFG, N_MOTORS, seed=5), Learner(CFG, N_MOTORS, seed=5)
     rng = np.random.default_rng(9)
     targets = [sample_target(rng) for _ in range(80)]  # 30 seeds, then 50 learning presentations
     recs_a = [r.to_dict() for t in targets for r in A.run_presentation(t, arm)]
-    recs_b = [r.to_dict() for t in targets for r in B.run_batch([t], chained(arm))]
-    assert recs_a == recs_b
+    assert recs_a == _planned(B, targets, arm, window=1)
     assert json.dumps(A.state_dict()) == json.dumps(B.state_dict())
 
 
-def test_batch_proposals_share_one_snapshot_and_are_deterministic():
+def test_planned_presentations_take_the_next_seeds_then_blend_and_resume_exactly():
     arm = ToyArm(CFG)
     L = Learner(CFG, N_MOTORS, seed=5)
     rng = np.random.default_rng(9)
     for _ in range(28):
         L.run_presentation(sample_target(rng), arm)
-    ts = [sample_target(rng) for _ in range(4)]  # 2 seeds left: a batch across the boundary
-    props = L.propose_batch(ts)
-    assert [a for a, _ in props[:2]] == [s.action for s in L.pending_seeds] and props[0][1] == []
+    ts = [sample_target(rng) for _ in range(4)]  # 2 seeds left: planned across the boundary
+    state = json.dumps(L.state_dict())
+    plans = [L.plan(t, ahead=k) for k, t in enumerate(ts)]
+    assert [p.action for p in plans[:2]] == [s.action for s in L.pending_seeds] and plans[0].contributions == []
+    assert all(p.mutated == p.action for p in plans[:2])  # seeds are stored unmutated
     from learner.policy import blend, weights
 
-    for t, (a, c) in zip(ts[2:], props[2:]):  # blended from the store as it is now
-        omega = weights(t, L.store.targets(), L.store.q_values(), CFG.target_zone_diameter_m)
-        assert a == blend(L.store.actions(), omega, CFG)
-        assert c == [(i, float(w)) for i, w in zip(L.store.ids(), omega) if w > 0]
-    state = json.dumps(L.state_dict())
-    assert json.dumps(L.state_dict()) == state  # proposing changed nothing
-    recs = L.run_batch(ts, chained(arm))
-    assert L.seed_trials == 30 and L.presentations == 2 and len(recs) == 8
+    for p in plans[2:]:  # blended from the store as it is now
+        omega = weights(p.target, L.store.targets(), L.store.q_values(), CFG.target_zone_diameter_m)
+        assert p.action == blend(L.store.actions(), omega, CFG) and p.mutated != p.action
+        assert p.contributions == [(i, float(w)) for i, w in zip(L.store.ids(), omega) if w > 0]
     M = Learner.from_state(json.loads(state))
-    assert [r.to_dict() for r in M.run_batch(ts, chained(arm))] == [r.to_dict() for r in recs]
+    assert _planned(M, ts, arm, window=4)[0]["kind"] == "proposal"
+    assert M.seed_trials == 30 and M.presentations == 2
+    N = Learner.from_state(json.loads(state))  # the same run again, bit for bit
+    assert _planned(N, ts, arm, window=4) == _planned(Learner.from_state(json.loads(state)), ts, arm, window=4)
+    restored = [type(p).from_dict(json.loads(json.dumps(p.to_dict()))) for p in plans]
+    assert [r.to_dict() for r in restored] == [p.to_dict() for p in plans]  # plans survive a checkpoint
