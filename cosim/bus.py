@@ -249,9 +249,11 @@ def serve(participant: Participant, session: zenoh.Session, run_key: str, timeou
         state["last"] = time.monotonic()
         inbox.put((q, q.payload.to_bytes() if q.payload is not None else b""))
 
-    token = session.liveliness().declare_token(k)
-    qable = session.declare_queryable(k, on_query)
+    # the step subscriber first: declarations reach the master in order, so once it sees the
+    # queryable (its ping is answered) it knows where to publish steps, and none is lost
     steps = session.declare_subscriber(k + "/step", on_step)
+    qable = session.declare_queryable(k, on_query)
+    token = session.liveliness().declare_token(k)
     try:
         while True:
             try:
