@@ -4,8 +4,8 @@ Runs the same short learning run (the 30 seed presentations plus a few learning 
 each) with 1 worker and with 2, alternately, `--repeat` times in one invocation (the best rate per
 worker count is kept: a shared machine only ever slows a run down), and projects N machines from
 the measured per-worker rate. The runs keep the same number of presentations under way
-(`learning.batch`, here `--batch`, default 2), so they run the very same trials and only the
-worker count differs. Prints a
+(`learning.batch`, here `--batch`, default 4: what a 2-worker run uses), so they run the very
+same trials and only the worker count differs. Prints a
 table; `--json FILE` writes `trials_per_s` by worker count, the speed-up and the projection.
 """
 
@@ -29,7 +29,7 @@ def main() -> None:
     ap.add_argument("--scenario", default=str(ROOT / "scenarios" / "reach_learning.yaml"))
     ap.add_argument("--presentations", type=int, default=4, help="learning presentations after the seeds")
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
-    ap.add_argument("--batch", type=int, default=2, help="presentations under way (learning.batch), for every worker count")
+    ap.add_argument("--batch", type=int, default=4, help="presentations under way (learning.batch), for every worker count")
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()

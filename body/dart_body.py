@@ -5,10 +5,10 @@ come from forward kinematics of skel.getPositions()/getVelocities() along the jo
 muscle forces enter as one generalized force J^T F (skel.setForces, cleared by DART every step).
 With `MusclePaths(compiled=False)` (the reference) poses are DART's per-bone readings and the
 forces one external force and torque per bone. The two agree to round-off (tests/body/test_cpaths.py).
-Joint Coulomb friction is solved by body.joint_friction (the same impulses as DART's friction
-constraints, without its LCP, which was most of a torso step: bench/README.md) and applied as a
-generalized force before DART's step; `friction="dart"` keeps DART's own (the reference). Limits
-and contacts are DART's constraint solver's.
+Joint Coulomb friction is solved by body.joint_friction (DART's friction constraints without its
+LCP, which was most of a torso step, and implicit together with the joint dampers and springs:
+see there) and applied as a generalized force before DART's step; `friction="dart"` keeps DART's
+own. Limits and contacts are DART's constraint solver's.
 
 Collisions use DART's own detector (FCL in dartpy 6.20 silently turns capsules into spheres).
 Only bones marked `collide` get collision geometry; self-collision is on, with every parent/child

@@ -2,13 +2,19 @@
 
 DART turns every DOF's Coulomb friction into a row of one boxed LCP per step, built with a
 unit-impulse pass per row and solved by Dantzig pivoting: 85 % of a torso step (bench/README.md).
-The same problem (per DOF, the impulse in [-h F, h F] that stops it if it can, with the skeleton's
-augmented mass matrix M + h D + h^2 K coupling them) is solved here from the joint tree: the mass
-matrix by composite rigid bodies, the impulses by pivoting on the stuck / sliding sets, warm-started
-from the last step. The body applies them as a generalized force before DART's (frictionless) step,
-so DART's own constraint solver then only sees joint limits and contacts. Without a limit or a
-contact active the result is DART's up to round-off (tests/body/test_joint_friction.py); with one,
-friction and the limit or contact impulses are solved one after the other instead of together.
+The same problem (per DOF, the impulse in [-h F, h F] that stops it if it can, all DOFs coupled
+through the skeleton's mass matrix) is solved here from the joint tree: the mass matrix by
+composite rigid bodies, the impulses by pivoting on the stuck / sliding sets, warm-started from
+the last step. The body applies them as a generalized force before DART's (frictionless) step,
+so DART's own constraint solver then only sees joint limits and contacts.
+
+One deliberate difference: DART's friction impulses change the velocities through M^-1, while
+its joint dampers and springs are implicit (M + h D + h^2 K); here the impulses act through
+M + h D + h^2 K too, i.e. friction, dampers and springs make one implicit-Euler step (a damped
+hinge follows (I + h c) w' = I w - h F sign w exactly). Where a joint's h D is not small against
+its inertia (the torso's hands) DART's version under-brakes. With no dampers or springs, limits
+or contacts, the two agree to DART's LCP tolerance (tests/body/test_joint_friction.py); with a
+limit or contact active, friction and those impulses are solved one after the other, not together.
 """
 
 from __future__ import annotations

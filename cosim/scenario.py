@@ -157,7 +157,7 @@ class LearningSpec(Strict):
     presentations: Annotated[int, Field(ge=1)] = 1000
     workers: Annotated[int, Field(ge=1, le=64)] = 1
     # presentations under way at once (each planned from the store as it was `batch` records
-    # earlier; 1: the paper's sequential loop); default: the workers asked for
+    # earlier; 1: the paper's sequential loop); default: 1 on one worker, else twice the workers
     batch: Annotated[int, Field(ge=1, le=64)] | None = None
     config: LearnerConfig = Field(default_factory=LearnerConfig)
     seeds: Path | None = None  # designed seed co-activations (learner.seeds.SeedTemplate list)
