@@ -39,7 +39,7 @@ class Tracker:
 
     def reset(self) -> None:
         b = self.body
-        self.head0 = None if self.head is None else b.bone_com(self.head).copy()
+        self.head0 = None if self.head is None else b.bone_com(self.head).tolist()  # lists: math.dist is 4x faster
         self.drift = 0.0
         self.min_dist = np.inf
         self.contact = None
@@ -50,13 +50,13 @@ class Tracker:
         b = self.body
         self.t_end = t
         if self.head is not None:
-            self.drift = max(self.drift, math.dist(b.bone_com(self.head), self.head0))
+            self.drift = max(self.drift, math.dist(b.bone_com(self.head).tolist(), self.head0))
         target = b.target_position()
         if target is None or not self.hands:
             return
-        near = False
+        near, target = False, target.tolist()
         for h in self.hands:
-            d = math.dist(b.bone_com(h), target)
+            d = math.dist(b.bone_com(h).tolist(), target)
             self.min_dist = min(self.min_dist, d)
             near = near or d <= self.touch_range[h]
         if contacts and near and self.contact is None:
