@@ -6,7 +6,10 @@ worker count is kept: a shared machine only ever slows a run down), and projects
 the measured per-worker rate. The runs keep the same number of presentations under way
 (`learning.batch`, here `--batch`, default 4: what a 2-worker run uses), so they run the very
 same trials and only the worker count differs. Prints a
-table; `--json FILE` writes `trials_per_s` by worker count, the speed-up and the projection.
+table; `--json FILE` writes `trials_per_s` by worker count, the speed-up, the projection, and per
+worker count `busy` (the workers' time in trials over their time in the run) and `steal` (the
+share of CPU time the virtual machine's host took for others, from /proc/stat: it caps the
+speed-up on a shared host whatever the learner does).
 """
 
 from __future__ import annotations
@@ -48,16 +51,33 @@ def main() -> None:
         short.unlink(missing_ok=True)
 
 
+def cpu_steal() -> tuple[int, int] | None:
+    """(steal, total) CPU ticks so far, all CPUs (/proc/stat): the time a virtual machine's host
+    gave to others while we wanted to run."""
+    try:
+        f = [int(x) for x in Path("/proc/stat").read_text().splitlines()[0].split()[1:]]
+    except (OSError, ValueError, IndexError):
+        return None
+    return (f[7] if len(f) > 7 else 0), sum(f)
+
+
 def run(args, sc) -> None:
     out: dict = {"scenario": sc.name, "presentations": args.presentations, "batch": args.batch,
                  "repeat": args.repeat, "trials_per_s": {}, "wall_s": {}}
+    out["busy"], out["steal"] = {}, {}
     for _ in range(args.repeat):
         for n in args.workers:
+            steal0 = cpu_steal()
             with tempfile.TemporaryDirectory() as d:
                 s = run_learning(sc, Path(d), workers=n, progress=False)
+                trial_s = sum(json.loads(line)["wall_s"] or 0.0 for line in (Path(d) / "trials.jsonl").open())
+            steal = cpu_steal()
             if s["trials_per_s"] > out["trials_per_s"].get(str(n), 0.0):
                 out["trials_per_s"][str(n)] = s["trials_per_s"]
                 out["wall_s"][str(n)] = s["wall_time_s"]
+                # the workers' time in trials over theirs in the run, and the hypervisor's share
+                out["busy"][str(n)] = trial_s / (n * s["wall_time_s"])
+                out["steal"][str(n)] = None if steal0 is None else (steal[0] - steal0[0]) / max(1, steal[1] - steal0[1])
             out["trials"] = s["trials"]
     base = out["trials_per_s"][str(args.workers[0])]
     out["speedup"] = {k: v / base for k, v in out["trials_per_s"].items()}
@@ -67,9 +87,11 @@ def run(args, sc) -> None:
                                           "minutes_per_1000_presentations": trials_1000 / (per_worker * m) / 60}
                          for m in (1, 2, 8, 32)}
     print(f"{sc.name}: {out['trials']} trials per run")
-    print(f"{'workers':>8}{'trials/s':>10}{'speed-up':>10}{'wall s':>9}")
+    print(f"{'workers':>8}{'trials/s':>10}{'speed-up':>10}{'wall s':>9}{'busy':>7}{'steal':>7}")
     for k, v in out["trials_per_s"].items():
-        print(f"{k:>8}{v:>10.2f}{out['speedup'][k]:>10.2f}{out['wall_s'][k]:>9.1f}")
+        st = out["steal"][k]
+        print(f"{k:>8}{v:>10.2f}{out['speedup'][k]:>10.2f}{out['wall_s'][k]:>9.1f}{out['busy'][k]:>7.0%}"
+              f"{'-' if st is None else format(st, '.0%'):>7}")
     print("projection (one worker per core, trials independent given the store snapshot):")
     for k, v in out["projection"].items():
         print(f"  {k:>11}: {v['trials_per_s']:.1f} trials/s, {v['minutes_per_1000_presentations']:.1f} min per 1000 presentations")
