@@ -204,6 +204,9 @@ def main() -> None:
     import signal
 
     signal.signal(signal.SIGTERM, _on_sigterm)
+    # Ctrl-C stops a run cleanly (exit 130) even when started in the background of a script, where
+    # the shell hands it SIGINT ignored (Python then never installs its handler)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         cli.main(standalone_mode=False)
     except InputError as e:
