@@ -253,7 +253,7 @@ class LearningRun:
         summary = {
             "scenario": self.sc.name, "seed": self.sc.seed, "status": "completed",
             "presentations": self.learner.presentations, "seed_presentations": self.learner.seed_trials,
-            "trials": len(rows), "failed_trials": sum(r["failed"] for r in rows),
+            "presentations_under_way": self.window, "trials": len(rows), "failed_trials": sum(r["failed"] for r in rows),
             "outcomes_by_stage": stages, "store": "store.json", "muscles": self.names,
             "learner": "synergies" if self.spec.synergies is not None else "muscles",
             "nearest_hand": "mirror" if self.mirror is not None else "as_is", "store_size": len(self.learner.store),
