@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from body import load_body
@@ -37,9 +39,8 @@ class BodyHost(Participant):
 
     def step(self, n: int, inputs: np.ndarray, flags: int = 0) -> np.ndarray:
         """inputs: tensions (M). Returns lengths (M), speeds (M), q, and drawing data when flagged."""
-        bad = ~np.isfinite(inputs)
-        if bad.any():  # never let a NaN in: the path kernel's clipping would turn it into slack
-            names = [m for m, b in zip(self.body.muscle_names, bad) if b]
+        if not math.isfinite(inputs.sum()):  # never let a NaN in: the path kernel's clipping would turn it into slack
+            names = [m for m, b in zip(self.body.muscle_names, ~np.isfinite(inputs)) if b]
             raise RunError(f"body ({self.body.engine}): non-finite tension for {', '.join(names)} at t={n * self.h:.3f} s")
         self.body.step(inputs, self.h)
         if not self.body.finite():
