@@ -274,9 +274,10 @@ class RunLog:
     so learning.rrd is never streamed into. Every `every` presentations, but at most once per
     `min_interval_s`, it is written anew from trials.jsonl into a temporary file that replaces it
     atomically, by a short-lived child process (each rerun recording costs its process memory it
-    never gives back: the learner's stays flat). A rewrite costs about a CPU-second (half of it
-    the child's start-up), which trial workers on the same machine would otherwise lose: hence the
-    interval. What a killed run leaves is a complete file at most that old.
+    never gives back: the learner's stays flat; only the first file, before any trial, is written
+    in this process). A rewrite costs about a CPU-second (half of it the child's start-up), which
+    trial workers on the same machine would otherwise lose: hence the interval. What a killed run
+    leaves is a complete file at most that old.
     """
 
     def __init__(self, out: Path, trials_path: Path, replays: int, zonal_radius: float, every: int = 10,
@@ -289,7 +290,10 @@ class RunLog:
         self.recent = [r for r in _read_lines(trials_path) if _learning_first(r)][-100:]
         self.since = 0
         self.child = None
-        self.write_soon()  # from the start there is a whole file (a resumed run's, rebuilt)
+        # from the start there is a whole file (a resumed run's, rebuilt): written here, before any
+        # trial runs, so no worker loses the CPU for it (one recording in this process: ~1 MB once)
+        write_learning_rrd(self.out, self.replays, self.zonal_radius)
+        self.last_write = time.monotonic()
 
     def add(self, rows: list[dict]) -> None:
         """One presentation's trials (already appended to trials.jsonl)."""
