@@ -238,9 +238,8 @@ def serve(participant: Participant, session: zenoh.Session, run_key: str, timeou
         state["last"] = time.monotonic()
         with lock:
             try:
-                n, flags = _HDR.unpack_from(msg, 1)
-                values = np.frombuffer(msg, dtype=np.float64, offset=1 + _HDR.size)
-                res = b"O" + _STEP.pack(n) + participant.step(n, values, flags).tobytes()
+                n, values = _step(participant, msg)
+                res = b"O" + _STEP.pack(n) + values
             except Exception as e:  # reported to the master, which stops the run with it
                 res = b"E" + str(e).encode("utf-8", "replace")
             out.put(res)
@@ -280,10 +279,8 @@ def serve(participant: Participant, session: zenoh.Session, run_key: str, timeou
 def _handle(participant: Participant, msg: bytes, run_key: str, identity: dict | None, state: dict) -> tuple[bytes, bool]:
     """One message: (the reply, whether to stop serving)."""
     op = msg[:1]
-    if op == b"S":
-        n, flags = _HDR.unpack_from(msg, 1)
-        values = np.frombuffer(msg, dtype=np.float64, offset=1 + _HDR.size)
-        return b"O" + participant.step(n, values, flags).tobytes(), False
+    if op == b"S":  # a step as a query (bench/bus_latency.py compares it with put/subscribe)
+        return b"O" + _step(participant, msg)[1], False
     if op == b"P":
         return b"O", False
     if op in (b"I", b"J"):
@@ -297,3 +294,9 @@ def _handle(participant: Participant, msg: bytes, run_key: str, identity: dict |
     if op == b"C":
         return b"O", True
     return b"E" + f"{participant.name} host: unknown message op {op!r}".encode(), False
+
+
+def _step(participant: Participant, msg: bytes) -> tuple[int, bytes]:
+    """An S message's step: its number and the participant's outputs, as bytes."""
+    n, flags = _HDR.unpack_from(msg, 1)
+    return n, participant.step(n, np.frombuffer(msg, dtype=np.float64, offset=1 + _HDR.size), flags).tobytes()
