@@ -157,7 +157,8 @@ class LearningRun:
         L, flip = self.learner, entry["flip"]
 
         def follow(raw):  # the reappraisal plays in canonical space (by symmetry either side serves)
-            req = L.follow(entry["plan"], self._result(raw, flip))
+            entry["first"] = self._result(raw, flip)
+            req = L.follow(entry["plan"], entry["first"])
             return None if req is None else self._job(*req, False)
 
         entry["ticket"] = self.pool.submit(self._job(*L.first_trial(entry["plan"]), flip), follow)
@@ -165,7 +166,7 @@ class LearningRun:
     def _conclude(self, entry: dict) -> list[dict]:
         """Wait for the oldest presentation's trials, record them; its trials.jsonl rows."""
         first, second = self.pool.collect(entry["ticket"])
-        results = (self._result(first, entry["flip"]), None if second is None else self._result(second, False))
+        results = (entry["first"], None if second is None else self._result(second, False))  # the first, read by follow
         out = []
         for rec, raw in zip(self.learner.conclude(entry["plan"], *results), (first, second)):
             d = rec.to_dict()

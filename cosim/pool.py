@@ -82,17 +82,9 @@ class Pool:
             return json.loads(body[1:])
         return None  # no reply: the worker is gone (or timed out)
 
-    def run(self, jobs: list[dict], follow=None) -> list[dict] | tuple[list[dict], list[dict | None]]:
-        """Run every job ({'target', 'action'}) on the pool; results in job order. With `follow`,
-        as soon as job i's result is in, `follow(i, result)` may give its follow-up job (it goes
-        to the next free worker ahead of the jobs not yet started); then the first results and
-        the follow-ups' (None where there was none) are returned."""
-        tickets = [self.submit(job, None if follow is None else (lambda r, i=i: follow(i, r)))
-                   for i, job in enumerate(jobs)]
-        done = [self.collect(t) for t in tickets]
-        if follow is None:
-            return [first for first, _ in done]
-        return [first for first, _ in done], [second for _, second in done]
+    def run(self, jobs: list[dict]) -> list[dict]:
+        """Run every job ({'target', 'action'}) on the pool; results in job order."""
+        return [self.collect(t)[0] for t in [self.submit(job) for job in jobs]]
 
     def submit(self, job: dict, follow=None) -> int:
         """Queue a trial, and with `follow(result) -> job | None` its follow-up; returns a ticket

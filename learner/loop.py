@@ -326,7 +326,7 @@ class Learner:
         Seed actions are not mutated. Uses the Generator, so call it once per presentation.
         """
         # the mutation is drawn even after a failure: the Generator then advances once per learning
-        # presentation whatever its trials do, so a batch can draw it before they run (run_batch)
+        # presentation whatever its trials do, so `plan` can draw it before they run
         new_action = action if self.seeding else mutate(action, self.rng, self.cfg)
         if result.failed:
             return None
