@@ -23,6 +23,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from bench.variants import scenario_variant  # noqa: E402
 from cosim.launch import run_learning  # noqa: E402
 from cosim.scenario import load_scenario  # noqa: E402
 
@@ -36,19 +37,10 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
-    # the learner and workers read the scenario file: write the shortened one next to the original
-    import yaml
-
-    src = Path(args.scenario).resolve()
-    data = yaml.safe_load(src.read_text())
-    data["learning"]["presentations"] = args.presentations
-    data["learning"]["batch"] = args.batch
-    short = src.with_name(f".{src.stem}.throughput.yaml")
-    short.write_text(yaml.safe_dump(data))
-    try:
+    # the learner and workers read the scenario file: the shortened one is written next to it
+    changes = {"learning": {"presentations": args.presentations, "batch": args.batch}}
+    with scenario_variant(args.scenario, changes, "throughput") as short:
         run(args, load_scenario(short))
-    finally:
-        short.unlink(missing_ok=True)
 
 
 def cpu_steal() -> tuple[int, int] | None:

@@ -31,6 +31,7 @@ sys.path.insert(0, str(ROOT))
 
 import body.paths  # noqa: E402
 from cosim.master import run  # noqa: E402
+from bench.variants import scenario_variant  # noqa: E402
 from cosim.scenario import load_scenario  # noqa: E402
 
 PARTS = ["fmus", "kinematics", "muscle paths", "apply forces", "joint friction", "DART world.step",
@@ -116,8 +117,8 @@ def measure(sc, repeat: int = 1) -> dict:
     """Best of `repeat` runs: the highest real-time factors, per part the lowest time per step
     (a shared machine preempts runs now and then: one 100 ms pause is 100 µs a step over 1000)."""
     out: dict = {}
-    free = variant(sc, {"bus": {"cpus": "free"}}, "free")
-    try:
+    with scenario_variant(sc.source, {"bus": {"cpus": "free"}}, "free") as path:
+        free = load_scenario(path).model_copy(update={"duration": sc.duration})
         for _ in range(repeat):
             for label, s_, procs in (("in_process", sc, []), ("split", sc, ["fmu"]), ("split_free", free, ["fmu"])):
                 with tempfile.TemporaryDirectory() as d:
@@ -131,23 +132,7 @@ def measure(sc, repeat: int = 1) -> dict:
                 s = run(sc, Path(d), processes=[], progress=False, rrd=True)
             b = _breakdown(timers, s)
             out["breakdown_us"] = {k: min(v, out.get("breakdown_us", b)[k]) for k, v in b.items()}
-    finally:
-        Path(free.source).unlink(missing_ok=True)
     return out
-
-
-def _merge(a: dict, b: dict) -> dict:
-    return {**a, **{k: _merge(a.get(k) or {}, v) if isinstance(v, dict) else v for k, v in b.items()}}
-
-
-def variant(sc, changes: dict, label: str):
-    """The scenario with `changes` merged in, from a file beside it (split hosts read the file)."""
-    import yaml
-
-    src = Path(sc.source)
-    path = src.with_name(f".{src.stem}.{label}.yaml")
-    path.write_text(yaml.safe_dump(_merge(yaml.safe_load(src.read_text()), changes)))
-    return load_scenario(path).model_copy(update={"duration": sc.duration})
 
 
 def main() -> None:
@@ -169,11 +154,8 @@ def main() -> None:
     res = {}
     res["now"] = measure(sc, args.repeat)
     if args.before:
-        before = variant(sc, BEFORE, "before")
-        try:
-            res["before"] = measure(before, args.repeat)
-        finally:
-            Path(before.source).unlink(missing_ok=True)
+        with scenario_variant(sc.source, BEFORE, "before") as before:
+            res["before"] = measure(load_scenario(before).model_copy(update={"duration": sc.duration}), args.repeat)
     if args.reference:
         body.paths.COMPILED = False
         try:
