@@ -1,0 +1,45 @@
+"""Every bench still runs from the README's set-up and writes the JSON its README section names
+(tiny sizes: the figures are not checked here, timings are never asserted; master_overhead's own
+bit-identity checks are)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIOS = ROOT / "scenarios"
+
+BENCHES = [
+    ("master_overhead.py", ["--steps", "20", "--repeat", "1", "--muscles", "4"],
+     ["ours_step_us", "ours_python_step_us", "fmpy_step_us", "libcosim_step_us", "checks"]),
+    ("realtime.py", ["--duration", "0.03", "--before"],
+     ["rtf_in_process", "rtf_split", "rtf_split_free", "breakdown_us", "before"]),
+    ("bus_latency.py", ["--steps", "30", "--repeat", "1", "--gap-us", "0"],
+     ["query_shared_us", "pubsub_shared_us", "query_free_us", "pubsub_free_us"]),
+    ("learning_throughput.py", ["--scenario", str(SCENARIOS / "reach_learning_2d.yaml"), "--presentations", "1",
+                                "--repeat", "1"], ["trials_per_s", "speedup", "busy", "steal", "projection"]),
+    ("soak.py", ["--trials", "64", "--sample-s", "0.2"], ["learner", "worker0", "exit_codes", "trials"]),
+]
+
+
+@pytest.mark.parametrize("script,args,keys", BENCHES, ids=[b[0] for b in BENCHES])
+def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
+    out = tmp_path / "bench.json"
+    r = subprocess.run([sys.executable, str(ROOT / "bench" / script), *args, "--json", str(out)],
+                       capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    data = json.loads(out.read_text())
+    missing = [k for k in keys if k not in data]
+    assert not missing, (missing, sorted(data))
+    if script == "master_overhead.py":
+        assert all(data["checks"].values()), data["checks"]
+    if script == "learning_throughput.py":
+        assert set(data["trials_per_s"]) == {"1", "2"} and all(v > 0 for v in data["trials_per_s"].values())
+    if script == "soak.py":
+        assert data["status"] == "completed" and data["exit_codes"]["learner"] == 0
+    assert not list(SCENARIOS.glob(".*.yaml"))  # no variant file left beside the scenarios
