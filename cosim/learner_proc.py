@@ -14,64 +14,17 @@ import json
 import os
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from cosim.errors import InputError
 from cosim.master import write_json
 from learner.store import atomic_write_text
+from cosim.learning_setup import LearningSetup
 from learner.loop import Learner, Plan, TrialResult
-from learner.mirror import Mirror
-from learner.seeds import SeedTemplate, build_seed_actions
-from learner.synergies import SynergyBasis
 from learner.synergy_learner import SynergyLearner
 
 CHECKPOINT = "checkpoint.json"
-
-
-def muscle_names(scenario) -> list[str]:
-    from body.model import load_model  # the model schema only: no engine
-
-    return [m.name for m in load_model(scenario.body.model).muscles]
-
-
-def target_zone(scenario) -> tuple[np.ndarray, float]:
-    spec = scenario.learning
-    if spec.zone is not None:
-        return np.array(spec.zone.center, dtype=float), float(spec.zone.radius)
-    from body.model import load_model
-
-    t = scenario.body.target or getattr(load_model(scenario.body.model), "target", None)
-    if t is None:
-        raise InputError(scenario.source, "learning.zone", "expected a target zone (learning.zone, body.target "
-                         "or the model's target)")
-    return np.array(t.zone_center, dtype=float), float(t.zone_radius)
-
-
-def sample_target(rng: np.random.Generator, center: np.ndarray, radius: float, planar: bool) -> np.ndarray:
-    """Uniform in the zone: a ball, or its disc in the x-z plane for a planar body."""
-    while True:
-        d = rng.uniform(-1.0, 1.0, size=3)
-        if planar:
-            d[1] = 0.0
-        if d @ d <= 1.0:
-            return center + radius * d
-
-
-def load_seeds(scenario, names: list[str], cfg, rng):
-    import yaml
-
-    path = scenario.learning.seeds
-    if path is None:
-        return None
-    try:
-        raw = yaml.safe_load(Path(path).read_text())
-        tpls = [SeedTemplate.model_validate(t) for t in (raw["seeds"] if isinstance(raw, dict) else raw)]
-        return build_seed_actions(tpls, names, cfg, rng)
-    except Exception as e:  # one line naming the file
-        raise InputError(path, "seeds", f"expected a list of seed co-activations over the model's muscles: {e}".splitlines()[0]) from None
 
 
 class LearningRun:
@@ -80,21 +33,14 @@ class LearningRun:
         self.sc, self.out, self.pool = scenario, Path(out_dir), pool
         self.spec = scenario.learning
         self.out.mkdir(parents=True, exist_ok=True)
-        self.names = muscle_names(scenario)
-        self.zone_c, self.zone_r = target_zone(scenario)
-        # The zone is the problem-state space: proximity is scaled by its diameter, and reappraisal
-        # may only pair an action with a target inside it (else the learner would "serve" the
-        # hand's resting place with a bottle put where the hand already is).
-        self.cfg = self.spec.config.model_copy(update={"target_zone_diameter_m": 2 * self.zone_r,
-                                                       "target_zone_center_m": tuple(float(x) for x in self.zone_c)})
-        self.planar = scenario.body.engine == "pymunk"
+        self.setup = setup = LearningSetup.from_scenario(scenario)
+        self.names, self.cfg, self.planar, self.mirror = setup.names, setup.cfg, setup.planar, setup.mirror
+        self.zone_c, self.zone_r = setup.zone_center, setup.zone_radius
         self.progress = progress
         # presentations under way: fixed by the request, not by who joined, so runs reproduce;
         # by default 1 on one worker (the paper's loop), else twice the workers (a worker that is
         # done then nearly always finds a presentation to start: 97 % busy on 2, against 90 % at 2)
         self.window = self.spec.batch or (1 if workers == 1 else 2 * workers)
-        self.mirror = (Mirror.for_body(self.names, self.zone_c[1])
-                       if self.spec.nearest_hand == "mirror" and not self.planar else None)
         self.trials_path = self.out / "trials.jsonl"
         ck = self.out / CHECKPOINT
         if resume and ck.is_file():
@@ -108,21 +54,8 @@ class LearningRun:
             self._inflight = [{"plan": Plan.from_dict(e["plan"]), "flip": e["flip"]} for e in state.get("in_flight", [])]
             _truncate_lines(self.trials_path, self.lines)
         else:
-            seed = scenario.seed
-            self.rng = np.random.default_rng([seed, 7])
-            seeds = load_seeds(scenario, self.names, self.cfg, np.random.default_rng([seed, 11]))
-            if seeds is not None and self.mirror is not None:
-                seeds = [replace(s, action=self.mirror.to_canonical_seed(s.action)) for s in seeds]
-            if self.spec.synergies is not None:  # phase 2: the same learner over fixed synergies
-                try:
-                    basis = SynergyBasis.load(self.spec.synergies)
-                except (ValueError, KeyError, json.JSONDecodeError) as e:
-                    raise InputError(self.spec.synergies, "synergies", f"expected a synergy file from `cosim synergies`: {e}") from None
-                if list(basis.muscles) != self.names:
-                    raise InputError(self.spec.synergies, "muscles", f"expected the muscles of {self.sc.body.model.name}")
-                self.learner = SynergyLearner(self.cfg, basis, seed, seed_actions=seeds, motor_names=self.names)
-            else:
-                self.learner = Learner(self.cfg, len(self.names), seed, seed_actions=seeds, motor_names=self.names)
+            self.rng = setup.target_rng()
+            self.learner = setup.learner()
             self.lines, self.done, self.wall_before = 0, 0, 0.0
             self._inflight = []
             self.trials_path.write_text("")
@@ -132,25 +65,17 @@ class LearningRun:
 
     # presentations in flight -------------------------------------------------------------------
     def _job(self, target, action, flip: bool) -> dict:
-        m = self.mirror
-        return {"target": (m.point(target) if flip else np.asarray(target)).tolist(),
-                "action": (m.action(action) if flip else action).to_dict()}
+        return self.setup.job(target, action, flip)
 
     def _result(self, raw: dict, flip: bool) -> TrialResult:
         """A worker's reply as the learner sees it (mirrored back to the canonical side)."""
         raw["mirrored"] = flip
-        if raw.get("failed"):
-            return TrialResult.failure(raw.get("reason") or "trial failed")
-        c = raw.get("contact")
-        hands = np.array(raw.get("hand_positions") or [], dtype=float).reshape(-1, 3)
-        return TrialResult(distances=np.array(raw["distances"]), contact_speed=None if c is None else c["speed_m_s"],
-                           hand_positions=self.mirror.point(hands) if flip else hands)
+        return self.setup.result(raw, flip)
 
     def _plan(self, ahead: int) -> dict:
         """The next presentation: its target (the learner sees the canonical side; the proposal
         plays on the target's own), planned with `ahead` others still in flight."""
-        world = sample_target(self.rng, self.zone_c, self.zone_r, self.planar)
-        target, flip = (world, False) if self.mirror is None else self.mirror.canonical(world)
+        target, flip = self.setup.canonical(self.setup.sample_target(self.rng))
         return {"plan": self.learner.plan(target, ahead), "flip": bool(flip)}
 
     def _submit(self, entry: dict) -> None:

@@ -160,7 +160,9 @@ class LearningSpec(Strict):
     # earlier; 1: the paper's sequential loop); default: 1 on one worker, else twice the workers
     batch: Annotated[int, Field(ge=1, le=64)] | None = None
     config: LearnerConfig = Field(default_factory=LearnerConfig)
-    seeds: Path | None = None  # designed seed co-activations (learner.seeds.SeedTemplate list)
+    # designed seed co-activations (a learner.seeds.SeedTemplate list), or `random`: generic random
+    # co-activations (learner.seeds.random_templates), to show that the learner learns, not only blends
+    seeds: Path | Literal["random"] | None = None
     zone: Zone | None = None  # where targets are drawn; default: the body's target zone
     trial_timeout_s: Positive = 120.0
     replays: Annotated[int, Field(ge=0)] = 6
@@ -173,8 +175,8 @@ class LearningSpec(Strict):
     @classmethod
     def _file(cls, v, info: ValidationInfo):
         """Relative to the scenario, or a file in body/models (e.g. `planar_arm.seeds.yaml`)."""
-        if v is None:
-            return None
+        if v is None or (v == "random" and info.field_name == "seeds"):
+            return v
         if not isinstance(v, str) or not v:
             raise ValueError(f"expected a file path, got {v!r}")
         base = Path(info.context["file"]).parent if info.context and "file" in info.context else Path.cwd()

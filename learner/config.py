@@ -87,6 +87,40 @@ class LearnerConfig(BaseModel):
         description="Centre of the target placement sphere. When set, reappraisal only moves a target to points inside the sphere (a bottle cannot be placed inside the body); when None, anywhere the hand went.",
     )
 
+    proximity_neighbours: int | None = Field(
+        None,
+        ge=1,
+        description=(
+            "Width of the proximity kernel, the paper's radial basis function (paper: p = 1 - d/d_max "
+            "with d_max the zone's diameter, which it states; None keeps that). k: the same linear "
+            "kernel, p = max(0, 1 - d/d_(k+1)), with its width set to the distance of the (k+1)-th "
+            "nearest stored target, so the k nearest SARs contribute and different parts of the "
+            "zone are served by different SARs. With the zone-wide kernel a blend weighs nearly "
+            "the whole store: it is an average, and the store collapses to it (DESIGN 7)."
+        ),
+    )
+    replacement: Literal["lowest_q", "neighbourhood"] = Field(
+        "lowest_q",
+        description=(
+            "Which SAR a new one displaces in a full store (paper: the lowest Q of the whole store, "
+            "which it states). 'neighbourhood': the new SAR competes with its "
+            "`replacement_neighbours` nearest stored SARs in target space, and the lowest Q of that "
+            "group goes (crowding, as niching in evolutionary search): the store keeps the zone "
+            "covered instead of filling with whatever region pays the most."
+        ),
+    )
+    replacement_neighbours: int = Field(3, ge=1, description="Size of the group a new SAR competes with under replacement 'neighbourhood'.")
+    new_sar_weight: float = Field(
+        1.0,
+        gt=0,
+        description=(
+            "Weight of a new SAR's own (reappraisal) reward in its Q = sum w R / sum w (paper: Q is "
+            "the average reward accrued, no prior given; 1 counts its own trial as one full "
+            "contribution). Contributions are blend weights omega, summing to 1 over a proposal, so "
+            "a weight of 1 lets the one hand-picked (reappraised) trial outweigh many credits."
+        ),
+    )
+    zone_planar: bool = Field(False, description="The placement zone is the disc of the sphere in the x-z plane (a planar body), not the ball: set by the scenario.")
     reappraisal_target: Literal["linger", "closest", "reward"] = Field(
         "linger",
         description=(

@@ -68,6 +68,7 @@ import numpy as np
 
 from .action import Action
 from .config import LearnerConfig
+from .diagnostics import effective_contributors, store_diagnostics
 from .mutation import mutate
 from .policy import blend, weights
 from .reward import OUTCOMES, Reward, ZonalMean, classify_outcome, trial_reward
@@ -243,6 +244,7 @@ class Learner:
         self.stats: dict[str, dict[str, Any]] = {}
         self.failures: list[dict[str, Any]] = []
         self.history: list[tuple[str, float]] = []  # (outcome, reward) of each learning presentation's first trial
+        self.last: dict[str, Any] = {}  # the last blend's and the last new SAR's figures (diagnostics)
 
     # --- phase ---------------------------------------------------------------------------------
     @property
@@ -290,7 +292,8 @@ class Learner:
     def _blend(self, target: np.ndarray) -> tuple[Action, Contributions]:
         if len(self.store) == 0:
             raise RuntimeError("the store is empty: every seed trial failed")
-        omega = weights(target, self.store.targets(), self.store.q_values(), self.cfg.target_zone_diameter_m)
+        omega = weights(target, self.store.targets(), self.store.q_values(), self.cfg.target_zone_diameter_m,
+                        self.cfg.proximity_neighbours)
         action = blend(self.store.actions(), omega, self.cfg)
         return action, [(i, float(w)) for i, w in zip(self.store.ids(), omega) if w > 0.0]
 
@@ -308,6 +311,8 @@ class Learner:
             sar = self.store.get(sar_id)
             if sar is not None:
                 sar.credit(omega, reward.total)
+        if contributions:
+            self.last["effective_contributors"] = effective_contributors([w for _, w in contributions])
         if not self.seeding:
             self.history.append((outcome, float(reward.total)))
         st["proposal"][outcome] += 1
@@ -346,7 +351,11 @@ class Learner:
             outcome = classify_outcome(result.contact_speed, reward.zonal, self.zonal.mean, self.cfg.strike_speed_min)
             origin = self.pending_seeds[0].origin if self.seeding else "learned"
             meta = {"name": self.pending_seeds[0].name} if self.seeding else {}
-            sar, _ = self.store.add(target, action, reward.total, origin=origin, created=self._index(), meta=meta)
+            compete = self.cfg.replacement_neighbours if self.cfg.replacement == "neighbourhood" else None
+            sar, _ = self.store.add(target, action, reward.total, origin=origin, created=self._index(), meta=meta,
+                                    weight=self.cfg.new_sar_weight, compete_with=compete)
+            self.last["new_q"] = float(sar.q)
+            self.last["new_kept"] = sar.id in self.store
             if sar.id in self.store:
                 sar_id = sar.id
                 st["stored"] += 1
@@ -405,6 +414,13 @@ class Learner:
         n = sum(counts.values())
         return {o: (counts[o] / n if n else 0.0) for o in OUTCOMES}
 
+    def diagnostics(self) -> dict[str, Any]:
+        """The store's diversity and coverage and the last blend's figures (learner.diagnostics)."""
+        c = self.cfg.target_zone_center_m
+        d = store_diagnostics(self.store, c if c is not None else self.store.targets().mean(axis=0),
+                              self.cfg.target_zone_diameter_m / 2.0, self.cfg.zone_planar, self.presentations)
+        return {**d, **self.last}
+
     # --- persistence ---------------------------------------------------------------------------
     def state_dict(self) -> dict[str, Any]:
         """Everything needed to resume bit-exactly, as JSON-compatible data."""
@@ -421,6 +437,7 @@ class Learner:
             "stats": json.loads(json.dumps(self.stats)),
             "failures": json.loads(json.dumps(self.failures)),
             "history": [[o, r] for o, r in self.history],
+            "last": dict(self.last),
         }
 
     @classmethod
@@ -442,6 +459,7 @@ class Learner:
         self.stats = json.loads(json.dumps(state["stats"]))
         self.failures = list(state["failures"])
         self.history = [(str(o), float(r)) for o, r in state.get("history", [])]
+        self.last = dict(state.get("last", {}))
         return self
 
     def save(self, path: str | os.PathLike[str]) -> None:

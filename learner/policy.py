@@ -15,15 +15,22 @@ from .action import Action
 from .config import LearnerConfig
 
 
-def proximity(target: np.ndarray, stored_targets: np.ndarray, d_max: float) -> np.ndarray:
-    """p_i = 1 - d_i / d_max, clipped to [0, 1].
+def proximity(target: np.ndarray, stored_targets: np.ndarray, d_max: float, neighbours: int | None = None) -> np.ndarray:
+    """p_i = 1 - d_i / d_max, clipped to [0, 1]; with `neighbours` = k, d_max is the distance of
+    the (k+1)-th nearest stored target instead (LearnerConfig.proximity_neighbours).
 
     The clip matters only for stored targets outside the placement sphere (reappraisal can move a
-    target to wherever the hand went): they count as "as far as possible", never negative.
+    target to wherever the hand went): they count as "as far as possible", never negative. With k
+    neighbours, ties at the width and a store of k or fewer give the k nearest p > 0 still: the
+    width is then just beyond the farthest of them.
     """
     target = np.asarray(target, dtype=float).reshape(3)
     stored_targets = np.asarray(stored_targets, dtype=float).reshape(-1, 3)
     d = np.linalg.norm(stored_targets - target, axis=1)
+    if neighbours is not None:
+        ds = np.sort(d)
+        width = ds[neighbours] if neighbours < ds.size else ds[-1] * 1.5
+        d_max = max(float(width), float(ds[min(neighbours, ds.size) - 1]) * (1 + 1e-9), 1e-12)
     return np.clip(1.0 - d / d_max, 0.0, 1.0)
 
 
@@ -45,9 +52,15 @@ def psi(u: np.ndarray) -> np.ndarray:
     return r / r.sum()
 
 
-def weights(target: np.ndarray, stored_targets: np.ndarray, q_values: np.ndarray, d_max: float) -> np.ndarray:
-    """omega_i = psi(p_i Q_i)."""
-    return psi(proximity(target, stored_targets, d_max) * np.asarray(q_values, dtype=float))
+def weights(target: np.ndarray, stored_targets: np.ndarray, q_values: np.ndarray, d_max: float,
+            neighbours: int | None = None) -> np.ndarray:
+    """omega_i = psi(p_i Q_i). With a local kernel (`neighbours`) whose SARs all have Q = 0, psi
+    would weigh the whole store alike; their proximity alone weighs them instead."""
+    p = proximity(target, stored_targets, d_max, neighbours)
+    u = p * np.asarray(q_values, dtype=float)
+    if neighbours is not None and not np.any(u > 0):
+        u = p
+    return psi(u)
 
 
 def blend(actions: Sequence[Action], omega: np.ndarray, cfg: LearnerConfig) -> Action:

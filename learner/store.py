@@ -126,8 +126,12 @@ class SARStore:
         origin: str = "learned",
         created: int = 0,
         meta: dict[str, Any] | None = None,
+        weight: float = 1.0,
+        compete_with: int | None = None,
     ) -> tuple[SAR, list[SAR]]:
-        """Store a new SAR (Q = its reward), prune, and return it with the pruned SARs.
+        """Store a new SAR (Q = its reward, counted with `weight`), prune, and return it with the
+        pruned SARs. `compete_with` = m: in a full store the new SAR competes only with its m
+        nearest stored SARs in target space (LearnerConfig.replacement 'neighbourhood').
 
         The new SAR itself is pruned if its Q is the lowest; check `new.id in store`.
         """
@@ -138,22 +142,28 @@ class SARStore:
             target=np.asarray(target, dtype=float).reshape(3).copy(),
             action=action,
             reward=float(reward),
-            reward_sum=float(reward),
-            contribution_sum=1.0,
+            reward_sum=float(weight) * float(reward),
+            contribution_sum=float(weight),
             origin=origin,
             created=created,
             meta=dict(meta or {}),
         )
+        group = None
+        if compete_with is not None and len(self._sars) >= self.capacity:
+            others = list(self._sars.values())
+            d = np.linalg.norm(np.array([o.target for o in others]) - sar.target, axis=1)
+            group = [others[i] for i in np.argsort(d, kind="stable")[:compete_with]] + [sar]
         self.next_id += 1
         self._sars[sar.id] = sar
-        return sar, self.prune()
+        return sar, self.prune(group)
 
-    def prune(self) -> list[SAR]:
-        """Drop the lowest-Q SARs until at most `capacity` remain; ties drop the oldest first."""
+    def prune(self, group: list[SAR] | None = None) -> list[SAR]:
+        """Drop the lowest-Q SARs until at most `capacity` remain; ties drop the oldest first.
+        Only SARs of `group` may go, when one is given."""
         excess = len(self._sars) - self.capacity
         if excess <= 0:
             return []
-        ranked = sorted(self._sars.values(), key=lambda s: (s.q, s.id))
+        ranked = sorted(self._sars.values() if group is None else group, key=lambda s: (s.q, s.id))
         dropped = ranked[:excess]
         for s in dropped:
             del self._sars[s.id]

@@ -42,7 +42,7 @@ def test_trial_is_deterministic_and_failures_are_reported(scenario_file):
     names = runner.muscles
     lrn = Learner(sc.learning.config, len(names), 0, motor_names=names)
     action, _ = lrn.propose([0.4, 0.0, 1.0])
-    from cosim.learner_proc import target_zone
+    from cosim.learning_setup import target_zone
 
     target = target_zone(sc)[0]
     a, b = runner.run(target, action), runner.run(target, action)
