@@ -93,13 +93,17 @@ class LearningRun:
         first, second = self.pool.collect(entry["ticket"])
         results = (entry["first"], None if second is None else self._result(second, False))  # the first, read by follow
         out = []
-        for rec, raw in zip(self.learner.conclude(entry["plan"], *results), (first, second)):
+        records = self.learner.conclude(entry["plan"], *results)
+        diag = self.learner.diagnostics()  # the store after this presentation: see a collapse coming
+        for rec, raw in zip(records, (first, second)):
             d = rec.to_dict()
             d.update({"outcome": rec.outcome, "reward": float(rec.reward.total), "worker": raw.get("worker"),
                       "contact": raw.get("contact"), "wall_s": raw.get("wall_s"), "steps": raw.get("steps"),
                       "hand_path": raw.get("hand_positions"), "failed": bool(raw.get("failed")),
                       "reason": raw.get("reason"), "mirrored": raw.get("mirrored", False),
                       "world_target": list(self.mirror.point(rec.target)) if raw.get("mirrored") else list(rec.target)})
+            if rec.kind == "proposal":
+                d["store"] = diag
             out.append(_jsonable(d))
         return out
 
@@ -186,6 +190,7 @@ class LearningRun:
             "workers_lost": list(self.pool.lost), "trials_reissued": self.pool.reissued,
             "wall_time_s": self.wall_before + wall, "trials_per_s": trials / wall if wall > 0 else 0.0,
             "learning_rrd": "learning.rrd", "figure8": "figure8.png",
+            "diagnostics": self.learner.diagnostics(), "diagnostics_by_stage": diagnostics_by_stage(rows, 6),
         }
         self.log.finish(stages, self.out / "figure8.png")
         write_json(self.out / "summary.json", summary)
@@ -268,6 +273,7 @@ def write_learning_rrd(out: Path, replays: int, zonal_radius: float, stages: lis
     log = report.LearningLog(tmp)
     if rows:
         log.log_history([(r["outcome"], r["reward"]) for r in rows], start=rows[0]["presentation"])
+        log.log_diagnostics([(r["presentation"], r["store"]) for r in rows if r.get("store")])
     if stages is not None:
         log.log_stages(stages)
     first = [r for r in rows if r.get("hand_path")]
@@ -278,6 +284,17 @@ def write_learning_rrd(out: Path, replays: int, zonal_radius: float, stages: lis
                        best.get("world_target", best["target"]), zonal_radius=zonal_radius, index=best["presentation"])
     log.close()
     os.replace(tmp, path)
+
+
+def diagnostics_by_stage(rows: list[dict], n_stages: int) -> list[dict]:
+    """Mean of each numeric store diagnostic over the learning presentations of each stage."""
+    diags = [r["store"] for r in rows if _learning_first(r) and r.get("store")]
+    out = []
+    for span in np.array_split(np.arange(len(diags)), n_stages) if diags else []:
+        ds = [diags[i] for i in span]
+        keys = [k for k, v in ds[0].items() if isinstance(v, (int, float)) and not isinstance(v, bool)] if ds else []
+        out.append({k: float(np.mean([d[k] for d in ds if isinstance(d.get(k), (int, float))])) for k in keys})
+    return out
 
 
 def _learning_first(r: dict) -> bool:

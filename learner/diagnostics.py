@@ -25,12 +25,19 @@ def weight_patterns(store: SARStore) -> np.ndarray:
     return np.array([np.concatenate([s.weights for s in sar.action.stages]) for sar in store], dtype=float)
 
 
-def distinct_actions(W: np.ndarray, tol: float = DISTINCT_TOL) -> int:
+def pairwise_rms(W: np.ndarray) -> np.ndarray:
+    """(n, n) RMS difference per entry between every two patterns."""
+    sq = np.sum(W**2, axis=1)
+    return np.sqrt(np.maximum(sq[:, None] + sq[None, :] - 2.0 * W @ W.T, 0.0) / W.shape[1])
+
+
+def distinct_actions(W: np.ndarray, tol: float = DISTINCT_TOL, rms: np.ndarray | None = None) -> int:
     """Greedy count of patterns more than `tol` (RMS per entry) from every earlier kept one."""
-    kept: list[np.ndarray] = []
-    for w in W:
-        if all(np.sqrt(np.mean((w - k) ** 2)) > tol for k in kept):
-            kept.append(w)
+    rms = pairwise_rms(W) if rms is None else rms
+    kept: list[int] = []
+    for i in range(W.shape[0]):
+        if not kept or rms[i, kept].min() > tol:
+            kept.append(i)
     return len(kept)
 
 
@@ -52,8 +59,7 @@ def store_diagnostics(store: SARStore, zone_center, zone_radius: float, planar: 
         return {"size": 0}
     W = weight_patterns(store)
     n = W.shape[0]
-    diff = W[:, None, :] - W[None, :, :]
-    rms = np.sqrt(np.mean(diff**2, axis=2))
+    rms = pairwise_rms(W)
     pairwise = float(rms[np.triu_indices(n, 1)].mean()) if n > 1 else 0.0
     t = store.targets()
     r = np.linalg.norm(t - np.asarray(zone_center, dtype=float), axis=1)
@@ -64,7 +70,7 @@ def store_diagnostics(store: SARStore, zone_center, zone_radius: float, planar: 
         "size": n,
         "weight_pairwise_rms": pairwise,
         "weight_spread": float(W.std(axis=0).mean()),
-        "distinct_actions": distinct_actions(W),
+        "distinct_actions": distinct_actions(W, rms=rms),
         "coverage": float(r.mean() / uniform_mean_radius(zone_radius, planar)),
         "target_mean_radius_m": float(r.mean()),
         "q_mean": float(q.mean()),

@@ -20,6 +20,9 @@ import numpy as np
 
 from .reward import OUTCOMES
 
+# the store diagnostics drawn in learning.rrd (learner.diagnostics): a collapse shows in them first
+DIAGNOSTIC_SERIES = ("coverage", "distinct_actions", "weight_pairwise_rms", "effective_contributors", "q_mean",
+                     "q_learned_mean", "q_seed_mean", "new_q", "age_mean")
 COLORS = {"none": "#9e9e9e", "low_zonal": "#f2d024", "high_zonal": "#3fae49", "strike": "#d62728", "touch": "#1f77b4"}
 
 
@@ -98,6 +101,7 @@ class LearningLog:
                 rrb.Vertical(
                     rrb.TimeSeriesView(origin="/reward", name="reward"),
                     rrb.TimeSeriesView(origin="/outcome_share", name="outcome share (moving)"),
+                    rrb.TimeSeriesView(origin="/store", name="store: diversity, coverage, blend"),
                 ),
                 rrb.Vertical(
                     rrb.BarChartView(origin="/stages", name="outcomes by stage"),
@@ -148,6 +152,17 @@ class LearningLog:
             rr.send_columns(f"outcome_share/{o}", indexes=idx, columns=rr.Scalars.columns(scalars=share), recording=self.rec)
         self._rewards.extend(rew.tolist())
         self._outcomes.extend(outs)
+        self._flush()
+
+    def log_diagnostics(self, rows: Sequence[tuple[int, dict[str, Any]]]) -> None:
+        """Store diagnostics (learner.diagnostics) per presentation, one series each under /store."""
+        rr = self._rr
+        if not rows:
+            return
+        idx = [rr.TimeColumn("presentation", sequence=np.array([int(i) for i, _ in rows]))]
+        for key in DIAGNOSTIC_SERIES:
+            vals = np.array([float(d.get(key)) if isinstance(d.get(key), (int, float)) else np.nan for _, d in rows])
+            rr.send_columns(f"store/{key}", indexes=idx, columns=rr.Scalars.columns(scalars=vals), recording=self.rec)
         self._flush()
 
     def log_stages(self, stages: Sequence[dict[str, float]], index: int | None = None) -> None:
