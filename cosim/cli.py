@@ -191,6 +191,25 @@ def compare(run_a, run_b, out, window) -> None:
                f"presentations to reach A's final rate: A {na}, B {nb if nb is not None else 'never'} -> {Path(out) / 'compare.json'}")
 
 
+@cli.command("ceiling")
+@click.argument("scenario", type=click.Path(dir_okay=False))
+@click.option("--targets", "n_targets", type=click.IntRange(min=1), required=True, help="Fixed targets drawn in the zone.")
+@click.option("--budget", type=click.IntRange(min=1), default=200, show_default=True, help="CMA-ES trials per target, after its seed trials.")
+@click.option("--seed", type=click.IntRange(min=0), default=None, help="Override the scenario's seed (targets, seeds, CMA-ES, mutants).")
+@click.option("--out", "out", type=click.Path(file_okay=False), default=None, help="Output folder (default: runs/ceiling/<scenario name>).")
+@click.option("--workers", type=click.IntRange(min=1, max=64), default=1, show_default=True, help="Processes playing a population's trials.")
+@click.option("--mutants", type=click.IntRange(min=0), default=20, show_default=True, help="Mutants of each best action played.")
+def ceiling_cmd(scenario, n_targets, budget, seed, out, workers, mutants) -> None:
+    """Optimise the action at N fixed targets with CMA-ES under the learner's reward: ceiling.json and a table."""
+    from cosim.ceiling import ceiling, table, write
+
+    sc = _scenario(scenario, seed)
+    r = ceiling(sc, n_targets, budget, workers=workers, n_mutants=mutants,
+                on_target=lambda t: click.echo(f"target {t['index']}: best {t['best']['reward']:.1f} ({t['best']['outcome']})", err=True))
+    click.echo(table(r))
+    click.echo(f"-> {write(r, out or Path('runs/ceiling') / sc.name)}")
+
+
 _got_sigterm = False
 
 
