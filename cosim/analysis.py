@@ -147,16 +147,19 @@ def read_trials(run_dir: str | Path) -> list[dict[str, Any]]:
 
 
 # --- synergies ----------------------------------------------------------------------------------
-def run_synergies(run_dir: str | Path, method: str = "fa", out_dir: str | Path | None = None, seed: int = 0,
-                  k: int | None = None, n_iter: int = 200) -> dict[str, Any]:
-    """Synergies of a run's final store; writes synergies.json, two PNGs and synergies.rrd to out_dir."""
+def run_synergies(run_dir: str | Path, method: str = "nmf", out_dir: str | Path | None = None, seed: int = 0,
+                  k: int | None = None, n_iter: int = 200, criterion: str | None = None,
+                  k_max_curve: int | None = None) -> dict[str, Any]:
+    """Synergies of a run's final store (learner.synergies: the basis, and k by every criterion);
+    writes synergies.json, two PNGs and synergies.rrd to out_dir (default: the run's)."""
     from learner.synergies import analyse_store
 
     path, store, muscles = load_store(run_dir)
     out = Path(out_dir) if out_dir is not None else Path(run_dir)
     out.mkdir(parents=True, exist_ok=True)
     try:
-        a = analyse_store(store, method, muscles, seed=seed, k=k, n_iter=n_iter)
+        a = analyse_store(store, method, muscles, seed=seed, k=k, n_iter=n_iter, criterion=criterion,
+                          k_max_curve=k_max_curve)
     except ValueError as e:
         raise InputError(path, "sars", f"co-activation patterns that can be factored ({e})") from None
     d = a.to_dict()
@@ -167,8 +170,20 @@ def run_synergies(run_dir: str | Path, method: str = "fa", out_dir: str | Path |
     plot_variance_explained(d, out / "variance_explained.png")
     plot_synergy_heatmap(d, out / "synergy_heatmap.png")
     synergies_rrd(d, out / "synergies.rrd")
-    return {"k": a.k, "method": method, "criterion_k": a.criterion["k"], "reconstruction_vaf": a.reconstruction_vaf,
-            "n_patterns": a.n_patterns, "out": str(out)}
+    return {"k": a.k, "method": method, "criterion": a.criterion["criterion"], "k_given": a.criterion["k_given"],
+            "k_by": a.k_by(), "reconstruction_vaf": a.reconstruction_vaf,
+            "reconstruction_vaf_centred": a.reconstruction_vaf_centred, "n_patterns": a.n_patterns, "out": str(out)}
+
+
+def synergies_line(r: dict[str, Any]) -> str:
+    """`run_synergies`'s result in one line (what `cosim synergies` prints)."""
+    kb = r["k_by"]
+    how = "given" if r["k_given"] else f"by {r['criterion']}"
+    parts = "mean + factors" if r["method"] == "fa" else "synergies"
+    vc = r["reconstruction_vaf_centred"]
+    return (f"{r['method']}: k = {r['k']} {parts} ({how}; NMF VAF {kb['vaf']}, Kaiser {kb['kaiser']}, parallel "
+            f"analysis {kb['parallel']}) from {r['n_patterns']} patterns, reconstruction VAF {r['reconstruction_vaf']:.3f}"
+            f" (around the mean {'-' if vc is None else f'{vc:.3f}'})")
 
 
 def plot_variance_explained(d: dict[str, Any], path: str | Path) -> None:
@@ -176,18 +191,24 @@ def plot_variance_explained(d: dict[str, Any], path: str | Path) -> None:
 
     fig = Figure(figsize=(9, 3.6))
     ax1, ax2 = fig.subplots(1, 2)
-    c = d["criterion"]
+    c, kz = d["criteria"]["parallel"], d["criteria"]["kaiser"]
     ev = np.array(c["eigenvalues"])
     ks = np.arange(1, ev.size + 1)
     ax1.plot(ks, ev, "o-", ms=3, label="patterns")
     ax1.plot(ks, c["threshold"], "--", label=f"shuffled, {c['percentile']:.0f}th pct")
+    ax1.axhline(1.0, color="C2", ls=":", lw=0.8, label="Kaiser: 1")
     ax1.axvline(c["k"] + 0.5, color="grey", lw=0.8)
-    ax1.set(xlabel="rank", ylabel="eigenvalue of correlation", title=f"parallel analysis: k = {c['k']}")
+    ax1.set(xlabel="rank", ylabel="eigenvalue of correlation", title=f"parallel analysis k = {c['k']}, Kaiser k = {kz['k']}")
     ax1.legend(fontsize=8)
-    cv = d["curve"]
-    ax2.plot(cv["k"], cv["value"], "o-", ms=3)
+    nc, v = d["nmf_curve"], d["criteria"]["vaf"]
+    ax2.plot(nc["k"], nc["value"], "o-", ms=3, label="NMF VAF (uncentred)")
+    if d["curve"]["name"] != nc["name"]:
+        ax2.plot(d["curve"]["k"], d["curve"]["value"], "s-", ms=3, label=d["curve"]["name"].replace("_", " "))
+    ax2.axhline(v["threshold"], color="C2", ls=":", lw=0.8)
     ax2.axvline(d["k"], color="grey", lw=0.8)
-    ax2.set(xlabel="k", ylabel=cv["name"].replace("_", " "), ylim=(0, 1.02), title=f"{d['method']}: k = {d['k']}")
+    ax2.set(xlabel="k", ylabel="share explained", ylim=(0, 1.02),
+            title=f"{d['method']}: k = {d['k']} (NMF VAF criterion {v['k']})")
+    ax2.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
@@ -200,7 +221,8 @@ def plot_synergy_heatmap(d: dict[str, Any], path: str | Path) -> None:
     fig = Figure(figsize=(max(6, 0.22 * n + 2), max(2.5, 0.35 * k + 1.5)))
     ax = fig.subplots()
     im = ax.imshow(S, cmap="RdBu_r", vmin=-1, vmax=1, aspect="auto")
-    ax.set_yticks(range(k), [f"S{j + 1} ({v:.0%})" for j, v in enumerate(d["variance_explained"])], fontsize=7)
+    names = (["mean"] + [f"F{j}" for j in range(1, k)]) if d["method"] == "fa" else [f"S{j + 1}" for j in range(k)]
+    ax.set_yticks(range(k), [f"{nm} ({v:.0%})" for nm, v in zip(names, d["variance_explained"])], fontsize=7)
     ax.set_xticks(range(n), d["muscles"], rotation=90, fontsize=6)
     ax.set_title(f"{d['method']} synergies (k = {k}); red winds, blue unwinds")
     fig.colorbar(im, ax=ax, fraction=0.03)
@@ -224,10 +246,11 @@ def synergies_rrd(d: dict[str, Any], path: str | Path) -> None:
     rec.log("synergies/matrix", rr.Tensor(S, dim_names=("synergy", "muscle")), static=True)
     rec.log("synergies/heatmap", rr.Image(np.repeat(np.repeat(_rgb(S), 8, axis=0), 8, axis=1)), static=True)
     rec.log("synergies/muscles", rr.TextDocument("\n".join(f"{i}: {m}" for i, m in enumerate(d["muscles"]))), static=True)
-    for kk, v in zip(d["curve"]["k"], d["curve"]["value"]):
-        rec.set_time("k", sequence=int(kk))
-        rec.log(f"curves/{d['curve']['name']}", rr.Scalars(float(v)))
-    c = d["criterion"]
+    for cv in {d["curve"]["name"]: d["curve"], d["nmf_curve"]["name"]: d["nmf_curve"]}.values():
+        for kk, v in zip(cv["k"], cv["value"]):
+            rec.set_time("k", sequence=int(kk))
+            rec.log(f"curves/{cv['name']}", rr.Scalars(float(v)))
+    c = d["criteria"]["parallel"]
     for r, (e, t) in enumerate(zip(c["eigenvalues"], c["threshold"]), 1):
         rec.set_time("k", sequence=r)
         rec.log("curves/eigenvalue", rr.Scalars(float(e)))

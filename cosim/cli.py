@@ -162,18 +162,20 @@ def fmus_build(out) -> None:
 
 @cli.command()
 @click.argument("run_dir", type=click.Path())
-@click.option("--method", type=click.Choice(["fa", "nmf"]), default="fa", show_default=True,
-              help="Factor analysis (varimax) or NMF on the +/- split weights.")
+@click.option("--method", type=click.Choice(["nmf", "fa"]), default="nmf", show_default=True,
+              help="NMF on the +/- split weights, or factor analysis (varimax; its basis: the mean pattern and the factors).")
+@click.option("--criterion", type=click.Choice(["vaf", "kaiser", "parallel"]), default=None,
+              help="What picks k (default: vaf for nmf, parallel for fa's factors); every count is reported.")
 @click.option("--out", "out", type=click.Path(file_okay=False), default=None, help="Output folder (default: RUN_DIR).")
-@click.option("--k", "k", type=click.IntRange(min=1), default=None, help="Number of synergies (default: parallel analysis).")
+@click.option("--k", "k", type=click.IntRange(min=1), default=None, help="Synergies in the basis (overrides the criterion).")
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed of the shuffles and fits.")
-def synergies(run_dir, method, out, k, seed) -> None:
-    """Synergies of RUN_DIR's final SAR store: synergies.json, two PNGs and synergies.rrd."""
-    from cosim.analysis import run_synergies
+def synergies(run_dir, method, criterion, out, k, seed) -> None:
+    """Synergies of RUN_DIR's final SAR store: synergies.json (the basis phase 2 drives; k by Kaiser's
+    criterion, parallel analysis and the NMF VAF curve), two PNGs and synergies.rrd."""
+    from cosim.analysis import run_synergies, synergies_line
 
-    r = run_synergies(run_dir, method, out, seed=seed, k=k)
-    click.echo(f"{method}: k = {r['k']} (parallel analysis {r['criterion_k']}) from {r['n_patterns']} patterns, "
-               f"reconstruction VAF {r['reconstruction_vaf']:.3f} -> {Path(r['out']) / 'synergies.json'}")
+    r = run_synergies(run_dir, method, out, seed=seed, k=k, criterion=criterion)
+    click.echo(f"{synergies_line(r)} -> {Path(r['out']) / 'synergies.json'}")
 
 
 @cli.command()

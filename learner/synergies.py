@@ -7,28 +7,58 @@ module does that analysis on a SAR store and writes a synergy file the learner c
 
 Data: one row per stage of every stored action (its weights w, one column per motor).
 
-Number of synergies k (the stated criterion): Horn's parallel analysis. The eigenvalues of the
-patterns' correlation matrix are compared, rank by rank, with the 95th percentile of the
-eigenvalues of `n_iter` copies of the data whose columns were shuffled independently (seeded),
-which keeps every motor's distribution but destroys co-activation. k is the number of leading
-eigenvalues above their threshold (at least 1). Motors that never vary are left out of the
-correlation and get zero weight in every synergy.
+How many synergies: three counts, all reported (`criteria`), one of them picks k.
 
-Methods:
+* ``kaiser``: Kaiser's criterion, the number of eigenvalues of the patterns' correlation matrix
+  above 1 (SPSS's default extraction rule, the usual reading of the paper's FA).
+* ``parallel``: Horn's parallel analysis. The same eigenvalues are compared, rank by rank, with
+  the 95th percentile of the eigenvalues of `n_iter` copies of the data whose columns were
+  shuffled independently (seeded), which keeps every motor's distribution but destroys
+  co-activation; k is the number of leading eigenvalues above their threshold.
+* ``vaf``: the smallest k whose uncentred NMF reconstruction (the curve below) accounts for at
+  least `vaf_threshold` (0.9) of the patterns' sum of squares and after which one more synergy
+  adds less than `vaf_gain` (0.01): the usual criteria for muscle synergies (a VAF floor, and
+  the curve's plateau; d'Avella et al. 2003, Torres-Oviedo & Ting 2007) taken together. The
+  floor alone is too lenient on uncentred data: the mean pattern alone already accounts for
+  most of |X|^2 (on five known synergies in 36 motors, VAF 0.77 at k = 1 and 0.92 at k = 3,
+  whose basis replays only 77 % of the patterns' variance around their mean).
 
-* ``fa``: sklearn FactorAnalysis on the standardised patterns with varimax rotation. Loadings
-  are turned back into motor units (times each motor's standard deviation). Curve: the share of
-  the total standardised variance the k common factors explain (sum of squared loadings / n),
-  for k = 1..n.
-* ``nmf``: sklearn NMF on the patterns with each motor split into a + and a - column
+Motors that never vary are left out of the correlation (Kaiser, parallel analysis) and of FA.
+
+Methods (the basis written to `synergies`, what phase 2 drives):
+
+* ``nmf`` (the default): sklearn NMF on the patterns with each motor split into a + and a - column
   ([max(w, 0), max(-w, 0)]), so non-negativity fits signed weights; a synergy is its + half
-  minus its - half. Curve: variance accounted for, VAF = 1 - |V - WH|^2 / |V|^2 (uncentred,
-  as usual for synergies), for k = 1..n. k is the parallel-analysis k unless given.
+  minus its - half. k by ``vaf`` unless given. Curve: VAF = 1 - |V - WH|^2 / |V|^2 (uncentred),
+  k = 1..n. `variance_explained`: the share of |V|^2 each synergy accounts for on its own.
+* ``fa``: the paper's analysis. sklearn FactorAnalysis on the standardised patterns, varimax
+  rotation, loadings turned back into motor units (times each motor's s.d.); the basis is the
+  mean pattern followed by the factors, so it has k = factors + 1 rows. The factors are counted
+  by ``parallel`` unless given (``--k K``: the mean and K - 1 factors). Curve: the share of the
+  total standardised variance the common factors explain (sum of squared loadings / n).
+  `variance_explained`: each row's gain in the uncentred VAF (least squares, rows added in order).
 
-Synergy rows are direction-normalised: scaled so their largest |entry| is 1 with that entry
-positive, then clipped into (-0.999, 0.999). Rows are ordered by the variance they explain.
+Why the default basis is uncentred NMF, its k by VAF: phase 2 plays w = S^T c and nothing else,
+so the basis must reconstruct the stored patterns themselves. FA of standardised, centred data
+describes only the variance around the mean pattern; a basis of its loadings alone cannot play
+the mean action, and on a store whose actions share one co-contraction (the usual case: the
+learner blends and mutates its seeds) most of what the actions are is that mean. NMF of the
++/- split fits the raw patterns, its VAF is the measure of exactly what phase 2 needs (how much of
+each stored action the synergies can replay), and it is the standard method and criterion of the
+synergy literature; its non-negative, parts-based rows are the "common fragments" the paper
+describes. Kaiser's rule is reported because it is the paper's, but it does not pick k: on 36
+motors and ~200 patterns the eigenvalues of pure noise reach (1 + sqrt(36/200))^2 ~ 2
+(Marchenko-Pastur), so it counts noise dimensions as factors, and it measures correlation
+(centred, standardised), not what the basis can replay. Parallel analysis corrects the first
+flaw, not the second; it stays the count of FA's factors.
+
+Synergy rows are direction-normalised: scaled so their largest |entry| is 0.999 with that entry
+positive (the learner's weights live in (-1, 1)). NMF rows are ordered by the variance they explain.
 Each pattern's reconstruction error is measured the way the learner drives the synergies:
-c = least-squares projection of w onto the rows, clipped to (-1, 1); w_hat = clip(S^T c).
+c = the least-squares activations of w within (-1, 1) (bounded least squares where the free
+solution lies outside); w_hat = clip(S^T c);
+`reconstruction.vaf` = 1 - |X - X_hat|^2 / |X|^2 of the raw patterns, and `vaf_centred`, the
+same against |X - mean|^2 (how much of the patterns' variety, beyond their mean, it replays).
 """
 
 from __future__ import annotations
@@ -49,7 +79,11 @@ FORMAT = "cosim-synergies"
 VERSION = 1
 W_MAX = 0.999  # decoded motor weights are clipped to (-W_MAX, W_MAX)
 C_MAX = 1.0 - 1e-6  # synergy activations are clipped into the open interval (-1, 1)
-METHODS = ("fa", "nmf")
+METHODS = ("nmf", "fa")  # the first is the default
+CRITERIA = ("vaf", "kaiser", "parallel")
+DEFAULT_CRITERION = {"nmf": "vaf", "fa": "parallel"}
+VAF_THRESHOLD = 0.9  # the vaf criterion: VAF at least this ...
+VAF_GAIN = 0.01  # ... and one more synergy adds less than this
 
 
 # --- data ---------------------------------------------------------------------------------------
@@ -74,7 +108,35 @@ def _standardise(X: np.ndarray) -> np.ndarray:
     return (X - X.mean(axis=0)) / sd
 
 
-# --- the criterion ------------------------------------------------------------------------------
+# --- the criteria -------------------------------------------------------------------------------
+def _eigenvalues(Z: np.ndarray) -> np.ndarray:
+    """Eigenvalues of the correlation matrix of standardised Z, largest first."""
+    p = Z.shape[1]
+    return np.sort(np.linalg.eigvalsh(np.corrcoef(Z, rowvar=False).reshape(p, p)))[::-1]
+
+
+def kaiser(X: np.ndarray) -> dict[str, Any]:
+    """Kaiser's criterion: the eigenvalues of the correlation matrix of X's varying columns that
+    exceed 1 (module docstring)."""
+    X = np.asarray(X, dtype=float)
+    Z = _standardise(X[:, _varying(X)])
+    eig = _eigenvalues(Z) if Z.shape[1] and Z.shape[0] >= 2 else np.zeros(0)
+    return {"name": "kaiser", "rule": "eigenvalue of the correlation matrix > 1", "eigenvalues": eig.tolist(),
+            "k": int(np.sum(eig > 1.0))}
+
+
+def vaf_criterion(curve: Sequence[float], threshold: float = VAF_THRESHOLD, gain: float = VAF_GAIN) -> dict[str, Any]:
+    """The smallest k (1-based) whose VAF in `curve` (k = 1, 2, ...) reaches threshold and after
+    which one more synergy adds less than `gain`; the curve's last k if none does (`reached`
+    False). The last k of the curve counts as a plateau."""
+    v = np.asarray(curve, dtype=float)
+    nxt = np.append(np.diff(v), 0.0)
+    hit = np.nonzero((v >= threshold) & (nxt < gain))[0]
+    return {"name": "nmf_vaf", "rule": f"smallest k with uncentred NMF VAF >= {threshold:g} after which one more "
+            f"synergy adds < {gain:g}", "threshold": float(threshold), "gain": float(gain),
+            "k": int(hit[0] + 1) if hit.size else int(v.size), "reached": bool(hit.size)}
+
+
 def parallel_analysis(X: np.ndarray, n_iter: int = 200, percentile: float = 95.0, seed: int = 0) -> dict[str, Any]:
     """Horn's parallel analysis on the correlation matrix of X's varying columns (module docstring)."""
     X = np.asarray(X, dtype=float)
@@ -83,12 +145,12 @@ def parallel_analysis(X: np.ndarray, n_iter: int = 200, percentile: float = 95.0
     if p == 0 or m < 2:
         return {"name": "parallel_analysis", "percentile": percentile, "n_iter": n_iter, "seed": seed,
                 "eigenvalues": [], "threshold": [], "k": 0}
-    eig = np.sort(np.linalg.eigvalsh(np.corrcoef(Z, rowvar=False).reshape(p, p)))[::-1]
+    eig = _eigenvalues(Z)
     rng = np.random.default_rng(seed)
     null = np.empty((n_iter, p))
     for it in range(n_iter):
         Zs = rng.permuted(Z, axis=0)
-        null[it] = np.sort(np.linalg.eigvalsh(np.corrcoef(Zs, rowvar=False).reshape(p, p)))[::-1]
+        null[it] = _eigenvalues(Zs)
     thr = np.percentile(null, percentile, axis=0)
     above = eig > thr
     k = int(np.argmin(above)) if not above.all() else p
@@ -121,9 +183,14 @@ def _nmf(V: np.ndarray, k: int, seed: int, tol: float = 1e-5, max_iter: int = 30
     return W, np.asarray(model.components_, dtype=float)
 
 
-def _vaf(V: np.ndarray, W: np.ndarray, H: np.ndarray) -> float:
+def _vaf_of(R: np.ndarray, V: np.ndarray) -> float:
+    """1 - |R|^2 / |V|^2 (1 when V is zero)."""
     tot = float(np.sum(V**2))
-    return 1.0 - float(np.sum((V - W @ H) ** 2)) / tot if tot > 0 else 1.0
+    return 1.0 - float(np.sum(R**2)) / tot if tot > 0 else 1.0
+
+
+def _vaf(V: np.ndarray, W: np.ndarray, H: np.ndarray) -> float:
+    return _vaf_of(V - W @ H, V)
 
 
 def fa_curve(X: np.ndarray, k_max: int | None = None, seed: int = 0) -> list[float]:
@@ -146,26 +213,34 @@ def nmf_curve(X: np.ndarray, k_max: int | None = None, seed: int = 0) -> list[fl
 
 
 def normalise_rows(S: np.ndarray) -> np.ndarray:
-    """Each row / its largest |entry| with that entry made positive, clipped into (-W_MAX, W_MAX)."""
+    """Each row scaled so that its largest |entry| is W_MAX and positive (the direction is kept)."""
     S = np.array(S, dtype=float)
     for r in S:
         j = int(np.argmax(np.abs(r)))
         if abs(r[j]) > 0:
-            r /= r[j]
+            r *= W_MAX / r[j]
     return np.clip(S, -W_MAX, W_MAX)
 
 
 def fit_fa(X: np.ndarray, k: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """(k x n synergies in motor units, un-normalised; share of standardised variance of each)."""
+    """(k x n synergies in motor units, un-normalised: the mean pattern, then k - 1 factors by
+    their share of standardised variance; each row's gain in uncentred VAF, rows added in order)."""
     keep = _varying(X)
-    Z = _standardise(X[:, keep])
-    k = min(k, Z.shape[1])
-    L = _fa(Z, k, seed)
-    share = np.sum(L**2, axis=1) / Z.shape[1]
-    S = np.zeros((k, X.shape[1]))
-    S[:, keep] = L * X[:, keep].std(axis=0)
-    order = np.argsort(-share, kind="stable")
-    return S[order], share[order]
+    n_f = min(k - 1, int(np.sum(keep)))
+    mean = X.mean(axis=0)
+    rows = [mean] if np.any(mean != 0) else []
+    if n_f > 0:
+        Z = _standardise(X[:, keep])
+        L = _fa(Z, n_f, seed)
+        share = np.sum(L**2, axis=1) / Z.shape[1]
+        F = np.zeros((n_f, X.shape[1]))
+        F[:, keep] = L * X[:, keep].std(axis=0)
+        rows += list(F[np.argsort(-share, kind="stable")])
+    if not rows:
+        raise ValueError("every pattern is zero: nothing to factor")
+    S = np.array(rows)
+    vaf = [_vaf_of(X - X @ np.linalg.pinv(S[: j + 1]) @ S[: j + 1], X) for j in range(len(S))]
+    return S, np.diff(np.concatenate([[0.0], vaf]))
 
 
 def fit_nmf(X: np.ndarray, k: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -204,12 +279,20 @@ class SynergyBasis:
         return int(self.S.shape[1])
 
     def encode_weights(self, w: Any) -> np.ndarray:
-        """Least-squares activations of motor weights (n,) or (m, n), clipped into (-1, 1)."""
+        """Least-squares activations of motor weights (n,) or (m, n) within [-C_MAX, C_MAX]: the
+        unconstrained solution where it lies inside, else the bounded least-squares one (clipping
+        the unconstrained one would throw away what cancelling rows need)."""
         w = np.asarray(w, dtype=float)
         W = np.atleast_2d(w)
         if W.shape[1] != self.n_motors:
             raise ValueError(f"weights have {W.shape[1]} motors, the basis {self.n_motors}")
         C = np.linalg.lstsq(self.S.T, W.T, rcond=None)[0].T
+        outside = np.nonzero(np.any(np.abs(C) > C_MAX, axis=1))[0]
+        if outside.size:
+            from scipy.optimize import lsq_linear
+
+            for i in outside:
+                C[i] = lsq_linear(self.S.T, W[i], bounds=(-C_MAX, C_MAX), method="bvls").x
         C = np.clip(C, -C_MAX, C_MAX)
         return C[0] if w.ndim == 1 else C
 
@@ -234,15 +317,24 @@ class SynergyBasis:
         return self._map(reduced, self.decode_weights, self.k, cfg)
 
     def reconstruction_errors(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-        """Per pattern: RMS error over motors, relative error |x - x_hat| / |x|; overall VAF."""
+        """Per pattern: RMS error over motors, relative error |x - x_hat| / |x|; overall VAF of
+        the raw (uncentred) patterns, 1 - |X - X_hat|^2 / |X|^2."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
-        R = X - self.decode_weights(self.encode_weights(X))
+        R = self.residuals(X)
         err = np.linalg.norm(R, axis=1)
         norm = np.linalg.norm(X, axis=1)
         rel = np.where(norm > 0, err / np.where(norm > 0, norm, 1.0), 0.0)
-        tot = float(np.sum(X**2))
-        vaf = 1.0 - float(np.sum(R**2)) / tot if tot > 0 else 1.0
-        return err / np.sqrt(X.shape[1]), rel, vaf
+        return err / np.sqrt(X.shape[1]), rel, _vaf_of(R, X)
+
+    def residuals(self, X: np.ndarray) -> np.ndarray:
+        """X - decode(encode(X)): what the basis cannot replay of each pattern (row)."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        return X - self.decode_weights(self.encode_weights(X))
+
+    def vaf(self, X: np.ndarray, centred: bool = False) -> float:
+        """1 - |X - X_hat|^2 / |X|^2, or with `centred` / |X - mean(X)|^2."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        return _vaf_of(self.residuals(X), X - X.mean(axis=0) if centred else X)
 
     def to_dict(self) -> dict[str, Any]:
         return {"k": self.k, "muscles": list(self.muscles), "synergies": self.S.tolist()}
@@ -269,19 +361,26 @@ class SynergyBasis:
 @dataclass
 class SynergyAnalysis:
     method: str
-    k: int
+    k: int  # rows of `synergies` (fa: the mean pattern and k - 1 factors)
     muscles: list[str]
     synergies: np.ndarray  # (k, n), direction-normalised, in (-1, 1)
     variance_explained: list[float]  # per synergy, in the method's own measure
-    criterion: dict[str, Any]
-    curve: dict[str, Any]
+    criterion: dict[str, Any]  # the one that picked k (or k given)
+    criteria: dict[str, dict[str, Any]]  # kaiser, parallel, vaf: every count
+    curve: dict[str, Any]  # the method's own curve
+    nmf_curve: dict[str, Any]  # uncentred NMF VAF for k = 1..
     patterns: list[dict[str, Any]]  # per pattern: sar_id, stage, rmse, relative
-    reconstruction_vaf: float
+    reconstruction_vaf: float  # of the raw patterns (uncentred)
+    reconstruction_vaf_centred: float | None  # against their variance around the mean (None: none)
     n_patterns: int
 
     @property
     def basis(self) -> SynergyBasis:
         return SynergyBasis(self.synergies, self.muscles)
+
+    def k_by(self) -> dict[str, int]:
+        """k by each criterion (kaiser, parallel, vaf)."""
+        return {name: int(c["k"]) for name, c in self.criteria.items()}
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -289,20 +388,24 @@ class SynergyAnalysis:
             "version": VERSION,
             "method": self.method,
             "k": self.k,
+            "k_by": self.k_by(),
             "muscles": list(self.muscles),
             "synergies": np.asarray(self.synergies).tolist(),
             "variance_explained": [float(x) for x in self.variance_explained],
             "variance_explained_total": float(np.sum(self.variance_explained)),
             "criterion": self.criterion,
+            "criteria": self.criteria,
             "curve": self.curve,
+            "nmf_curve": self.nmf_curve,
             "n_patterns": self.n_patterns,
-            "reconstruction": {"vaf": self.reconstruction_vaf, "patterns": self.patterns},
+            "reconstruction": {"vaf": self.reconstruction_vaf, "vaf_centred": self.reconstruction_vaf_centred,
+                               "patterns": self.patterns},
         }
 
 
 def analyse_patterns(
     X: Any,
-    method: str = "fa",
+    method: str = "nmf",
     muscles: Sequence[str] | None = None,
     k: int | None = None,
     seed: int = 0,
@@ -310,41 +413,54 @@ def analyse_patterns(
     percentile: float = 95.0,
     k_max_curve: int | None = None,
     index: list[dict[str, int]] | None = None,
+    criterion: str | None = None,
+    vaf_threshold: float = VAF_THRESHOLD,
+    vaf_gain: float = VAF_GAIN,
 ) -> SynergyAnalysis:
-    """Synergies of patterns X (rows = patterns, columns = motors); k by parallel analysis unless given."""
+    """Synergies of patterns X (rows = patterns, columns = motors). k: given, else by `criterion`
+    (default: ``vaf`` for nmf, ``parallel`` for fa, whose basis adds the mean pattern: module
+    docstring). Every criterion's count is reported whichever picks k."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    criterion = criterion or DEFAULT_CRITERION[method]
+    if criterion not in CRITERIA:
+        raise ValueError(f"criterion must be one of {CRITERIA}, got {criterion!r}")
     X = np.asarray(X, dtype=float)
     if X.ndim != 2 or X.shape[0] < 2 or not np.all(np.isfinite(X)):
         raise ValueError("need a finite 2-D array of at least 2 patterns")
+    if not np.any(X):
+        raise ValueError("every pattern is zero: nothing to factor")
     n = X.shape[1]
     muscles = list(muscles) if muscles is not None else [f"m{i}" for i in range(n)]
     if len(muscles) != n:
         raise ValueError(f"{len(muscles)} muscle names for {n} motors")
-    crit = parallel_analysis(X, n_iter=n_iter, percentile=percentile, seed=seed)
-    k_used = max(1, crit["k"]) if k is None else int(k)
-    crit = dict(crit, k_used=k_used, k_given=k is not None)
-    n_var = int(np.sum(_varying(X)))
+    k_max = min(k_max_curve or n, n)
+    ncurve = {"name": "nmf_vaf", "k": list(range(1, k_max + 1)), "value": nmf_curve(X, k_max, seed)}
+    criteria = {"kaiser": kaiser(X), "parallel": parallel_analysis(X, n_iter=n_iter, percentile=percentile, seed=seed),
+                "vaf": vaf_criterion(ncurve["value"], vaf_threshold, vaf_gain)}
+    # fa counts factors, its basis adds the mean pattern as a row
+    k_used = int(k) if k is not None else max(1, criteria[criterion]["k"]) + (1 if method == "fa" else 0)
+    crit = dict(criteria[criterion], criterion=criterion, k_given=k is not None)
     if method == "fa":
-        if n_var == 0:
-            raise ValueError("no motor varies across the patterns: nothing to factor")
-        k_used = min(k_used, n_var)
         S, share = fit_fa(X, k_used, seed)
-        curve = {"name": "fa_common_variance_share", "k": list(range(1, min(k_max_curve or n_var, n_var) + 1)),
-                 "value": fa_curve(X, k_max_curve, seed)}
+        n_var = int(np.sum(_varying(X)))
+        kc = min(k_max_curve or n_var, n_var)
+        curve = {"name": "fa_common_variance_share", "k": list(range(1, kc + 1)), "value": fa_curve(X, k_max_curve, seed) if n_var else []}
     else:
         S, share = fit_nmf(X, k_used, seed)
-        curve = {"name": "nmf_vaf", "k": list(range(1, min(k_max_curve or n, n) + 1)), "value": nmf_curve(X, k_max_curve, seed)}
+        curve = ncurve
     crit["k_used"] = int(S.shape[0])
     S = normalise_rows(S)
     basis = SynergyBasis(S, muscles)
     rmse, rel, vaf = basis.reconstruction_errors(X)
+    vaf_c = basis.vaf(X, centred=True) if np.any(_varying(X)) else None
     index = index or [{"row": i} for i in range(X.shape[0])]
     pats = [dict(ix, rmse=float(a), relative=float(b)) for ix, a, b in zip(index, rmse, rel)]
-    return SynergyAnalysis(method, int(S.shape[0]), muscles, S, [float(x) for x in share], crit, curve, pats, vaf, int(X.shape[0]))
+    return SynergyAnalysis(method, int(S.shape[0]), muscles, S, [float(x) for x in share], crit, criteria, curve,
+                           ncurve, pats, vaf, vaf_c, int(X.shape[0]))
 
 
-def analyse_store(store: SARStore, method: str = "fa", muscles: Sequence[str] | None = None, **kw: Any) -> SynergyAnalysis:
+def analyse_store(store: SARStore, method: str = "nmf", muscles: Sequence[str] | None = None, **kw: Any) -> SynergyAnalysis:
     """`analyse_patterns` on the co-activation patterns of every stage of every stored action."""
     X, index = coactivation_patterns(store)
     return analyse_patterns(X, method, muscles, index=index, **kw)

@@ -68,8 +68,9 @@ def test_moving_average_and_reach():
 def test_run_synergies_writes_its_files(tmp_path, method):
     S, store = synergy_store()
     run = make_run(tmp_path / "run", lambda i: 0.5, n=10, store=store)
-    r = run_synergies(run, method, tmp_path / "out", n_iter=50)
-    assert r["k"] == 5 and r["criterion_k"] == 5
+    r = run_synergies(run, method, tmp_path / "out", n_iter=50, k_max_curve=8)
+    assert r["k"] == (6 if method == "fa" else 5)  # fa: the mean pattern and 5 factors
+    assert r["k_by"]["parallel"] == 5 and r["k_by"]["vaf"] == 5 and r["k_by"]["kaiser"] >= 5
     for f in ("synergies.json", "variance_explained.png", "synergy_heatmap.png", "synergies.rrd"):
         assert (tmp_path / "out" / f).stat().st_size > 100, f
     d = json.loads((tmp_path / "out" / "synergies.json").read_text())
@@ -77,6 +78,7 @@ def test_run_synergies_writes_its_files(tmp_path, method):
     from learner.synergies import best_match
 
     assert np.all(best_match(S, np.array(d["synergies"])) >= 0.9)
+    assert d["reconstruction"]["vaf"] > 0.95 and len(d["nmf_curve"]["value"]) == 8
 
 
 def test_store_fallback_and_bad_inputs(tmp_path):

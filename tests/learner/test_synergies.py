@@ -10,8 +10,10 @@ from learner.synergies import (
     analyse_store,
     best_match,
     coactivation_patterns,
+    kaiser,
     parallel_analysis,
     save_synergies,
+    vaf_criterion,
 )
 from learner.synergy_learner import SynergyLearner
 
@@ -44,8 +46,14 @@ def five_synergy_patterns(seed=0, k=5, n=36, m=200, noise=0.03):
 def test_recovers_five_known_synergies(method, data_seed):
     S, X = five_synergy_patterns(data_seed)
     a = analyse_patterns(X, method, seed=0, n_iter=100, k_max_curve=8)
-    assert a.criterion["name"] == "parallel_analysis" and a.criterion["k"] == 5 and a.k == 5
-    sim = best_match(S, a.synergies)
+    assert a.k_by()["parallel"] == 5 and a.k_by()["vaf"] == 5
+    if method == "fa":  # the mean pattern, then the 5 factors parallel analysis counts
+        assert a.criterion["name"] == "parallel_analysis" and a.criterion["k"] == 5 and a.k == 6
+        factors = a.synergies[1:]
+    else:
+        assert a.criterion["name"] == "nmf_vaf" and a.criterion["k"] == 5 and a.k == 5
+        factors = a.synergies
+    sim = best_match(S, factors)
     assert np.all(sim >= 0.9), sim
     # rows: largest |entry| positive and ~1, all entries in (-1, 1)
     assert np.all(np.abs(a.synergies) < 1.0)
@@ -56,6 +64,75 @@ def test_recovers_five_known_synergies(method, data_seed):
     assert v[4] - v[3] > 3 * np.max(np.diff(v[4:])), v  # the knee is at 5: later steps add far less
     assert v[4] > (0.4 if method == "fa" else 0.9), v  # FA: common share (motors outside every synergy are unique variance); NMF: VAF
     assert a.reconstruction_vaf > 0.95 and len(a.patterns) == X.shape[0]
+    assert a.reconstruction_vaf_centred > 0.9
+
+
+@pytest.mark.parametrize("data_seed", [0, 1, 2])
+def test_default_basis_reconstructs_a_known_mixture_of_three(data_seed):
+    """Random non-negative combinations of 3 known synergies + small noise: the default (NMF, k by
+    its VAF curve) finds 3, replays the raw patterns (VAF > 0.95) and matches each synergy."""
+    S, X = five_synergy_patterns(data_seed, k=3, n=20, m=120, noise=0.02)
+    a = analyse_patterns(X, seed=0, n_iter=50, k_max_curve=8)
+    assert a.method == "nmf" and a.criterion["criterion"] == "vaf" and not a.criterion["k_given"]
+    assert a.k == 3, a.nmf_curve
+    assert a.reconstruction_vaf > 0.95, a.reconstruction_vaf
+    assert np.all(best_match(S, a.synergies) > 0.9), best_match(S, a.synergies)
+    # --k overrides the criterion; fewer synergies replay less
+    two = analyse_patterns(X, k=2, seed=0, n_iter=50, k_max_curve=8)
+    assert two.k == 2 and two.criterion["k_given"] and two.reconstruction_vaf < a.reconstruction_vaf - 0.02
+
+
+@pytest.mark.parametrize("method", ["nmf", "fa"])
+def test_a_basis_of_one_repeated_action_replays_it(method):
+    """A store whose patterns are all one non-zero pattern (no variance at all: centred FA has
+    nothing to factor) is replayed exactly by a basis of k = 1."""
+    w = np.linspace(-0.6, 0.8, 12)
+    store = _store_from_patterns(np.tile(w, (40, 1)))
+    a = analyse_store(store, method, seed=0, n_iter=20)
+    assert a.k == 1 and a.k_by()["vaf"] == 1
+    assert a.reconstruction_vaf == pytest.approx(1.0, abs=1e-6)
+    np.testing.assert_allclose(a.basis.decode_weights(a.basis.encode_weights(w)), w, atol=1e-4)
+
+
+def test_fa_basis_needs_the_mean_to_replay_the_patterns():
+    """Patterns = a common co-contraction + variation along 3 synergies: the FA loadings alone (the
+    centred analysis) cannot play the mean action; with the mean pattern as a row they can."""
+    S, V = five_synergy_patterns(4, k=3, n=20, m=120, noise=0.02)
+    X = np.clip(0.5 * np.linspace(-0.8, 0.8, 20) + 0.5 * V, -0.99, 0.99)
+    a = analyse_patterns(X, "fa", seed=0, n_iter=50, k_max_curve=4)
+    assert a.k == 4  # the mean and 3 factors
+    loadings_only = SynergyBasis(a.synergies[1:])
+    assert a.reconstruction_vaf > 0.95
+    assert loadings_only.vaf(X) < a.reconstruction_vaf - 0.2, loadings_only.vaf(X)
+    assert a.reconstruction_vaf_centred > 0.85
+    assert sum(a.variance_explained) == pytest.approx(1 - np.sum((X - X @ np.linalg.pinv(a.synergies) @ a.synergies) ** 2) / np.sum(X**2))
+
+
+def test_kaiser_counts_eigenvalues_above_one():
+    """Three blocks of 4 motors correlated 0.7 within a block, independent across: the correlation
+    matrix has eigenvalues 1 + 3 * 0.7 = 3.1 (three) and 0.3 (nine), so Kaiser's k is 3."""
+    C = np.kron(np.eye(3), np.full((4, 4), 0.7)) + 0.3 * np.eye(12)
+    X = np.random.default_rng(0).multivariate_normal(np.zeros(12), C, size=3000)
+    kz = kaiser(X)
+    assert kz["k"] == 3
+    np.testing.assert_allclose(kz["eigenvalues"][:3], 3.1, atol=0.2)
+    np.testing.assert_allclose(kz["eigenvalues"][3:], 0.3, atol=0.1)
+    assert kz["eigenvalues"] == pytest.approx(parallel_analysis(X, n_iter=10)["eigenvalues"])
+    # a motor that never varies is left out, not counted
+    assert kaiser(np.hstack([X, np.ones((3000, 1))]))["k"] == 3
+    # on pure noise in 36 motors and 200 patterns, sampling spreads the eigenvalues to ~2: Kaiser
+    # counts noise as factors, parallel analysis does not (why Kaiser is reported, not used)
+    N = np.random.default_rng(1).standard_normal((200, 36))
+    assert kaiser(N)["k"] >= 10 and parallel_analysis(N, n_iter=50)["k"] <= 1
+
+
+def test_vaf_criterion_wants_the_floor_and_the_plateau():
+    assert vaf_criterion([0.5, 0.8, 0.95, 0.955, 0.96])["k"] == 3
+    assert vaf_criterion([0.5, 0.91, 0.95, 0.99, 0.995])["k"] == 4  # 0.91 and 0.95 still rise by 0.04
+    assert vaf_criterion([0.95, 0.951])["k"] == 1
+    c = vaf_criterion([0.2, 0.5, 0.7])
+    assert c["k"] == 3 and not c["reached"]
+    assert vaf_criterion([0.5, 0.8, 0.95, 0.99], threshold=0.8, gain=0.2)["k"] == 2
 
 
 def test_parallel_analysis_on_noise_finds_nothing_and_is_seeded():
@@ -80,13 +157,16 @@ def test_store_analysis_and_synergy_file(tmp_path):
     rows, index = coactivation_patterns(store)
     assert rows.shape == X.shape and index[1] == {"sar_id": 0, "stage": 1}
     names = [f"muscle_{i}" for i in range(X.shape[1])]
-    a = analyse_store(store, "fa", names, seed=0, n_iter=50, k_max_curve=6)
+    a = analyse_store(store, muscles=names, seed=0, n_iter=50, k_max_curve=6)
     path = tmp_path / "synergies.json"
     save_synergies(a, path)
     d = json.loads(path.read_text())
-    assert d["method"] == "fa" and d["k"] == 5 and d["muscles"] == names
+    assert d["method"] == "nmf" and d["k"] == 5 and d["muscles"] == names
     assert np.array(d["synergies"]).shape == (5, X.shape[1])
     assert len(d["variance_explained"]) == 5 and d["criterion"]["k"] == 5
+    assert set(d["k_by"]) == set(d["criteria"]) == {"kaiser", "parallel", "vaf"} and d["k_by"]["vaf"] == 5
+    assert d["nmf_curve"]["k"] == list(range(1, 7)) and len(d["nmf_curve"]["value"]) == 6
+    assert d["reconstruction"]["vaf"] > 0.95 and 0 < d["reconstruction"]["vaf_centred"] <= d["reconstruction"]["vaf"]
     assert {"sar_id", "stage", "rmse", "relative"} <= set(d["reconstruction"]["patterns"][0])
     b = SynergyBasis.load(path)
     assert b.k == 5 and b.muscles == names
