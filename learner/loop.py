@@ -1,23 +1,21 @@
 """The learning loop as a pure state machine: it asks for trials and digests their results.
 
-No physics here. Each presentation of a target is two trials, run by the caller::
+No physics here. Each presentation of a target is two trials, run by the caller. One protocol
+serves a sequential loop and parallel trial workers alike::
 
-    action, contributions = learner.propose(target)              # blend of stored actions
-    r1 = run_trial(target, action)                               # caller's physics
-    learner.record(target, action, contributions, r1)            # reward, credit contributors
-    req = learner.reappraise(target, action, r1)                 # mutate + better-suited target
-    if req is not None:
-        target2, action2 = req
-        r2 = run_trial(target2, action2)
-        learner.record_reappraisal(target2, action2, r2)         # store the SAR, prune
+    plan = learner.plan(target)                    # blend of stored actions, and its mutation
+    r1 = run_trial(*learner.first_trial(plan))     # caller's physics: the blend at the target
+    req = learner.follow(plan, r1)                 # (better-suited target, mutated action) or None
+    r2 = None if req is None else run_trial(*req)  # the reappraisal
+    records = learner.conclude(plan, r1, r2)       # reward, credit, store the SAR, prune
 
-(`run_presentation` does exactly this with a callable.) For parallel trial workers, `plan` fixes a
-presentation's proposal and mutation ahead of its trials, `first_trial` / `follow` give the
-trials to run, and `conclude` records them, in plan order: several presentations can be under
-way at once (each planned from the store as it was when it started, the window's worth of
-records earlier); with one at a time this is the sequential algorithm bit for bit. While seed actions remain, `propose`
-returns the next seed with no contributors, and it is stored unmutated through the same
-reappraisal step, as the paper trials and stores its 30 seeds "by the same algorithm".
+(`run_presentation` does exactly this with a callable; `propose` is the pure query "what would
+you play at this target".) `plan` fixes a presentation's proposal and mutation ahead of its
+trials, so several presentations can be under way at once (each planned from the store as it
+was when it started, the window's worth of records earlier); they are concluded in plan order,
+and with one at a time this is the sequential algorithm. While seed actions remain, the plan is
+the next seed with no contributors, stored unmutated through the same reappraisal step, as the
+paper trials and stores its 30 seeds "by the same algorithm".
 
 Choices the paper leaves open:
 
@@ -297,7 +295,7 @@ class Learner:
         action = blend(self.store.actions(), omega, self.cfg)
         return action, [(i, float(w)) for i, w in zip(self.store.ids(), omega) if w > 0.0]
 
-    def record(self, target: Any, action: Action, contributions: Contributions, result: TrialResult) -> TrialRecord:
+    def _record_first(self, target: Any, action: Action, contributions: Contributions, result: TrialResult) -> TrialRecord:
         """Digest the first trial: reward, outcome, credit to contributors. A failure ends the presentation."""
         target = np.asarray(target, dtype=float).reshape(3)
         st = self._stage_stats()
@@ -325,19 +323,7 @@ class Learner:
             self._finish_presentation()
         return rec
 
-    def reappraise(self, target: Any, action: Action, result: TrialResult) -> tuple[np.ndarray, Action] | None:
-        """The second trial to run: (better-suited target, mutated action); None after a failure.
-
-        Seed actions are not mutated. Uses the Generator, so call it once per presentation.
-        """
-        # the mutation is drawn even after a failure: the Generator then advances once per learning
-        # presentation whatever its trials do, so `plan` can draw it before they run
-        new_action = action if self.seeding else mutate(action, self.rng, self.cfg)
-        if result.failed:
-            return None
-        return best_target(np.asarray(target, dtype=float), result, self.cfg), new_action
-
-    def record_reappraisal(self, target: Any, action: Action, result: TrialResult) -> TrialRecord:
+    def _record_second(self, target: Any, action: Action, result: TrialResult) -> TrialRecord:
         """Digest the second trial: store its SAR (Q = its reward), prune, end the presentation."""
         target = np.asarray(target, dtype=float).reshape(3)
         st = self._stage_stats()
@@ -387,25 +373,20 @@ class Learner:
 
     def conclude(self, plan: Plan, first: TrialResult, second: TrialResult | None) -> list[TrialRecord]:
         """Record a planned presentation's trials (presentations must be concluded in plan order)."""
-        records = [self.record(plan.target, plan.action, plan.contributions, first)]
+        records = [self._record_first(plan.target, plan.action, plan.contributions, first)]
         req = self.follow(plan, first)
         if req is not None:
             if second is None:
                 raise ValueError("a successful first trial needs its reappraisal result")
-            records.append(self.record_reappraisal(req[0], req[1], second))
+            records.append(self._record_second(req[0], req[1], second))
         return records
 
     def run_presentation(self, target: Any, run_trial: Callable[[np.ndarray, Action], TrialResult]) -> list[TrialRecord]:
         """One whole presentation with a caller-supplied trial runner; returns its trial records."""
-        target = np.asarray(target, dtype=float).reshape(3)
-        action, contributions = self.propose(target)
-        r1 = run_trial(target, action)
-        records = [self.record(target, action, contributions, r1)]
-        req = self.reappraise(target, action, r1)
-        if req is not None:
-            t2, a2 = req
-            records.append(self.record_reappraisal(t2, a2, run_trial(t2, a2)))
-        return records
+        plan = self.plan(target)
+        first = run_trial(*self.first_trial(plan))
+        req = self.follow(plan, first)
+        return self.conclude(plan, first, None if req is None else run_trial(*req))
 
     # --- reporting -----------------------------------------------------------------------------
     def outcome_fractions(self, stage_key: str, kind: str = "proposal") -> dict[str, float]:

@@ -27,7 +27,7 @@ from .store import SARStore, atomic_write_json
 from .synergies import SynergyBasis
 
 STATE_VERSION = 1
-_NOT_DELEGATED = ("propose", "reappraise", "record", "run_", "plan", "follow", "first_trial", "conclude")
+_NOT_DELEGATED = ("propose", "_record", "run_", "plan", "follow", "first_trial", "conclude")
 
 
 class SynergyLearner:
@@ -52,44 +52,17 @@ class SynergyLearner:
         self.inner = Learner(cfg, basis.k, seed, seed_actions=reduced)
         if rng is not None:
             self.inner.rng = rng
-        self._issued: list[tuple[Action, Action]] = []  # (motor action, reduced action), recent
 
     # --- reduced <-> motor ---------------------------------------------------------------------
     def decode(self, reduced: Action) -> Action:
         return self.basis.decode(reduced, self.cfg)
 
-    def _issue(self, reduced: Action) -> Action:
-        motor = self.decode(reduced)
-        self._issued = [(motor, reduced)] + self._issued[:3]
-        return motor
-
-    def _reduced(self, motor: Action) -> Action:
-        for m, r in self._issued:
-            if m is motor:
-                return r
-        if motor.n_motors == self.basis.k and self.basis.k != self.basis.n_motors:
-            return motor  # already reduced
-        return self.basis.encode(motor, self.cfg)
-
     # --- protocol (as Learner, with motor actions) ---------------------------------------------
     def propose(self, target: Any) -> tuple[Action, Contributions]:
         reduced, contributions = self.inner.propose(target)
-        return self._issue(reduced), contributions
+        return self.decode(reduced), contributions
 
-    def record(self, target: Any, action: Action, contributions: Contributions, result: TrialResult) -> TrialRecord:
-        return self.inner.record(target, self._reduced(action), contributions, result)
-
-    def reappraise(self, target: Any, action: Action, result: TrialResult) -> tuple[np.ndarray, Action] | None:
-        req = self.inner.reappraise(target, self._reduced(action), result)
-        if req is None:
-            return None
-        t2, reduced = req
-        return t2, self._issue(reduced)
-
-    def record_reappraisal(self, target: Any, action: Action, result: TrialResult) -> TrialRecord:
-        return self.inner.record_reappraisal(target, self._reduced(action), result)
-
-    # the plain learner's sequence, over this class's decoding propose/record/reappraise
+    # the plain learner's presentation, over this class's decoding plan/first_trial/follow/conclude
     run_presentation = Learner.run_presentation
 
     # planned presentations: the plans hold reduced actions, the trials get them decoded
@@ -123,7 +96,7 @@ class SynergyLearner:
         if name == "inner":
             raise AttributeError(name)
         if name.startswith(_NOT_DELEGATED):  # would hand reduced actions to the physics
-            raise AttributeError(f"SynergyLearner has no {name!r}: only propose/record/reappraise/record_reappraisal/run_presentation decode actions")
+            raise AttributeError(f"SynergyLearner has no {name!r}: only propose/plan/first_trial/follow/conclude/run_presentation decode actions")
         return getattr(self.inner, name)
 
     # --- persistence ---------------------------------------------------------------------------
@@ -138,7 +111,6 @@ class SynergyLearner:
         self.basis = SynergyBasis.from_dict(state["basis"])
         self.inner = Learner.from_state(state["learner"])
         self.cfg = self.inner.cfg
-        self._issued = []
         return self
 
     def save(self, path: str | os.PathLike[str]) -> None:

@@ -3,7 +3,7 @@ import json
 import numpy as np
 import pytest
 
-from learner import Learner, TrialResult, best_target
+from learner import Learner, TrialResult, best_target, trial_reward
 from learner.reward import OUTCOMES
 from learner.seeds import SeedTemplate, build_seed_actions, random_templates, unused_motors
 
@@ -69,21 +69,22 @@ def test_seeding_then_learning_protocol():
     assert not L.seeding and len(L.store) == 30 and L.seed_trials == 30
     assert {s.origin for s in L.store} == {"designed", "variation"}
     t = sample_target(rng)
-    a, contrib = L.propose(t)
+    plan = L.plan(t)
+    a, contrib = plan.action, plan.contributions
+    assert (a, contrib) == L.propose(t)
     assert sum(w for _, w in contrib) == pytest.approx(1.0)
     q_before = {s.id: (s.reward_sum, s.contribution_sum) for s in L.store}
-    r1 = arm(t, a)
-    rec = L.record(t, a, contrib, r1)
-    for sid, w in contrib:
-        s = L.store.get(sid)
-        assert s.contribution_sum == pytest.approx(q_before[sid][1] + w)
-        assert s.reward_sum == pytest.approx(q_before[sid][0] + w * rec.reward.total)
-    t2, a2 = L.reappraise(t, a, r1)
+    r1 = arm(*L.first_trial(plan))
+    t2, a2 = L.follow(plan, r1)
     for s1, s2 in zip(a.stages, a2.stages):  # weights, T and g creep by at most 5 % (waypoints may re-sort)
         nz = s1.weights != 0
         ratio = np.concatenate([s2.weights[nz] / s1.weights[nz], [s2.duration / s1.duration, s2.gain / s1.gain]])
         assert np.all((ratio > 0.95 - 1e-9) & (ratio < 1.05 + 1e-9))
-    rec2 = L.record_reappraisal(t2, a2, arm(t2, a2))
+    rec, rec2 = L.conclude(plan, r1, arm(t2, a2))
+    for sid, w in contrib:
+        s = L.store.get(sid)
+        assert s.contribution_sum == pytest.approx(q_before[sid][1] + w)
+        assert s.reward_sum == pytest.approx(q_before[sid][0] + w * rec.reward.total)
     assert rec2.sar_id in L.store and L.store.get(rec2.sar_id).origin == "learned"
     assert L.presentations == 1 and len(L.store) == 31
     st = L.stats["stage_0"]
@@ -96,20 +97,20 @@ def test_failed_trials_earn_nothing_and_are_logged():
     for _ in range(30):
         L.run_presentation(sample_target(rng), arm)
     t = sample_target(rng)
-    a, c = L.propose(t)
-    rec = L.record(t, a, c, TrialResult.failure("FMU DCMotor returned fmi2Error"))
+    plan = L.plan(t)
+    fail = TrialResult.failure("FMU DCMotor returned fmi2Error")
+    assert L.follow(plan, fail) is None
+    (rec,) = L.conclude(plan, fail, None)
     assert rec.failed and rec.reward.total == 0.0 and rec.outcome == "none"
-    assert L.reappraise(t, a, TrialResult.failure("x")) is None
     assert L.presentations == 1 and L.failures[-1]["reason"] == "FMU DCMotor returned fmi2Error"
     nan = TrialResult(distances=np.array([0.1, np.nan]))
     assert nan.failed and "non-finite" in nan.failure_reason
     # a failed reappraisal stores nothing
-    a, c = L.propose(t)
-    r1 = arm(t, a)
-    L.record(t, a, c, r1)
-    t2, a2 = L.reappraise(t, a, r1)
+    plan = L.plan(t)
+    r1 = arm(*L.first_trial(plan))
+    assert L.follow(plan, r1) is not None
     n = len(L.store)
-    rec2 = L.record_reappraisal(t2, a2, TrialResult.failure("NaN in body state"))
+    rec1, rec2 = L.conclude(plan, r1, TrialResult.failure("NaN in body state"))
     assert rec2.sar_id is None and len(L.store) == n and L.presentations == 2
 
 
@@ -183,14 +184,30 @@ def _planned(learner, targets, run_trial, window):
     return [r.to_dict() for r in recs]
 
 
-def test_one_presentation_at_a_time_is_the_sequential_algorithm_bit_for_bit():
+def test_a_presentation_is_the_papers_steps():
+    """run_presentation against the paper's steps written out with the public pieces: blend at
+    the target, credit, mutate, reappraise to the best target, store the mutant there."""
+    from learner.mutation import mutate
+    from learner.policy import blend, weights
+
     arm = ToyArm(CFG)
-    A, B = Learner(CFG, N_MOTORS, seed=5), Learner(CFG, N_MOTORS, seed=5)
+    L = Learner(CFG, N_MOTORS, seed=5)
     rng = np.random.default_rng(9)
-    targets = [sample_target(rng) for _ in range(80)]  # 30 seeds, then 50 learning presentations
-    recs_a = [r.to_dict() for t in targets for r in A.run_presentation(t, arm)]
-    assert recs_a == _planned(B, targets, arm, window=1)
-    assert json.dumps(A.state_dict()) == json.dumps(B.state_dict())
+    for _ in range(30):
+        L.run_presentation(sample_target(rng), arm)
+    for _ in range(20):
+        t = sample_target(rng)
+        omega = weights(t, L.store.targets(), L.store.q_values(), CFG.target_zone_diameter_m)
+        a = blend(L.store.actions(), omega, CFG)
+        r1 = arm(t, a)
+        ref = np.random.Generator(type(L.rng.bit_generator)())
+        ref.bit_generator.state = L.rng.bit_generator.state
+        a2, t2 = mutate(a, ref, CFG), best_target(t, r1, CFG)
+        first, second = L.run_presentation(t, arm)
+        assert first.reward == trial_reward(r1.distances, r1.contact_speed, CFG)
+        assert np.array_equal(second.target, t2)
+        if second.sar_id is not None:
+            assert L.store.get(second.sar_id).action == a2
 
 
 def test_planned_presentations_take_the_next_seeds_then_blend_and_resume_exactly():
