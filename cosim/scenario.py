@@ -15,7 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validat
 from body.model import Target
 from cosim import yamlio
 from cosim.errors import InputError
-from learner.config import LearnerConfig
+from learner.config import PRESETS, LearnerConfig
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -159,6 +159,9 @@ class LearningSpec(Strict):
     # presentations under way at once (each planned from the store as it was `batch` records
     # earlier; 1: the paper's sequential loop); default: 1 on one worker, else twice the workers
     batch: Annotated[int, Field(ge=1, le=64)] | None = None
+    # `paper`: the strict reading of what the paper states where the defaults depart from it
+    # (learner.config.PRESETS); fields given under `config` still win
+    preset: Literal["paper"] | None = None
     config: LearnerConfig = Field(default_factory=LearnerConfig)
     # designed seed co-activations (a learner.seeds.SeedTemplate list), or `random`: generic random
     # co-activations (learner.seeds.random_templates), to show that the learner learns, not only blends
@@ -170,6 +173,15 @@ class LearningSpec(Strict):
     # The nearest hand: `mirror` learns one repertoire for both arms (learner.mirror) on a body with
     # _l/_r muscle pairs; `as_is` plays every action as stored, whichever hand is nearer.
     nearest_hand: Literal["mirror", "as_is"] = "mirror"
+
+    @model_validator(mode="before")
+    @classmethod
+    def _preset(cls, data):
+        if isinstance(data, dict) and data.get("preset") in PRESETS:
+            cfg = data.get("config") or {}
+            if isinstance(cfg, dict):
+                data = {**data, "config": LearnerConfig.with_preset(data["preset"], cfg)}
+        return data
 
     @field_validator("seeds", "synergies", mode="before")
     @classmethod

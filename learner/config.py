@@ -12,6 +12,14 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 
+# The strict reading of what the paper states, where this project's defaults depart from it (each
+# departure is a field whose description gives its reason and measured effect): a zone-wide
+# proximity kernel and pruning by the lowest Q of the whole store. `learning.preset: paper`.
+PRESETS: dict[str, dict] = {
+    "paper": {"proximity_neighbours": None, "replacement": "lowest_q", "new_sar_weight": 1.0},
+}
+
+
 class LearnerConfig(BaseModel):
     """Constants of the paper's learner. The physics step is not here: the caller passes it."""
 
@@ -151,6 +159,15 @@ class LearnerConfig(BaseModel):
             if not 0 < lo <= hi:
                 raise ValueError(f"{name} must satisfy 0 < low <= high")
         return self
+
+    @classmethod
+    def with_preset(cls, preset: str | None, given: dict) -> dict:
+        """The config fields of `preset` (PRESETS) under those `given` explicitly, which win."""
+        if preset is None:
+            return dict(given)
+        if preset not in PRESETS:
+            raise ValueError(f"expected a preset among {sorted(PRESETS)}, got {preset!r}")
+        return {**PRESETS[preset], **given}
 
     @property
     def filter_tau_s(self) -> float:
