@@ -179,6 +179,36 @@ def synergies(run_dir, method, criterion, out, k, seed) -> None:
 
 
 @cli.command()
+@click.argument("scenario", type=click.Path(dir_okay=False))
+@click.option("--out", "out", type=click.Path(file_okay=False), required=True, help="Output folder.")
+@click.option("--runs", type=click.IntRange(min=1), default=4, show_default=True, help="Runs per phase.")
+@click.option("--seed", type=click.IntRange(min=0), default=None, help="First run's seed (default: the scenario's).")
+@click.option("--workers", type=click.IntRange(min=1, max=64), default=None, help="Local trial workers (default: the scenario's).")
+@click.option("--resume", is_flag=True, help="Skip completed runs, continue an unfinished one from its checkpoint.")
+@click.option("--presentations", type=click.IntRange(min=1), default=None, help="Phase-1 presentations (default: the scenario's).")
+@click.option("--phase2-presentations", type=click.IntRange(min=1), default=None, help="Phase-2 presentations (default: phase 1's).")
+@click.option("--listen", default=None, help="Zenoh endpoint for the workers (default: the scenario's bus.endpoint); "
+              "e.g. tcp/0.0.0.0:7447 for workers on other machines.")
+@click.option("--key", default=None, help="Bus key (default: generated and printed).")
+@click.option("--no-progress", is_flag=True, help="No progress bar.")
+def experiment(scenario, out, runs, seed, workers, resume, presentations, phase2_presentations, listen, key,
+               no_progress) -> None:
+    """The paper's protocol: RUNS phase-1 runs of a learning SCENARIO on seeds S.., the synergies of each, RUNS
+    phase-2 runs over them; figure 8 of each phase (mean ± s.d.), learning curves, experiment.json, report.md."""
+    from cosim.experiment import run_experiment
+
+    sc = _scenario(scenario, None)  # checked whole (the workers' view); the runs need its schema only
+    if sc.learning is None:
+        raise InputError(scenario, "learning", "expected a learning block in a scenario for an experiment")
+    r = run_experiment(_scenario(scenario, None, physics=False), Path(out), runs, seed=seed, workers=workers,
+                       resume=resume, presentations=presentations, phase2_presentations=phase2_presentations,
+                       listen=listen, run_key=key, progress=not no_progress, log=lambda m: click.echo(m, err=True))
+    f1, f2 = r["phase1"]["figure8"][-1]["strike_touch"], r["phase2"]["figure8"][-1]["strike_touch"]
+    click.echo(f"{sc.name}: {runs} + {runs} runs; last stage strike+touch phase 1 {f1['mean']:.0%} ± {f1['sd']:.0%}, "
+               f"phase 2 {f2['mean']:.0%} ± {f2['sd']:.0%} -> {Path(out) / 'report.md'}")
+
+
+@cli.command()
 @click.argument("run_a", type=click.Path())
 @click.argument("run_b", type=click.Path())
 @click.option("--out", "out", type=click.Path(file_okay=False), default=".", show_default=True, help="Output folder.")

@@ -1,0 +1,164 @@
+"""`cosim experiment`: the paper's two-phase protocol on the planar arm at a tiny size.
+
+Only the files and their shapes are checked, never the learning results (the learner's choices
+change; the experiment's figures are for the issue's closing note, not for tests)."""
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from cosim.analysis import OUTCOME_KEYS
+from cosim.experiment import aggregate_stages, curve_band, make_plan, phase_scenario
+from cosim.scenario import load_scenario
+
+from .conftest import SCENARIOS, cosim
+
+SCENARIO = SCENARIOS / "reach_learning_2d.yaml"
+ARGS = [SCENARIO, "--runs", 2, "--presentations", 6, "--phase2-presentations", 6, "--workers", 1, "--no-progress"]
+RUNS = ("seed0", "seed1")
+
+
+@pytest.fixture(scope="module")
+def experiment(tmp_path_factory):
+    out = tmp_path_factory.mktemp("experiment") / "exp"
+    code, stdout, stderr = cosim("experiment", *ARGS, "--out", out, timeout=600)
+    assert code == 0, stderr
+    return out, stdout, stderr
+
+
+def test_experiment_writes_every_promised_file(experiment):
+    out, stdout, stderr = experiment
+    assert "report.md" in stdout and "cosim worker" in stderr and "--key" in stderr  # how remote workers join
+    for f in ("experiment.json", "report.md", "figure8_phase1.png", "figure8_phase2.png", "learning_curves.png"):
+        assert (out / f).stat().st_size > 100, f
+    for phase in ("phase1", "phase2"):
+        for run in RUNS:
+            d = out / phase / run
+            for f in ("trials.jsonl", "summary.json", "store.json", "figure8.png", "learning.rrd", "checkpoint.json"):
+                assert (d / f).stat().st_size > 0, (phase, run, f)
+            s = json.loads((d / "summary.json").read_text())
+            assert s["status"] == "completed" and s["presentations"] == 6 and s["seed"] == int(run[4:])
+            assert s["learner"] == ("muscles" if phase == "phase1" else "synergies")
+    for run in RUNS:
+        syn = json.loads((out / "phase1" / run / "synergies.json").read_text())
+        reduced = json.loads((out / "phase2" / run / "store_synergies.json").read_text())
+        n = len(reduced["sars"][0]["action"]["stages"][0]["weights"])
+        assert n == syn["k"] == len(syn["synergies"])  # phase 2 drives that run's synergies
+
+    e = json.loads((out / "experiment.json").read_text())
+    assert e["status"] == "completed" and e["plan"]["seeds"] == [0, 1] and e["plan"]["phase2_presentations"] == 6
+    for phase in ("phase1", "phase2"):
+        assert [r["run"] for r in e[phase]["runs"]] == list(RUNS)
+        fig8 = e[phase]["figure8"]
+        assert len(fig8) == 6 and all(set(st) == {*OUTCOME_KEYS, "strike_touch"} for st in fig8)
+        assert all(set(v) == {"mean", "sd"} for st in fig8 for v in st.values())
+        band = e[phase]["learning_curve"]
+        assert band["runs"] == 2 and len(band["presentation"]) == 6
+        assert len(band["contact_ma"]["mean"]) == len(band["reward_ma"]["sd"]) == 6
+    assert [r["run"] for r in e["synergies"]] == list(RUNS)
+    assert all(set(r["k_by"]) == {"kaiser", "parallel", "vaf"} and 0 <= r["vaf"] <= 1 for r in e["synergies"])
+    assert len(e["phase2_reaches_phase1"]) == 2
+    report = (out / "report.md").read_text()
+    assert "Phase 1" in report and "Phase 2" in report and "Kaiser" in report and report.count("| seed1 |") == 2
+
+
+def test_resume_of_a_finished_experiment_skips_every_run(experiment, tmp_path):
+    out = tmp_path / "exp"
+    shutil.copytree(experiment[0], out)
+    before = {p: p.stat().st_mtime_ns for p in out.glob("phase*/*/*")}
+    t0 = time.monotonic()
+    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", timeout=300)
+    assert code == 0, stderr
+    assert stderr.count("completed, skipped") == 4 and "cosim worker" not in stderr  # no pool was needed
+    assert {p: p.stat().st_mtime_ns for p in out.glob("phase*/*/*")} == before
+    old, new = (json.loads((d / "experiment.json").read_text()) for d in (experiment[0], out))
+    old.pop("wall_time_s"), new.pop("wall_time_s")
+    assert new == old
+    assert time.monotonic() - t0 < 60
+
+
+def test_resume_with_other_options_is_refused(experiment, tmp_path):
+    out = tmp_path / "exp"
+    shutil.copytree(experiment[0], out)
+    other = [SCENARIO, "--runs", 2, "--presentations", 6, "--phase2-presentations", 7, "--workers", 1]
+    code, _, stderr = cosim("experiment", *other, "--out", out, "--resume")
+    assert code == 2 and "plan.phase2_presentations" in stderr, stderr
+
+
+def _trials(path):
+    keep = ("presentation", "kind", "outcome", "reward", "target", "action")
+    return [{k: r.get(k) for k in keep} for r in map(json.loads, path.read_text().splitlines())]
+
+
+def test_killed_and_resumed_it_ends_where_the_uninterrupted_one_ends(experiment, tmp_path):
+    out = tmp_path / "exp"
+    p = subprocess.Popen([sys.executable, "-m", "cosim", "experiment", *map(str, ARGS), "--out", str(out)],
+                         stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                         start_new_session=True)
+    trials = out / "phase1" / "seed0" / "trials.jsonl"
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and p.poll() is None:
+        if trials.is_file() and len(trials.read_text().splitlines()) >= 20:  # mid run 1 of phase 1
+            break
+        time.sleep(0.2)
+    assert p.poll() is None, "the experiment ended before it could be killed"
+    os.killpg(p.pid, signal.SIGKILL)  # the experiment and its workers
+    p.wait()
+    assert not (out / "phase1" / "seed0" / "summary.json").exists()
+    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", timeout=600)
+    assert code == 0, stderr
+    for phase in ("phase1", "phase2"):
+        for run in RUNS:
+            a, b = experiment[0] / phase / run, out / phase / run
+            assert (a / "store.json").read_text() == (b / "store.json").read_text(), (phase, run)
+            assert _trials(a / "trials.jsonl") == _trials(b / "trials.jsonl"), (phase, run)
+    old, new = (json.loads((d / "experiment.json").read_text()) for d in (experiment[0], out))
+    assert new["phase1"]["figure8"] == old["phase1"]["figure8"] and new["synergies"] == old["synergies"]
+    assert new["phase2"]["figure8"] == old["phase2"]["figure8"]
+
+
+def test_error_bars_are_mean_and_sd_across_runs():
+    def stages(*fractions):  # one run: per stage, (strike, touch); the rest "none"
+        return [{"none": 1 - s - t, "low_zonal": 0.0, "high_zonal": 0.0, "strike": s, "touch": t} for s, t in fractions]
+
+    runs = [stages((0.2, 0.0), (0.5, 0.1)), stages((0.4, 0.1), (0.5, 0.3)), stages((0.6, 0.2), (0.5, 0.2))]
+    agg = aggregate_stages(runs)
+    assert len(agg) == 2
+    assert agg[0]["strike"]["mean"] == pytest.approx(0.4) and agg[0]["strike"]["sd"] == pytest.approx(0.2)  # ddof 1
+    assert agg[1]["strike"]["mean"] == pytest.approx(0.5) and agg[1]["strike"]["sd"] == pytest.approx(0.0)
+    assert agg[1]["touch"]["mean"] == pytest.approx(0.2) and agg[1]["touch"]["sd"] == pytest.approx(0.1)
+    st = [0.6, 0.8, 0.7]  # strike + touch of stage 2, run by run
+    assert agg[1]["strike_touch"]["mean"] == pytest.approx(np.mean(st))
+    assert agg[1]["strike_touch"]["sd"] == pytest.approx(np.std(st, ddof=1))
+    assert agg[0]["none"]["mean"] == pytest.approx(1 - 0.4 - 0.1)
+    one = aggregate_stages(runs[:1])
+    assert one[0]["strike"] == {"mean": 0.2, "sd": 0.0}
+    with pytest.raises(ValueError, match="stages"):
+        aggregate_stages([runs[0], runs[1][:1]])
+
+    def curve(c):
+        c = np.array(c, dtype=float)
+        return {"contact_ma": c, "reward_ma": 10 * c}
+
+    band = curve_band([curve([np.nan, 0.5, 1.0, 1.0]), curve([np.nan, 0.1, 0.2])])
+    assert band["presentation"] == [0, 1, 2] and band["contact_ma"]["mean"][0] is None
+    assert band["contact_ma"]["mean"][1:] == pytest.approx([0.3, 0.6])
+    assert band["reward_ma"]["sd"][1:] == pytest.approx([np.std([5, 1], ddof=1), np.std([10, 2], ddof=1)])
+
+
+def test_phase_scenarios_are_built_in_memory(tmp_path):
+    sc = load_scenario(SCENARIO, physics=False)
+    plan = make_plan(sc, 4, presentations=50, workers=2)
+    assert plan["seeds"] == [sc.seed + i for i in range(4)] and plan["phase2_presentations"] == 50 and plan["batch"] == 4
+    syn = tmp_path / "synergies.json"
+    p2 = phase_scenario(sc, 7, 9, syn)
+    assert p2.seed == 7 and p2.learning.presentations == 9 and p2.learning.synergies == syn.resolve()
+    assert p2.source == sc.source and p2.learning.seeds == sc.learning.seeds
+    assert sc.learning.synergies is None and sc.learning.presentations == 120  # the original is untouched
