@@ -74,10 +74,9 @@ def run_name(seed: int) -> str:
 
 
 def phase_scenario(scenario, seed: int, presentations: int, synergies: Path | None = None):
-    """A phase's scenario in memory: the seed, the presentations and (phase 2) the synergy file."""
-    learning = {"presentations": presentations}
-    if synergies is not None:
-        learning["synergies"] = Path(synergies).resolve()
+    """A phase's scenario in memory: the seed, the presentations and the synergy file (phase 2;
+    None: phase 1, on the muscles, whatever the scenario names)."""
+    learning = {"presentations": presentations, "synergies": None if synergies is None else Path(synergies).resolve()}
     return scenario.model_copy(update={"seed": seed, "learning": scenario.learning.model_copy(update=learning)})
 
 
