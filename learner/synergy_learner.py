@@ -6,7 +6,7 @@ unchanged: `SynergyLearner` wraps an ordinary `learner.loop.Learner` built with 
 which blends, credits, mutates and stores reduced actions (c, T, g, waypoints); only the actions
 handed to the caller's physics are decoded to motor weights. The seeded actions (given, or made
 exactly as a plain Learner of n motors would make them) are projected onto the synergies by
-least squares, clipped.
+least squares bounded to (-1, 1) (`SynergyBasis.encode_weights`).
 
 With k = n and identity synergies it is the plain learner: same proposals, same store, bit for
 bit (tests/learner/test_synergies.py).

@@ -1,6 +1,9 @@
 # Phase 2 of the paper: the same learner driving the synergies found in a phase-1 run
 # (learning.synergies) as its units instead of the 36 muscles; the seeds are projected onto them.
-# Everything else is reach_learning.yaml's. The whole experiment:
+# Everything else is reach_learning.yaml's. The whole protocol (4 phase-1 runs, their synergies,
+# 4 phase-2 runs, figure 8 with error bars) is one command:
+#   cosim experiment scenarios/reach_learning.yaml --runs 4 --out runs/experiment --workers 2
+# or by hand, one run:
 #   cosim run scenarios/reach_learning.yaml --out runs/reach_learning --workers 2
 #   cosim synergies runs/reach_learning            # writes runs/reach_learning/synergies.json
 #   cosim run scenarios/reach_synergies.yaml --out runs/reach_synergies --workers 2
