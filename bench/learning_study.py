@@ -78,10 +78,17 @@ def run_one(args: tuple[str, str, dict, int, int]) -> dict:
     vaf = nmf_curve(X, k_max=min(X.shape[1], 16))
     k90 = next((k + 1 for k, v in enumerate(vaf) if v >= 0.9), len(vaf))
     diag = learner.diagnostics()
-    return {"variant": name, "seed": seed, "stages": stages, "wall_s": time.perf_counter() - t0,
+    re = {o: sum(st["reappraisal"][o] for k, st in learner.stats.items() if k != "seeding") for o in ("strike", "touch")}
+    n_re = sum(sum(st["reappraisal"].values()) for k, st in learner.stats.items() if k != "seeding")
+    row = {"variant": name, "seed": seed, "stages": stages, "wall_s": time.perf_counter() - t0,
+           "reappraisal_touch": re["touch"] / max(1, n_re), "reappraisal_strike": re["strike"] / max(1, n_re),
             "seeds_strike_touch": sum(x in ("strike", "touch") for x in seed_outcomes) / max(1, n_seeds),
             "coverage": diag["coverage"], "distinct_actions": diag["distinct_actions"],
             "weight_pairwise_rms": diag["weight_pairwise_rms"], "origin": diag["origin"], "nmf_k90": k90}
+    st = " ".join(f"{x['strike_touch'] * 100:3.0f}" for x in stages)
+    print(f"  {name} seed {seed}: strike+touch {st} touch6 {stages[-1]['touch'] * 100:.0f} "
+          f"(reappraisals touch {row['reappraisal_touch'] * 100:.0f} %) {row['wall_s']:.0f} s", flush=True)
+    return row
 
 
 def summarise(runs: list[dict]) -> dict:
@@ -91,7 +98,7 @@ def summarise(runs: list[dict]) -> dict:
     out = {"n": len(runs), "seeds": [r["seed"] for r in runs]}
     for key in ("strike_touch", "touch", "reward"):
         out[key] = [ms([r["stages"][s][key] for r in runs]) for s in range(STAGES)]
-    for key in ("seeds_strike_touch", "coverage", "distinct_actions", "weight_pairwise_rms", "nmf_k90"):
+    for key in ("seeds_strike_touch", "reappraisal_touch", "reappraisal_strike", "coverage", "distinct_actions", "weight_pairwise_rms", "nmf_k90"):
         out[key] = ms([r[key] for r in runs])
     out["designed_kept"] = ms([r["origin"].get("designed", 0) + r["origin"].get("variation", 0) for r in runs])
     return out
