@@ -96,7 +96,7 @@ class LearnerConfig(BaseModel):
     )
 
     proximity_neighbours: int | None = Field(
-        None,
+        4,
         ge=1,
         description=(
             "Width of the proximity kernel, the paper's radial basis function (paper: p = 1 - d/d_max "
@@ -104,28 +104,37 @@ class LearnerConfig(BaseModel):
             "kernel, p = max(0, 1 - d/d_(k+1)), with its width set to the distance of the (k+1)-th "
             "nearest stored target, so the k nearest SARs contribute and different parts of the "
             "zone are served by different SARs. With the zone-wide kernel a blend weighs nearly "
-            "the whole store: it is an average, and the store collapses to it (DESIGN 7)."
+            "the whole store (effective contributors ~80 of 100): it is an average, and the store "
+            "collapses to it (DESIGN 7). Measured (bench/learning_study.py, 4 seeds): planar arm, "
+            "300 presentations, stage 1 -> 6 strike+touch 53 -> 54 % with the paper's kernel, "
+            "58 -> 60 % with k = 4 (distinct actions 1 -> 36); toy arm from random seeds 28 -> 29 % "
+            "against 22 -> 44 %."
         ),
     )
     replacement: Literal["lowest_q", "neighbourhood"] = Field(
-        "lowest_q",
+        "neighbourhood",
         description=(
             "Which SAR a new one displaces in a full store (paper: the lowest Q of the whole store, "
             "which it states). 'neighbourhood': the new SAR competes with its "
             "`replacement_neighbours` nearest stored SARs in target space, and the lowest Q of that "
             "group goes (crowding, as niching in evolutionary search): the store keeps the zone "
-            "covered instead of filling with whatever region pays the most."
+            "covered instead of filling with whatever region pays the most. Measured with k = 4 "
+            "(planar arm, 300 presentations, 4 seeds): stage 6 strike+touch 60 -> 66 %, coverage "
+            "1.11 -> 1.04."
         ),
     )
     replacement_neighbours: int = Field(3, ge=1, description="Size of the group a new SAR competes with under replacement 'neighbourhood'.")
     new_sar_weight: float = Field(
-        1.0,
+        0.2,
         gt=0,
         description=(
             "Weight of a new SAR's own (reappraisal) reward in its Q = sum w R / sum w (paper: Q is "
             "the average reward accrued, no prior given; 1 counts its own trial as one full "
             "contribution). Contributions are blend weights omega, summing to 1 over a proposal, so "
-            "a weight of 1 lets the one hand-picked (reappraised) trial outweigh many credits."
+            "a weight of 1 lets the one hand-picked (reappraised) trial outweigh many credits. 0.2: "
+            "Q follows the SAR's use as a contributor after a few credits. Measured with k = 4 and "
+            "neighbourhood replacement (planar arm, 300 presentations, 4 seeds): stage 1 -> 6 "
+            "strike+touch 58 -> 66 % at 1, 52 -> 68 % at 0.2."
         ),
     )
     zone_planar: bool = Field(False, description="The placement zone is the disc of the sphere in the x-z plane (a planar body), not the ball: set by the scenario.")

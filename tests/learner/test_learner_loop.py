@@ -197,7 +197,7 @@ def test_a_presentation_is_the_papers_steps():
         L.run_presentation(sample_target(rng), arm)
     for _ in range(20):
         t = sample_target(rng)
-        omega = weights(t, L.store.targets(), L.store.q_values(), CFG.target_zone_diameter_m)
+        omega = weights(t, L.store.targets(), L.store.q_values(), CFG.target_zone_diameter_m, CFG.proximity_neighbours)
         a = blend(L.store.actions(), omega, CFG)
         r1 = arm(t, a)
         ref = np.random.Generator(type(L.rng.bit_generator)())
@@ -224,7 +224,7 @@ def test_planned_presentations_take_the_next_seeds_then_blend_and_resume_exactly
     from learner.policy import blend, weights
 
     for p in plans[2:]:  # blended from the store as it is now
-        omega = weights(p.target, L.store.targets(), L.store.q_values(), CFG.target_zone_diameter_m)
+        omega = weights(p.target, L.store.targets(), L.store.q_values(), CFG.target_zone_diameter_m, CFG.proximity_neighbours)
         assert p.action == blend(L.store.actions(), omega, CFG) and p.mutated != p.action
         assert p.contributions == [(i, float(w)) for i, w in zip(L.store.ids(), omega) if w > 0]
     M = Learner.from_state(json.loads(state))
