@@ -37,19 +37,19 @@ Choices the paper leaves open:
 * Reappraisal target rule: `LearnerConfig.reappraisal_target` ("linger" default, "closest",
   "reward"); see its field description.
 
-Known behaviour (tests/learner, three-joint toy arm, seeds designed to span the zone): with the
-paper's psi (min-max rescale of p Q, worst contributor 0) and p = 1 - d/d_max, d_max the zone
-diameter, the proximity kernel is a triangle as wide as the zone, so a blend is a broad
-kernel-weighted average and lands biased towards the store's centroid. Measured over 600
-presentations (seed 2): mean reward per 100-presentation block stays 14-16, strike+touch share
-0.41-0.50, no rise; with "linger" the stored targets contract (mean distance from the zone
-centre 0.08 m, uniform would be 0.11 m) and every seed is pruned, as the new SARs enter with
-Q = their own reappraisal reward (high: the target was put on the hand's path) while older
-SARs' Q is diluted by the blended trials they contributed to. "reward" keeps the store spread
-(0.13-0.14 m) but the reward still does not rise. Tried and not enough (not kept): a new SAR's
-initial Q from its contributors' weighted Q, from the first trial's reward, or its own reward at
-weight 0.05 instead of 1 (seeds then survive, reward still flat or falling); sharpening the
-kernel, psi(p^16 Q), raises early reward to ~22 but it still decays to ~16-19. Not resolved.
+Why the paper's strict reading does not learn, and what does (learner.config, README): with the
+paper's kernel p = 1 - d/d_max over the zone's diameter and psi, a blend weighs nearly the whole
+store (effective contributors ~80 of 100), so a proposal is an average of the store; new SARs
+enter with their own reappraised (high) reward as Q while older ones are diluted by the blends
+they fed, the store turns over to recent averages of itself and collapses (1 distinct action on
+the planar arm after 300 presentations; flat or falling strike+touch). Made local (the 4 nearest
+SARs), with a new SAR competing only with its neighbours and its own trial weighted 0.2 in Q,
+different parts of the zone are served by different SARs and the learner learns from random
+seeds (toy arm: 22 -> 44 % strike+touch over 300 presentations, where the paper's reading stays
+at 28-29 %). Tried and not kept: a new SAR's initial Q from its contributors' Q or from the first
+trial's reward; a sharper zone-wide kernel psi(p^16 Q); counting only SARs of value Q > 0 as the
+local kernel's neighbours (it widens the kernel to the few rewarded SARs and the store collapses
+again: toy arm from random seeds 26 -> 30 %).
 
 The state is plain JSON data (`state_dict` / `from_state`), including the Generator's state, so a
 learner killed between presentations resumes bit-exactly from its last saved state.
