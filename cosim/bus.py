@@ -1,4 +1,4 @@
-"""The zenoh bus: participants in other processes, reached by one query per step.
+"""The zenoh bus: participants in other processes, reached by queries and, for steps, put/subscribe.
 
 Peer mode, scouting off, explicit endpoints: the master listens, hosts connect. Keys are
 `cosim/<run key>/<participant>`. A message is one op byte then its body:
@@ -6,9 +6,14 @@ Peer mode, scouting off, explicit endpoints: the master listens, hosts connect. 
   figures as JSON) · J + JSON (a request, e.g. a trial) · C (close) · P (ping).
 A reply is O + body, or E + UTF-8 error text. Everything but steps is a zenoh query on the
 participant's key, answered on the host's main thread. Steps, the hot path, are published on
-`<key>/step` and answered on `<key>/out` (O + int64 step + float64 values, or E + text), by the
-host on zenoh's callback thread: a put/subscribe round trip costs about 2/3 of a query's here.
-A silent host is caught by a watchdog thread that ends the master's wait with a timeout mark.
+`<key>/step` and answered on `<key>/out` (O + int64 step + float64 values, or E + int64 step +
+text), by the host on zenoh's callback thread: a put/subscribe round trip costs about 2/3 of a
+query's here. A silent host is caught by a watchdog thread that ends the master's wait with a
+timeout mark (T + int64 step).
+Every reply says what it answers: a step's reply its step number, a query's reply the request
+number the query carried as its attachment (int64, echoed as the reply's attachment). A reply
+that answers anything else (a step or request that already timed out) is dropped and counted
+(`Remote.late`, `Pool.late`), never taken for the one waited for.
 The master's init (and the learner's hello to a worker) carries a `cosim` block: the run key and the
 scenario's identity (`scenario_id`: name, file, sha256 of its content). A host or worker started for
 another run or scenario replies with the reason and stops (`Refused`): it is never mixed into a run.
@@ -16,6 +21,7 @@ another run or scenario replies with the reason and stops (`Refused`): it is nev
 
 from __future__ import annotations
 
+import itertools
 import json
 import queue
 import struct
@@ -29,8 +35,9 @@ import zenoh
 from cosim.errors import RunError
 from cosim.participant import Participant
 
-_HDR = struct.Struct("<qi")
-_STEP = struct.Struct("<q")
+_HDR = struct.Struct("<qi")  # a step message: its number and flags
+_STEP = struct.Struct("<q")  # the step a reply on /out (or a watchdog's mark) answers
+_REQ = struct.Struct("<q")  # the request a query carries as its attachment, and its reply echoes
 
 
 class Refused(RunError):
@@ -90,6 +97,33 @@ def key(run_key: str, participant: str) -> str:
     return f"cosim/{run_key}/{participant}"
 
 
+class Requests:
+    """Numbers for the queries one asker sends, and the reply to each picked out of what comes
+    back: a reply whose attachment is not the query's number answers another request (one that
+    timed out) and is dropped and counted in `late`. Thread-safe (the Pool asks from threads)."""
+
+    def __init__(self):
+        self._numbers = itertools.count(1)
+        self._lock = threading.Lock()
+        self.late = 0
+
+    def ask(self, source, payload: bytes, *selector: str, **kw) -> tuple[bytes | None, str | None]:
+        """One query by `source` (a querier, or a session and the selector): (the participant's
+        reply, 'O…' or 'E…', or None; zenoh's own error reply, e.g. 'Timeout' when no reply came
+        within the query's timeout, or None)."""
+        tag = _REQ.pack(next(self._numbers))
+        for r in source.get(*selector, payload=payload, attachment=tag, **kw):
+            if r.ok is None:
+                return None, r.err.payload.to_string()
+            att = r.ok.attachment
+            if att is None or att.to_bytes() != tag:
+                with self._lock:
+                    self.late += 1
+                continue
+            return r.ok.payload.to_bytes(), None
+        return None, None  # no reply at all: nobody serves that key (any more)
+
+
 class Remote:
     """The master's handle on a participant in another process."""
 
@@ -100,6 +134,8 @@ class Remote:
         self.run_key, self.identity = run_key, identity
         self.process = process  # a child process (subprocess.Popen) we started for it, if any
         self.wall_s = 0.0
+        self._requests = Requests()
+        self._late_steps = 0
         self._querier = session.declare_querier(self.key, timeout=timeout_s)
         self._step_pub = session.declare_publisher(self.key + "/step")
         self._out = session.declare_subscriber(self.key + "/out")  # a FIFO: recv() in step()
@@ -138,17 +174,23 @@ class Remote:
         return RunError(f"participant '{self.name}' did not answer {what} within {self.timeout:g} s "
                         f"on {self.endpoint} (key {self.key}): it is gone or never joined")
 
+    @property
+    def late(self) -> int:
+        """Replies dropped because they answered an earlier step or request (one that timed out)."""
+        return self._late_steps + self._requests.late
+
     def _ask(self, payload: bytes, what: str, timeout: float | None = None) -> bytes:
-        querier = self._querier if timeout is None else None
-        replies = querier.get(payload=payload) if querier else self.session.get(self.key, payload=payload, timeout=timeout)
-        for r in replies:
-            if r.ok is None:
-                raise RunError(f"participant '{self.name}': {what}: {r.err.payload.to_string()}")
-            body = r.ok.payload.to_bytes()
-            if body[:1] == b"E":
-                raise RunError(body[1:].decode("utf-8", "replace"))
-            return body[1:]
-        raise self._gone(what)
+        if timeout is None:
+            body, err = self._requests.ask(self._querier, payload)
+        else:
+            body, err = self._requests.ask(self.session, payload, self.key, timeout=timeout)
+        if err is not None and err != "Timeout":
+            raise RunError(f"participant '{self.name}': {what}: {err}")
+        if body is None:
+            raise self._gone(what)
+        if body[:1] == b"E":
+            raise RunError(body[1:].decode("utf-8", "replace"))
+        return body[1:]
 
     def wait(self, process=None) -> None:
         """Ping until the participant answers; a missing peer is an error after the timeout."""
@@ -175,14 +217,17 @@ class Remote:
         try:
             while True:
                 body = self._out.recv().payload.to_bytes()
-                if body[:1] == b"O":
-                    if _STEP.unpack_from(body, 1)[0] != n:
-                        continue  # an answer to an earlier step that timed out
+                op = body[:1]
+                if len(body) < 1 + _STEP.size or _STEP.unpack_from(body, 1)[0] != n:
+                    if op != b"T":  # an answer to an earlier step that timed out (a mark is ours)
+                        self._late_steps += 1
+                    continue
+                if op == b"O":
                     self.wall_s += time.perf_counter() - t0
                     return np.frombuffer(body, dtype=np.float64, offset=1 + _STEP.size)
-                if body[:1] == b"E":
-                    raise RunError(body[1:].decode("utf-8", "replace"))
-                if body[:1] == b"T" and _STEP.unpack_from(body, 1)[0] == n:
+                if op == b"E":
+                    raise RunError(body[1 + _STEP.size:].decode("utf-8", "replace"))
+                if op == b"T":
                     raise self._gone(f"step {n}")
         finally:
             self._waiting = 0.0
@@ -221,12 +266,12 @@ def serve(participant: Participant, session: zenoh.Session, run_key: str, timeou
         try:
             out, stop = _handle(participant, msg, run_key, identity, state)
         except Refused as e:  # tell the master why, then stop: we are not part of its run
-            q.reply(q.key_expr, b"E" + str(e).encode("utf-8", "replace"))
+            q.reply(q.key_expr, b"E" + str(e).encode("utf-8", "replace"), attachment=q.attachment)
             q.drop()
             raise
         except Exception as e:  # reported to the master, which stops the run with it
             out, stop = b"E" + str(e).encode("utf-8", "replace"), False
-        q.reply(q.key_expr, out)
+        q.reply(q.key_expr, out, attachment=q.attachment)  # the request number it answers
         q.drop()
         return stop
 
@@ -236,12 +281,12 @@ def serve(participant: Participant, session: zenoh.Session, run_key: str, timeou
     def on_step(sample) -> None:
         msg = sample.payload.to_bytes()
         state["last"] = time.monotonic()
+        n = _HDR.unpack_from(msg, 1)[0] if len(msg) >= 1 + _HDR.size else -1
         with lock:
             try:
-                n, values = _step(participant, msg)
-                res = b"O" + _STEP.pack(n) + values
-            except Exception as e:  # reported to the master, which stops the run with it
-                res = b"E" + str(e).encode("utf-8", "replace")
+                res = b"O" + _STEP.pack(n) + _step(participant, msg)[1]
+            except Exception as e:  # reported to the master (for step n), which stops the run with it
+                res = b"E" + _STEP.pack(n) + str(e).encode("utf-8", "replace")
             out.put(res)
 
     def on_query(q) -> None:

@@ -9,7 +9,7 @@ import uuid
 from pathlib import Path
 
 from cosim.errors import RunError
-from cosim.master import free_endpoint
+from cosim.master import reserved_endpoint
 
 
 def _wait(learner: subprocess.Popen, workers: list[subprocess.Popen]) -> int:
@@ -32,8 +32,17 @@ def run_learning(scenario, out_dir: Path, *, workers: int, resume: bool = False,
                  seed: int | None = None, run_key: str | None = None) -> dict:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    endpoint = free_endpoint(scenario.bus.endpoint)
     run_key = run_key or f"{scenario.name}-{uuid.uuid4().hex[:8]}"
+    with reserved_endpoint(scenario.bus.endpoint) as endpoint:  # held until the learner has listened on it
+        code = _run_processes(scenario, out_dir, endpoint, run_key, workers, resume, progress, seed)
+    if code != 0:
+        raise RunError(f"the learner exited with code {code} (its message is above); resume with --resume")
+    return json.loads((out_dir / "summary.json").read_text())
+
+
+def _run_processes(scenario, out_dir: Path, endpoint: str, run_key: str, workers: int, resume: bool, progress: bool,
+                   seed: int | None) -> int:
+    """Start the learner and the workers; the learner's exit code."""
     py = [sys.executable, "-m", "cosim"]
     src = str(scenario.source)
     learner_cmd = py + ["learner", src, "--out", str(out_dir), "--listen", endpoint, "--key", run_key,
@@ -59,6 +68,4 @@ def run_learning(scenario, out_dir: Path, *, workers: int, resume: bool = False,
                     p.kill()
         if procs and procs[0].poll() is None:
             procs[0].terminate()
-    if code != 0:
-        raise RunError(f"the learner exited with code {code} (its message is above); resume with --resume")
-    return json.loads((out_dir / "summary.json").read_text())
+    return code

@@ -13,7 +13,7 @@ import subprocess
 import sys
 import time
 import uuid
-from contextlib import ExitStack
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -24,13 +24,26 @@ from cosim.participant import LOG_FLAG, Local
 
 
 def free_endpoint(endpoint: str) -> str:
-    """Resolve a `:0` port to a free one, so parallel runs and tests don't collide."""
+    """Resolve a `:0` port to a free one, so parallel runs and tests don't collide. For a port a
+    process started later will listen on, use reserved_endpoint."""
+    with reserved_endpoint(endpoint) as resolved:
+        return resolved
+
+
+@contextmanager
+def reserved_endpoint(endpoint: str):
+    """A `:0` port resolved to a free one that stays bound (SO_REUSEADDR, never listening) until
+    the block ends: no other bind(0) or outgoing connection is given it between the pick and the
+    bind of the listener, even one in a process started later (zenoh binds with SO_REUSEADDR too,
+    which Linux allows beside a socket that does not listen)."""
     host, port = endpoint[4:].rsplit(":", 1)
     if port != "0":
-        return endpoint
+        yield endpoint
+        return
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         s.bind((host.strip("[]"), 0))
-        return f"tcp/{host}:{s.getsockname()[1]}"
+        yield f"tcp/{host}:{s.getsockname()[1]}"
 
 
 def write_json(path: Path, data: dict) -> None:
@@ -41,8 +54,9 @@ def write_json(path: Path, data: dict) -> None:
 
 
 def make_participants(scenario, stack: ExitStack, processes: list[str], external: list[str], endpoint: str,
-                      run_key: str):
-    """Body and FMU host, each in this process or in its own (spawned here, or started by hand)."""
+                      run_key: str, log=None):
+    """Body and FMU host, each in this process or in its own (spawned here, or started by hand:
+    `log` is told where it should join)."""
     from body.model import load_model
 
     muscles = [m.name for m in load_model(scenario.body.model).muscles]
@@ -83,6 +97,9 @@ def make_participants(scenario, stack: ExitStack, processes: list[str], external
                 restore = share_one_cpu(spawned)
                 if restore is not None:
                     stack.callback(restore)
+        elif log is not None:
+            log(f"waiting for {name} on {endpoint}, key {run_key}: cosim host {name} {scenario.source} "
+                f"--connect {endpoint} --key {run_key}")
         r.wait(proc)
         stack.callback(r.close)
         out[name] = r
@@ -98,12 +115,12 @@ def _reap(proc: subprocess.Popen) -> None:
 
 
 def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external: list[str] = (),
-        progress: bool = True, rrd: bool | None = None, run_key: str | None = None) -> dict:
-    """Run a scripted scenario; write out_dir/summary.json (and run.rrd). Returns the summary."""
+        progress: bool = True, rrd: bool | None = None, run_key: str | None = None, log=None) -> dict:
+    """Run a scripted scenario; write out_dir/summary.json (and run.rrd). Returns the summary.
+    `log(message)` hears where an external participant should join."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     processes = list(scenario.bus.processes if processes is None else processes)
-    endpoint = free_endpoint(scenario.bus.endpoint)
     run_key = run_key or f"{scenario.name}-{uuid.uuid4().hex[:8]}"
     h, N = scenario.step, scenario.n_steps
     summary: dict = {"scenario": scenario.name, "seed": scenario.seed, "status": "running", "steps": 0,
@@ -114,7 +131,8 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
     logger = None
     with ExitStack() as stack:
         try:
-            body, fmu, muscles = make_participants(scenario, stack, processes, list(external), endpoint, run_key)
+            endpoint = stack.enter_context(reserved_endpoint(scenario.bus.endpoint))
+            body, fmu, muscles = make_participants(scenario, stack, processes, list(external), endpoint, run_key, log)
             M = len(muscles)
             info = body.init({})
             summary["body"] = {"engine": info["engine"], "dofs": info["dofs"], "muscles": M,
@@ -186,6 +204,7 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
             parts = locals().get("body"), locals().get("fmu")
             summary["participant_wall_time_s"] = {p.name: getattr(p, "wall_s", 0.0) for p in parts if p is not None
                                                   and hasattr(p, "name")}
+            summary["late_replies"] = {p.name: p.late for p in parts if hasattr(p, "late")}  # dropped, over zenoh
             if logger is not None:
                 summary["rrd"] = "run.rrd"
             write_json(out_dir / "summary.json", summary)

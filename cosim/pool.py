@@ -2,9 +2,15 @@
 
 A trial goes to an idle worker as one zenoh query; its reply is the result. A worker that dies
 mid-trial finalises the query with no reply (zenoh notices the lost link): the trial goes to
-another worker. A trial whose reply is an error is recorded as failed, with the reason.
+another worker. A trial whose reply is an error (or that gets none within trial_timeout_s) is
+recorded as failed, with the reason.
 A worker is used only after it answered a hello naming this run's key and scenario (a hash of the
-scenario file): one started for another scenario refuses, is logged and never gets a trial.
+scenario file): one started for another scenario refuses, is logged and never gets a trial. Only
+the worker's own refusal counts as one: a hello not answered in time (zenoh's "Timeout" reply; a
+loaded machine) is asked again at the next discovery. A worker that was lost must answer a hello
+again before it gets another trial (its liveliness token can outlive it for a moment).
+Replies are matched to their query by request number (cosim.bus.Requests): a late one is dropped
+and counted in `late`.
 """
 
 from __future__ import annotations
@@ -13,7 +19,7 @@ import json
 import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 
-from cosim.bus import key
+from cosim.bus import Requests, key
 from cosim.errors import RunError
 
 
@@ -28,6 +34,7 @@ class Pool:
         self.lost: list[str] = []
         self.refused: dict[str, str] = {}  # worker -> why it would not join
         self.reissued = 0
+        self._requests = Requests()
         self._admitted: set[str] = set()
         self._tickets, self._chains, self._pending, self._running = 0, {}, [], {}
         self._idle: list[str] = []
@@ -47,16 +54,22 @@ class Pool:
         if worker in self.refused:
             return False
         hello = {"op": "hello", "cosim": {"run_key": self.run_key, "scenario": self.identity}}
-        for r in self.session.get(worker, payload=b"J" + json.dumps(hello).encode(), timeout=min(self.timeout, 5.0)):
-            body = r.ok.payload.to_bytes() if r.ok is not None else b"E" + r.err.payload.to_bytes()
-            if body[:1] == b"O":
-                self._admitted.add(worker)
-                return True
-            why = body[1:].decode("utf-8", "replace")
-            self.refused[worker] = why
-            self.log(f"learner: {worker} refused this run and gets no trials: {why}")
+        body, _ = self._requests.ask(self.session, b"J" + json.dumps(hello).encode(), worker,
+                                     timeout=min(self.timeout, 5.0))
+        if body is None:  # no answer in time (starting, loaded, or gone): asked again at the next discovery
             return False
-        return False  # no answer yet (still starting, or gone): asked again at the next discovery
+        if body[:1] == b"O":
+            self._admitted.add(worker)
+            return True
+        why = body[1:].decode("utf-8", "replace")
+        self.refused[worker] = why
+        self.log(f"learner: {worker} refused this run and gets no trials: {why}")
+        return False
+
+    @property
+    def late(self) -> int:
+        """Replies dropped because they answered another request (one that had timed out)."""
+        return self._requests.late
 
     def wait_for(self, n: int) -> None:
         deadline = time.monotonic() + self.timeout
@@ -73,14 +86,15 @@ class Pool:
         self.log(f"learner: {len(self.workers)} of {n} workers joined; going on with them")
 
     def _ask(self, worker: str, payload: bytes) -> dict | None:
-        for r in self.session.get(worker, payload=payload, timeout=self.trial_timeout):
-            if r.ok is None:
-                return {"failed": True, "reason": f"{worker}: {r.err.payload.to_string()}"}
-            body = r.ok.payload.to_bytes()
-            if body[:1] == b"E":
-                return {"failed": True, "reason": body[1:].decode("utf-8", "replace")}
-            return json.loads(body[1:])
-        return None  # no reply: the worker is gone (or timed out)
+        body, err = self._requests.ask(self.session, payload, worker, timeout=self.trial_timeout)
+        if err is not None:
+            why = f"no answer within trial_timeout_s = {self.trial_timeout:g} s" if err == "Timeout" else err
+            return {"failed": True, "reason": f"{worker}: {why}"}
+        if body is None:
+            return None  # no reply: the worker is gone
+        if body[:1] == b"E":
+            return {"failed": True, "reason": body[1:].decode("utf-8", "replace")}
+        return json.loads(body[1:])
 
     def run(self, jobs: list[dict]) -> list[dict]:
         """Run every job ({'target', 'action'}) on the pool; results in job order."""
@@ -133,6 +147,7 @@ class Pool:
                 self.log(f"learner: {w} gave no answer (died?); reissuing its trial")
                 self.reissued += 1
                 self.lost.append(w)
+                self._admitted.discard(w)  # back only after a new hello (its token may linger)
                 self.workers = [x for x in self.workers if x != w]
                 self._pending.insert(0, (ticket, k))
                 continue

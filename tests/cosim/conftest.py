@@ -40,8 +40,18 @@ def scenario_file(tmp_path):
     return make
 
 
-def cosim(*args, timeout=120):
+@pytest.fixture
+def endpoint():
+    """A loopback endpoint on a free port, reserved for the whole test (cosim.master.reserved_endpoint):
+    a process the test starts later listens on it, and nothing else is given it meanwhile."""
+    from cosim.master import reserved_endpoint
+
+    with reserved_endpoint("tcp/127.0.0.1:0") as ep:
+        yield ep
+
+
+def cosim(*args, timeout=120, cwd=None):
     """Run the CLI as a user would; returns (exit code, stdout, stderr)."""
     p = subprocess.run([sys.executable, "-m", "cosim", *map(str, args)], capture_output=True, text=True,
-                       timeout=timeout, stdin=subprocess.DEVNULL)
+                       timeout=timeout, stdin=subprocess.DEVNULL, cwd=cwd)
     return p.returncode, p.stdout, p.stderr

@@ -258,37 +258,123 @@ def test_worker_on_another_run_key_is_not_seen(scenarios):
         seen_a.close()
 
 
-class _Slow(Participant):
-    """Answers step n with [n]; the steps listed in `slow` take 1.6 s."""
+class _Held(Participant):
+    """Answers step n with [n]; step `held` waits until the test releases it, then answers late,
+    or fails late (`fail`): a late error. `reached` is set when the held step has begun."""
 
     name = "slow"
 
-    def __init__(self, slow):
-        self.slow = slow
+    def __init__(self, held: int, fail: bool = False):
+        self.held, self.fail = held, fail
+        self.reached, self.release = threading.Event(), threading.Event()
 
     def init(self, info):
         return {}
 
     def step(self, n, inputs, flags=0):
-        if n in self.slow:
-            time.sleep(1.6)
+        if n == self.held:
+            self.reached.set()
+            self.release.wait(120)
+            if self.fail:
+                raise RunError(f"slow: step {n} failed after its time")
         return np.array([float(n)])
 
 
-def test_a_step_that_outlasts_the_timeout_fails_and_its_late_answer_is_dropped():
+@pytest.mark.parametrize("fail", [False, True], ids=["late-answer", "late-error"])
+def test_a_step_that_outlasts_the_timeout_fails_and_its_late_reply_is_dropped(fail):
     """Steps go by put/subscribe (no query timeout of their own): the master's watchdog ends a
-    wait longer than bus.timeout_s with a clear error naming the step; the late answer that
-    arrives afterwards is not taken for the next step's."""
-    key = "hyg-slow-step"
-    with served(_Slow({3}), key) as (master, endpoint, _):
-        r = Remote(master, key, "slow", 1.0, endpoint)
-        r.wait()
-        r.init({})
-        assert [r.step(n, np.zeros(2))[0] for n in range(3)] == [0.0, 1.0, 2.0]
-        t0 = time.monotonic()
-        with pytest.raises(RunError, match=r"participant 'slow' did not answer step 3 within 1 s"):
-            r.step(3, np.zeros(2))
-        assert time.monotonic() - t0 < 1.6
-        time.sleep(0.5)  # step 3's answer arrives now
-        assert r.step(4, np.zeros(2))[0] == 4.0
-        r.close()
+    wait longer than bus.timeout_s with a clear error naming the step; the late reply (an answer,
+    or an error) that arrives afterwards is dropped and counted, not taken for the next step's.
+    The held step is released only once the master has given up on it: no race with the clock."""
+    key = f"hyg-slow-step-{'error' if fail else 'answer'}"
+    p = _Held(3, fail)
+    try:
+        with served(p, key) as (master, endpoint, _):
+            r = Remote(master, key, "slow", 1.0, endpoint)
+            r.wait()
+            r.init({})
+            assert [r.step(n, np.zeros(2))[0] for n in range(3)] == [0.0, 1.0, 2.0]
+            t0 = time.monotonic()
+            with pytest.raises(RunError, match=r"participant 'slow' did not answer step 3 within 1 s"):
+                r.step(3, np.zeros(2))
+            assert time.monotonic() - t0 >= 1.0 and p.reached.is_set() and r.late == 0
+            p.release.set()  # step 3's reply goes out now, ahead of step 4's (the host answers in order)
+            assert r.step(4, np.zeros(2))[0] == 4.0
+            assert r.late == 1
+            r.close()
+    finally:
+        p.release.set()
+
+
+class _LateHello(Participant):
+    """A worker whose first hello is answered only once the test releases it (a loaded machine)."""
+
+    name = "worker/0"
+
+    def __init__(self):
+        self.hellos, self.release = 0, threading.Event()
+
+    def init(self, info):
+        return {"name": self.name}
+
+    def step(self, n, inputs, flags=0):
+        raise NotImplementedError
+
+    def request(self, msg):
+        self.hellos += 1
+        if self.hellos == 1:
+            self.release.wait(120)
+        return self.init({})
+
+
+def test_a_hello_answered_late_is_asked_again_not_taken_for_a_refusal():
+    """zenoh ends a query that outlives its timeout with an error reply ('Timeout'). For a hello
+    that is no refusal: the worker is asked again at the next discovery and then admitted (it
+    used to be refused for good, and a run whose other worker died then had none)."""
+    p = _LateHello()
+    logs = []
+    try:
+        with served(p, "hyg-late-hello") as (master, _, _):
+            pool = Pool(master, "hyg-late-hello", 1.0, 30.0, log=logs.append)  # a hello waits 1 s
+            deadline = time.monotonic() + 60
+            while p.hellos == 0 and time.monotonic() < deadline:  # until the worker has had a hello
+                assert pool.discover() == []
+            assert p.hellos == 1 and pool.discover() == [] and pool.refused == {}  # the first is still held
+            p.release.set()
+            pool.workers = pool.discover()  # what wait_for does (and close then tells them to stop)
+            assert pool.workers == ["cosim/hyg-late-hello/worker/0"]
+            assert pool.refused == {} and not logs, logs
+            pool.close()
+    finally:
+        p.release.set()
+
+
+class _Replies:
+    """What a zenoh get yields, made by hand: (payload, attachment) replies, or zenoh's error."""
+
+    def __init__(self, replies):
+        self.replies, self.sent = replies, []
+
+    def get(self, *selector, payload, attachment, **kw):
+        from types import SimpleNamespace as NS
+
+        self.sent.append(attachment)
+        for body, att in self.replies(attachment):
+            if body is None:
+                yield NS(ok=None, err=NS(payload=NS(to_string=lambda: att)))
+            else:
+                yield NS(ok=NS(payload=NS(to_bytes=lambda b=body: b),
+                               attachment=None if att is None else NS(to_bytes=lambda a=att: a)), err=None)
+
+
+def test_requests_take_only_the_reply_to_their_own_request():
+    """A reply that names another request (or none) is dropped and counted, errors included."""
+    from cosim.bus import Requests
+
+    req = Requests()
+    src = _Replies(lambda mine: [(b"Elate error", b"\0" * 8), (b"Ountagged", None), (b"Ofine", mine)])
+    assert req.ask(src, b"J{}") == (b"Ofine", None) and req.late == 2
+    assert src.sent[0] != req.ask(src, b"J{}") and src.sent[0] != src.sent[1]  # a new number per request
+    timeout = _Replies(lambda mine: [(None, "Timeout")])
+    assert req.ask(timeout, b"P") == (None, "Timeout")
+    assert req.ask(_Replies(lambda mine: []), b"P") == (None, None) and req.late == 4

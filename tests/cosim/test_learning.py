@@ -5,12 +5,12 @@ import signal
 import subprocess
 import sys
 import time
+import uuid
 
 import numpy as np
 import pytest
 
 from cosim.launch import run_learning
-from cosim.master import free_endpoint
 from cosim.scenario import load_scenario
 from tests.cosim.conftest import ROOT, SCENARIOS
 
@@ -75,9 +75,9 @@ def test_2d_learning_run_learns_and_writes_its_outputs(scenario_file, tmp_path):
     assert np.mean(first["learning"]) > 1.5 * np.mean(first["seeding"])
 
 
-def _learner(path, out, endpoint, key, resume=False):
+def _learner(path, out, endpoint, key, resume=False, workers=1):
     cmd = [sys.executable, "-m", "cosim", "learner", str(path), "--out", str(out), "--listen", endpoint,
-           "--key", key, "--no-progress"] + (["--resume"] if resume else [])
+           "--key", key, "--workers", str(workers), "--no-progress"] + (["--resume"] if resume else [])
     return subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
@@ -86,28 +86,40 @@ def _worker(path, endpoint, key, wid):
                              "--id", str(wid)], stdin=subprocess.DEVNULL)
 
 
-def _wait_checkpoint(out, done, timeout=120):
+def _stop(*procs):
+    """Kill what is still running of the processes a test started (None: not started)."""
+    for p in procs:
+        if p is not None:
+            if p.poll() is None:
+                p.kill()
+            p.wait()
+
+
+def _wait_checkpoint(out, done, timeout=120, worker=None):
+    """Until `done` presentations are checkpointed (and, with `worker`, one of its trials is recorded)."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         try:
-            if json.loads((out / "checkpoint.json").read_text())["presentations_done"] >= done:
+            if json.loads((out / "checkpoint.json").read_text())["presentations_done"] >= done and (
+                    worker is None or f'"worker": "{worker}"' in (out / "trials.jsonl").read_text()):
                 return
         except (FileNotFoundError, json.JSONDecodeError, KeyError):
             pass
         time.sleep(0.05)
-    raise AssertionError("no checkpoint")
+    raise AssertionError(f"no checkpoint of {done} presentations{f' with a trial by {worker}' if worker else ''} "
+                         f"within {timeout} s")
 
 
 @pytest.mark.parametrize("window", [1, 3])
-def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path, window):
+def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path, window, endpoint):
     """Killed mid-run and resumed, the run reaches the store of an uninterrupted one; with
     learning.batch 3 the checkpoint holds presentations under way, which resume restarts."""
     path = short(scenario_file, presentations=8, learning__batch=window)
     full = tmp_path / "full"
     run_learning(load_scenario(path), full, workers=1, progress=False)
     out = tmp_path / "killed"
-    ep, key = free_endpoint("tcp/127.0.0.1:0"), "resume-test"
-    w = _worker(path, ep, key, 0)
+    ep, key = endpoint, f"resume-test-{uuid.uuid4().hex[:8]}"
+    w, lp = _worker(path, ep, key, 0), None
     try:
         lp = _learner(path, out, ep, key)
         _wait_checkpoint(out, 34)  # in the middle: 30 seed presentations, then learning
@@ -120,8 +132,7 @@ def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path, wi
         lp = _learner(path, out, ep, key, resume=True)
         assert lp.wait(timeout=300) == 0, lp.stderr.read()
     finally:
-        w.kill()
-        w.wait()
+        _stop(w, lp)
     a = json.loads((full / "store.json").read_text())
     b = json.loads((out / "store.json").read_text())
     assert a == b
@@ -129,19 +140,25 @@ def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path, wi
     assert (full / "trials.jsonl").read_text().count("\n") == (out / "trials.jsonl").read_text().count("\n")
 
 
-def test_a_killed_worker_has_its_trial_reissued(scenario_file, tmp_path):
+def test_a_killed_worker_has_its_trial_reissued(scenario_file, tmp_path, endpoint):
+    """Two workers, both waited for (so both are in use: four presentations under way); once
+    worker 0 has served trials it is SIGKILLed. Its trial in flight (or the next one it is
+    given) goes to worker 1, worker 0 is lost once and never asked again, and the run completes
+    with every trial answered."""
     path = short(scenario_file, presentations=6)
-    ep, key = free_endpoint("tcp/127.0.0.1:0"), "kill-worker"
-    workers = [_worker(path, ep, key, i) for i in range(2)]
+    key = f"kill-worker-{uuid.uuid4().hex[:8]}"
+    workers = [_worker(path, endpoint, key, i) for i in range(2)]
+    lp = None
     try:
-        lp = _learner(path, tmp_path, ep, key)
-        # the learner waits for one worker by default; kill worker 0 once trials are flowing
-        _wait_checkpoint(tmp_path, 3)
+        lp = _learner(path, tmp_path, endpoint, key, workers=2)
+        _wait_checkpoint(tmp_path, 3, worker="worker/0")
         workers[0].send_signal(signal.SIGKILL)
         assert lp.wait(timeout=300) == 0, lp.stderr.read()
     finally:
-        for w in workers:
-            w.kill()
-            w.wait()
+        _stop(*workers, lp)
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["status"] == "completed" and s["presentations"] == 6
+    assert s["workers_lost"] == [f"cosim/{key}/worker/0"] and s["trials_reissued"] >= 1, s
+    rows = [json.loads(x) for x in (tmp_path / "trials.jsonl").read_text().splitlines()]
+    assert s["trials"] == len(rows) and s["failed_trials"] == 0
+    assert {r["worker"] for r in rows} == {"worker/0", "worker/1"} and rows[-1]["worker"] == "worker/1"
