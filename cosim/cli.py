@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import sys
 from pathlib import Path
 
@@ -37,9 +38,23 @@ def cli() -> None:
     """Co-simulation of muscle-driven robots: C FMUs, DART/pymunk bodies, a zenoh bus, rerun logs."""
 
 
+def _new_run_dir(name: str, root: Path = Path("runs")) -> Path:
+    """ROOT/NAME, or ROOT/NAME-2, NAME-3, ... when taken: always a new folder (made here, so two
+    runs started together never share one), never an earlier run's."""
+    root.mkdir(parents=True, exist_ok=True)
+    for k in itertools.count(1):
+        d = root / (name if k == 1 else f"{name}-{k}")
+        try:
+            d.mkdir()
+            return d
+        except FileExistsError:
+            continue
+
+
 @cli.command()
 @click.argument("scenario", type=click.Path(dir_okay=False))
-@click.option("--out", "out", type=click.Path(file_okay=False), required=True, help="Output folder (run.rrd, summary.json).")
+@click.option("--out", "out", type=click.Path(file_okay=False), default=None,
+              help="Output folder (run.rrd, summary.json); default: a new runs/<scenario name>[-N].")
 @click.option("--seed", type=click.IntRange(min=0), default=None, help="Override the scenario's seed.")
 @click.option("--split", default=None, help="Participants to run in their own processes over zenoh: fmu,body.")
 @click.option("--external", default=None, help="Participants started by hand with `cosim host` (waited for).")
@@ -49,10 +64,16 @@ def cli() -> None:
 @click.option("--no-progress", is_flag=True, help="No progress bar.")
 def run(scenario, out, seed, split, external, key, workers, resume, no_progress) -> None:
     """Run SCENARIO and write OUT/run.rrd and OUT/summary.json (a learning scenario: its learner and
-    workers, OUT/learning.rrd, OUT/summary.json, OUT/figure8.png)."""
+    workers, OUT/learning.rrd, OUT/summary.json, OUT/figure8.png). Without --out, OUT is a new
+    folder runs/<scenario name> (runs/<name>-2, -3, ... if that exists), printed at the start."""
     from cosim.master import run as run_master
 
+    if out is None and resume:
+        raise click.UsageError("--resume needs --out DIR: the folder of the run to continue")
     sc = _scenario(scenario, seed)
+    if out is None:
+        out = _new_run_dir(sc.name)
+        click.echo(f"{sc.name}: writing to {out}", err=True)
     if sc.learning is not None:
         from cosim.launch import run_learning
 
@@ -63,7 +84,7 @@ def run(scenario, out, seed, split, external, key, workers, resume, no_progress)
                    f"touch {last['touch']:.0%} -> {Path(out) / 'summary.json'}")
         return
     s = run_master(sc, Path(out), processes=_parts(split, "--split"), external=_parts(external, "--external") or [],
-                   progress=not no_progress, run_key=key)
+                   progress=not no_progress, run_key=key, log=lambda m: click.echo(m, err=True))
     click.echo(f"{sc.name}: {s['steps']} steps, {s['sim_time_s']:.3f} s simulated in {s['wall_time_s']:.2f} s "
                f"(x{s['real_time_factor']:.1f} real time) -> {Path(out) / 'summary.json'}")
 
