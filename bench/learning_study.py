@@ -87,7 +87,8 @@ def run_one(args: tuple[str, str, dict, int, int]) -> dict:
             "weight_pairwise_rms": diag["weight_pairwise_rms"], "origin": diag["origin"], "nmf_k90": k90}
     st = " ".join(f"{x['strike_touch'] * 100:3.0f}" for x in stages)
     print(f"  {name} seed {seed}: strike+touch {st} touch6 {stages[-1]['touch'] * 100:.0f} "
-          f"(reappraisals touch {row['reappraisal_touch'] * 100:.0f} %) {row['wall_s']:.0f} s", flush=True)
+          f"(reappraisals touch {row['reappraisal_touch'] * 100:.0f} %) coverage {row['coverage']:.2f} "
+          f"distinct {row['distinct_actions']} NMF k90 {row['nmf_k90']} {row['wall_s']:.0f} s", flush=True)
     return row
 
 

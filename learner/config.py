@@ -96,7 +96,7 @@ class LearnerConfig(BaseModel):
     )
 
     proximity_neighbours: int | None = Field(
-        4,
+        2,
         ge=1,
         description=(
             "Width of the proximity kernel, the paper's radial basis function (paper: p = 1 - d/d_max "
@@ -108,7 +108,10 @@ class LearnerConfig(BaseModel):
             "collapses to it (DESIGN 7). Measured (bench/learning_study.py, 4 seeds): planar arm, "
             "300 presentations, stage 1 -> 6 strike+touch 53 -> 54 % with the paper's kernel, "
             "58 -> 60 % with k = 4 (distinct actions 1 -> 36); toy arm from random seeds 28 -> 29 % "
-            "against 22 -> 44 %."
+            "against 22 -> 44 %. k = 2 on the torso (600 presentations, 4 seeds, with the two fields "
+            "below): stage 1 -> 6 strike+touch 72 -> 87 %, touch 20 +- 5 % at stage 6, against "
+            "76 -> 84 % and touch 10 +- 1 % at k = 4; the planar arm prefers k = 4 (stage 6 68 % "
+            "against 62 % at k = 2) and its scenario sets it."
         ),
     )
     replacement: Literal["lowest_q", "neighbourhood"] = Field(

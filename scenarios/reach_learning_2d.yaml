@@ -24,6 +24,10 @@ learning:
   workers: 1
   seeds: planar_arm.seeds.yaml
   trial_timeout_s: 60
+  config:
+    # the 4 nearest SARs blend (the torso's default is 2): on this arm, 300 presentations, 4 seeds,
+    # stage-6 strike+touch 68 % at k = 4 against 62 % at k = 2 (bench/learning_study.py)
+    proximity_neighbours: 4
   replays: 6
 bus:
   timeout_s: 20
