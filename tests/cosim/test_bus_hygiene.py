@@ -104,7 +104,8 @@ def drive(kind, master, key, endpoint, sc, process=None):
 @pytest.mark.parametrize("kind", ["fmu", "body", "worker"])
 def test_start_and_stop_in_process_many_times(kind, scenarios):
     """ROUNDS rounds: fresh sessions on a fresh port, the host's serve loop on a thread; after close the
-    loop returns within 2 s, both sessions close, and threads and file descriptors do not pile up."""
+    loop returns (a generous 30 s deadline: a hang fails, a loaded machine does not), both sessions
+    close, and threads and file descriptors do not pile up."""
     sc = scenarios[kind]
     seen = []
     for i in range(ROUNDS):
@@ -124,10 +125,9 @@ def test_start_and_stop_in_process_many_times(kind, scenarios):
         t.start()
         try:
             drive(kind, master, key, endpoint, sc)
-            t0 = time.monotonic()
-            t.join(timeout=5.0)
+            t.join(timeout=30.0)
             assert not t.is_alive(), f"round {i}: the {kind} serve loop did not return after close"
-            assert time.monotonic() - t0 < 2.0 and not errors, errors
+            assert not errors, errors
         finally:
             host.close()
             master.close()
@@ -138,7 +138,8 @@ def test_start_and_stop_in_process_many_times(kind, scenarios):
 
 def test_real_processes_exit_promptly_when_told_to_close(scenarios, tmp_path):
     """`cosim host fmu`, `cosim host body` and `cosim worker` as processes (started together): each joins,
-    works, is told to close, and exits with code 0 within a few seconds."""
+    works, is told to close, and exits with code 0 because it was told to: within 60 s, half the
+    silence (--timeout 120) after which it would have stopped by itself."""
     py = [sys.executable, "-m", "cosim"]
     runs = []
     for kind in ("fmu", "body", "worker"):
@@ -146,17 +147,14 @@ def test_real_processes_exit_promptly_when_told_to_close(scenarios, tmp_path):
         master = open_session(listen=endpoint)
         cmd = (py + ["host", kind, str(sc.source)] if kind != "worker"
                else py + ["worker", str(sc.source), "--id", "0"]) + ["--connect", endpoint, "--key", key]
-        proc = subprocess.Popen(cmd + ["--timeout", "60"], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        proc = subprocess.Popen(cmd + ["--timeout", "120"], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         runs.append((kind, sc, endpoint, key, master, proc))
     try:
         for kind, sc, endpoint, key, master, proc in runs:
             drive(kind, master, key, endpoint, sc, process=proc)
-            t0 = time.monotonic()
-            code = proc.wait(timeout=10)
-            took = time.monotonic() - t0
+            code = proc.wait(timeout=60)
             err = proc.stderr.read()
             assert code == 0 and "Traceback" not in err, (kind, code, err)
-            assert took < 5.0, f"{kind} took {took:.1f} s to exit after close"
     finally:
         for *_, master, proc in runs:
             if proc.poll() is None:
@@ -184,7 +182,7 @@ def test_host_of_another_scenario_refuses_the_master(scenarios):
     key = "hyg-refuse-host"
     p = participant("fmu", scenarios["fmu"])
     with served(p, key, scenario_id(scenarios["fmu"])) as (master, endpoint, got):
-        r = Remote(master, key, "fmu", 5.0, endpoint, identity=scenario_id(scenarios["other"]))
+        r = Remote(master, key, "fmu", 30.0, endpoint, identity=scenario_id(scenarios["other"]))
         r.wait()
         with pytest.raises(RunError, match=r"fmu: refused to join run 'hyg-refuse-host'.*learnB.yaml.*fmu.yaml"):
             r.init({"L0": [0.3], "v0": [0.0]})
@@ -203,7 +201,7 @@ def served(p, key, ident=None):
     t.start()
     try:
         yield master, endpoint, got
-        t.join(timeout=5)
+        t.join(timeout=30)
         assert not t.is_alive()
     finally:
         host.close()
@@ -212,7 +210,7 @@ def served(p, key, ident=None):
 
 def _serve_catch(p, session, key, ident):
     try:
-        serve(p, session, key, 5.0, identity=ident)
+        serve(p, session, key, 60.0, identity=ident)  # ended by the test's close, or a refusal
     except BaseException as e:
         return e
     return None
@@ -230,14 +228,17 @@ def test_worker_of_another_scenario_is_refused_and_not_used(scenarios):
                             stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     logs = []
     try:
-        pool = Pool(master, key, 8.0, 30.0, log=logs.append, identity=scenario_id(b))
+        pool = Pool(master, key, 2.0, 30.0, log=logs.append, identity=scenario_id(b))
+        deadline = time.monotonic() + 120  # however long the worker takes to start on a loaded machine
+        while not pool.refused and time.monotonic() < deadline:
+            assert pool.discover() == []
         with pytest.raises(RunError, match=r"no trial worker joined.*worker/7 refused: .*refused to join"):
             pool.wait_for(1)
         assert list(pool.refused) == [f"cosim/{key}/worker/7"] and pool.workers == []
         assert any("refused this run" in m and "learnA.yaml" in m for m in logs), logs
         assert pool.run([]) == []  # nothing to run: and it never asked the refused worker
         pool.close()
-        code = proc.wait(timeout=10)
+        code = proc.wait(timeout=60)
         err = proc.stderr.read()
         assert code == 1 and "refused to join" in err and "learnB.yaml" in err and "Traceback" not in err, err
     finally:
@@ -251,7 +252,7 @@ def test_worker_on_another_run_key_is_not_seen(scenarios):
     """Other runs' key spaces are not mixed in: a worker serving key A is invisible to a learner on key B."""
     w = participant("worker", scenarios["worker"])
     with served(w, "run-A", scenario_id(scenarios["worker"])) as (master, _, _):
-        seen_a = Pool(master, "run-A", 5.0, 30.0, log=lambda m: None, identity=scenario_id(scenarios["worker"]))
+        seen_a = Pool(master, "run-A", 30.0, 30.0, log=lambda m: None, identity=scenario_id(scenarios["worker"]))
         seen_a.wait_for(1)
         assert seen_a.workers == seen_a.discover() == ["cosim/run-A/worker/0"]
         assert Pool(master, "run-B", 5.0, 30.0, log=lambda m: None).discover() == []

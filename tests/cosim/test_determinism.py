@@ -44,12 +44,16 @@ def test_scripted_runs_repeat_exactly(scenario_file, tmp_path, base, changes):
 
 
 def test_scripted_run_repeats_with_another_seed(scenario_file, tmp_path):
-    """planar_reach_scripted places its bottle by the seed: seed 3 twice agree with each other."""
+    """planar_reach_scripted places its bottle by the seed: seed 3 twice agree with each other,
+    and not with seed 0 (the seed is used, not only repeated)."""
     path = scenario_file("planar_reach_scripted", logging__rrd=False, duration=0.6, seed=3)
     sc = load_scenario(path)
     a = strip(run(sc, tmp_path / "a", progress=False))
     b = strip(run(sc, tmp_path / "b", progress=False))
     assert a == b and a["seed"] == 3
+    c = strip(run(sc.model_copy(update={"seed": 0}), tmp_path / "c", progress=False))
+    assert c["seed"] == 0 and c["status"] == "completed"
+    assert a["metrics"] != c["metrics"], a["metrics"]  # the bottle is elsewhere: the hand's distances differ
 
 
 def test_learning_run_repeats_exactly(scenario_file, tmp_path):

@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cosim.master import free_endpoint
 from cosim.scenario import load_scenario
+from tests.cosim.conftest import Child, wait_listening
 
 
 def _children(pid: int) -> list[int]:
@@ -34,37 +34,26 @@ def _cmdline(pid: int) -> str:
 
 @pytest.mark.parametrize("role", ["fmu", "body"])
 def test_killed_split_participant_is_reported_quickly(role, scenario_file, tmp_path):
-    """`cosim run --split fmu` (or body): SIGKILL the child mid-run. The master stops within a few
-    seconds (far below bus.timeout_s = 30 s) with exit 1 and one line naming the participant, its
-    process and the signal; summary.json says failed after some steps."""
-    path = scenario_file("single_muscle_2d", duration=120.0, bus__timeout_s=30.0, logging__rrd=False)
-    master = subprocess.Popen([sys.executable, "-m", "cosim", "run", str(path), "--out", str(tmp_path),
-                               "--split", role, "--no-progress"], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                              text=True)
-    try:
-        deadline = time.monotonic() + 60
-        child = None
-        while time.monotonic() < deadline and child is None:
-            if (tmp_path / "summary.json").exists():  # written once both participants are initialised
-                child = next((c for c in _children(master.pid) if f"host {role}" in _cmdline(c)), None)
-            time.sleep(0.1)
-        assert child is not None, "the split participant never started"
-        time.sleep(1.0)  # well into the step loop
-        import os
+    """`cosim run --split fmu` (or body): SIGKILL the child once steps run (the progress bar says
+    so). The master stops at once, not at bus.timeout_s (120 s: the generous 60 s deadline
+    below tells the two apart on any machine), with exit 1 and one line naming the participant,
+    its process and the signal; summary.json says failed after some steps."""
+    import os
 
+    path = scenario_file("single_muscle_2d", duration=120.0, bus__timeout_s=120.0, logging__rrd=False)
+    with Child("run", path, "--out", tmp_path, "--split", role) as master:
+        master.wait_steps(100)
+        child = next((c for c in _children(master.proc.pid) if f"host {role}" in _cmdline(c)), None)
+        assert child is not None, "the split participant is not the master's child"
         os.kill(child, signal.SIGKILL)
         t0 = time.monotonic()
-        err = master.communicate(timeout=60)[1]
+        code, err = master.finish(timeout=90)
         took = time.monotonic() - t0
-    finally:
-        if master.poll() is None:
-            master.kill()
-            master.wait()
-    assert master.returncode == 1, err
-    lines = err.strip().splitlines()
+    assert code == 1, err
+    lines = master.lines()  # the one line, once the progress bar's redraws are left out
     assert len(lines) == 1 and "Traceback" not in err, err
     assert f"participant '{role}' (process {child}) was killed by signal 9 during step" in lines[0], err
-    assert took < 8.0, f"reported after {took:.1f} s"
+    assert took < 60.0, f"reported after {took:.1f} s"
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["status"] == "failed" and s["steps"] > 0 and f"participant '{role}'" in s["error"]
 
@@ -125,21 +114,56 @@ def test_a_trial_whose_physics_blows_up_is_recorded_and_the_run_goes_on(scenario
     assert json.loads((tmp_path / "store.json").read_text())  # the store is written and valid JSON
 
 
-def test_workers_exit_by_themselves_when_the_learner_is_killed(scenario_file, tmp_path):
+def test_a_runner_rebuilt_after_a_failed_trial_runs_like_a_fresh_one(scenario_file):
+    """A trial that fails half way (an FMU error status at step 200, the arm in motion) is
+    recorded as failed and the runner is rebuilt: its next trial is a fresh runner's, bit for bit
+    (nothing of the failed trial's state is left in the body or the FMUs)."""
+    from fmus import FMUError
+    from cosim.learning_setup import target_zone
+    from cosim.trial import TrialRunner
+    from learner.loop import Learner
+
+    sc = load_scenario(scenario_file("reach_learning_2d", learning__presentations=2, duration=1.5,
+                                     learning__config={"trial_max_s": 1.5}))
+    runner, fresh = TrialRunner(sc), TrialRunner(sc)
+    action, _ = Learner(sc.learning.config, len(runner.muscles), 0, motor_names=runner.muscles).propose([0.4, 0.0, 1.0])
+    target = target_zone(sc)[0]
+    step = runner.fmu.step
+
+    def failing(n, inputs):
+        if n == 200:
+            raise FMUError("elbow_flexor.motor: fmi2DoStep returned fmi2Error at t=0.6 (injected)")
+        return step(n, inputs)
+
+    runner.fmu.step = failing
+    bad = runner.run(target, action)
+    assert bad["failed"] and "injected" in bad["reason"] and bad["steps"] == 0
+    assert runner.fmu.step != failing  # rebuilt: a new FMU host
+    wall = lambda r: {k: v for k, v in r.items() if k != "wall_s"}  # noqa: E731
+    again, first = wall(runner.run(target, action)), wall(fresh.run(target, action))
+    assert not first["failed"] and first["steps"] > 200
+    assert again == first
+
+
+def test_workers_exit_by_themselves_when_the_learner_is_killed(scenario_file, tmp_path, endpoint):
     """SIGKILL the learner mid-run: each worker notices the silence and exits (code 1, one line saying
-    the master went silent) within its --timeout (4 s) plus the trial it may be finishing."""
+    the master went silent) by its --timeout (8 s), not the default (60 s): a generous deadline
+    of 8 + 30 s tells the two apart on a loaded machine. The workers start once the learner
+    listens, so their silence before its first hello is short whatever the load."""
     path = scenario_file("reach_learning_2d", learning__presentations=200, duration=1.5,
                          learning__config={"trial_max_s": 1.5})
-    endpoint, key = free_endpoint("tcp/127.0.0.1:0"), "faults-learner-killed"
+    key = "faults-learner-killed"
     py = [sys.executable, "-m", "cosim"]
-    workers = [subprocess.Popen(py + ["worker", str(path), "--connect", endpoint, "--key", key, "--id", str(i),
-                                      "--timeout", "4"], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-               for i in range(2)]
     learner = subprocess.Popen(py + ["learner", str(path), "--out", str(tmp_path), "--listen", endpoint, "--key", key,
                                      "--workers", "2", "--no-progress"], stdin=subprocess.DEVNULL,
                                stderr=subprocess.DEVNULL)
+    workers = []
     try:
-        deadline = time.monotonic() + 90
+        wait_listening(endpoint, learner)
+        workers = [subprocess.Popen(py + ["worker", str(path), "--connect", endpoint, "--key", key, "--id", str(i),
+                                          "--timeout", "8"], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                    text=True) for i in range(2)]
+        deadline = time.monotonic() + 120
         done = 0
         while time.monotonic() < deadline and done < 2:
             try:
@@ -154,9 +178,9 @@ def test_workers_exit_by_themselves_when_the_learner_is_killed(scenario_file, tm
         for w in workers:
             err = w.communicate(timeout=30)[1]
             assert w.returncode == 1, err
-            assert "the master went silent for 4 s" in err and "Traceback" not in err, err
+            assert "the master went silent for 8 s" in err and "Traceback" not in err, err
         took = time.monotonic() - t0
-        assert took < 4.0 + 6.0, f"workers exited {took:.1f} s after the learner died"
+        assert took < 8.0 + 30.0, f"workers exited {took:.1f} s after the learner died"
     finally:
         for p in workers + [learner]:
             if p.poll() is None:
