@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import subprocess
 import sys
 import tempfile
@@ -85,11 +86,14 @@ class LineCounter:
 
 def soak(presentations: int, workers: int, scenario: Path, trial_max_s: float | None, sample_s: float, out: Path,
          after: int | None = None) -> dict:
-    from cosim.master import free_endpoint
+    from contextlib import ExitStack
+
+    from cosim.master import reserved_endpoint
 
     out.mkdir(parents=True, exist_ok=True)
     path = scenario_for(scenario, presentations, workers, trial_max_s, out)
-    endpoint, key = free_endpoint("tcp/127.0.0.1:0"), f"soak-{int(time.time())}"
+    hold = ExitStack()  # the port stays reserved until the learner, started below, listens on it
+    endpoint, key = hold.enter_context(reserved_endpoint("tcp/127.0.0.1:0")), f"soak-{os.getpid()}-{int(time.time())}"
     py = [sys.executable, "-m", "cosim"]
     t0 = time.perf_counter()
     procs = {f"worker{i}": subprocess.Popen(py + ["worker", str(path), "--connect", endpoint, "--key", key,
@@ -117,6 +121,7 @@ def soak(presentations: int, workers: int, scenario: Path, trial_max_s: float | 
         if learner.poll() is None:
             learner.kill()
             learner.wait()
+        hold.close()
     wall = time.perf_counter() - t0
     done = count()
     summary_path = out / "run" / "summary.json"
