@@ -113,10 +113,13 @@ def _wait_checkpoint(out, done, timeout=120, worker=None):
 @pytest.mark.parametrize("window", [1, 3])
 def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path, window, endpoint):
     """Killed mid-run and resumed, the run reaches the store of an uninterrupted one; with
-    learning.batch 3 the checkpoint holds presentations under way, which resume restarts."""
-    path = short(scenario_file, presentations=8, learning__batch=window)
+    learning.batch 3 the checkpoint holds presentations under way, which resume restarts. How
+    many are under way when the kill lands depends on how far the run got by then (two until
+    the last ones are planned): that is computed, not assumed."""
+    path = short(scenario_file, presentations=12, learning__batch=window)
     full = tmp_path / "full"
-    run_learning(load_scenario(path), full, workers=1, progress=False)
+    s = run_learning(load_scenario(path), full, workers=1, progress=False)
+    goal = s["seed_presentations"] + s["presentations"]
     out = tmp_path / "killed"
     ep, key = endpoint, f"resume-test-{uuid.uuid4().hex[:8]}"
     w, lp = _worker(path, ep, key, 0), None
@@ -136,7 +139,8 @@ def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path, wi
     a = json.loads((full / "store.json").read_text())
     b = json.loads((out / "store.json").read_text())
     assert a == b
-    assert len(killed_at["in_flight"]) == (2 if window == 3 else 0)  # resumed with presentations under way
+    under_way = min(window - 1, goal - killed_at["presentations_done"])
+    assert len(killed_at["in_flight"]) == under_way and (window == 1 or under_way > 0)  # resumed with some under way
     assert (full / "trials.jsonl").read_text().count("\n") == (out / "trials.jsonl").read_text().count("\n")
 
 
