@@ -24,6 +24,9 @@ BENCHES = [
     ("learning_throughput.py", ["--scenario", str(SCENARIOS / "reach_learning_2d.yaml"), "--presentations", "1",
                                 "--repeat", "1"], ["trials_per_s", "speedup", "busy", "steal", "projection"]),
     ("soak.py", ["--trials", "64", "--sample-s", "0.2"], ["learner", "worker0", "exit_codes", "trials"]),
+    ("learning_study.py", ["--scenario", str(SCENARIOS / "reach_learning_2d.yaml"), "--presentations", "6", "--seeds", "0",
+                           "--jobs", "1", "--variant", "final:", "--variant", "paper:proximity_neighbours=null"],
+     ["scenario", "presentations", "variants"]),
 ]
 
 
@@ -42,4 +45,8 @@ def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
         assert set(data["trials_per_s"]) == {"1", "2"} and all(v > 0 for v in data["trials_per_s"].values())
     if script == "soak.py":
         assert data["status"] == "completed" and data["exit_codes"]["learner"] == 0
+    if script == "learning_study.py":
+        v = data["variants"]
+        assert set(v) == {"final", "paper"} and v["paper"]["overrides"] == {"proximity_neighbours": None}
+        assert all(len(x["strike_touch"]) == 6 and x["n"] == 1 for x in v.values())
     assert not list(SCENARIOS.glob(".*.yaml"))  # no variant file left beside the scenarios
