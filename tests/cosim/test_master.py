@@ -168,6 +168,7 @@ def test_split_processes_give_the_same_results(scenario_file, tmp_path):
     local = run(sc, tmp_path / "local", progress=False)
     split = run(sc, tmp_path / "split", processes=["fmu", "body"], progress=False)
     assert split["processes"] == {"fmu": True, "body": True}
+    assert split["late_replies"] == {"body": 0, "fmu": 0} and local["late_replies"] == {}  # none timed out
     for k in ("q_min", "q_max", "q_final"):
         np.testing.assert_allclose(split["joints"][k], local["joints"][k], rtol=0, atol=1e-9)
     assert abs(split["muscle_peak_tension_N"]["flexor"] - local["muscle_peak_tension_N"]["flexor"]) < 1e-9
