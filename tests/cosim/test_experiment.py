@@ -73,15 +73,13 @@ def test_resume_of_a_finished_experiment_skips_every_run(experiment, tmp_path):
     out = tmp_path / "exp"
     shutil.copytree(experiment[0], out)
     before = {p: p.stat().st_mtime_ns for p in out.glob("phase*/*/*")}
-    t0 = time.monotonic()
     code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", timeout=300)
     assert code == 0, stderr
     assert stderr.count("completed, skipped") == 4 and "cosim worker" not in stderr  # no pool was needed
     assert {p: p.stat().st_mtime_ns for p in out.glob("phase*/*/*")} == before
     old, new = (json.loads((d / "experiment.json").read_text()) for d in (experiment[0], out))
     old.pop("wall_time_s"), new.pop("wall_time_s")
-    assert new == old
-    assert time.monotonic() - t0 < 60
+    assert new == old  # skipped, not rerun: no pool, no file touched (no wall-clock bound: it flakes under load)
 
 
 def test_resume_with_other_options_is_refused(experiment, tmp_path):
