@@ -34,8 +34,7 @@ class LearningRun:
         self.spec = scenario.learning
         self.out.mkdir(parents=True, exist_ok=True)
         self.setup = setup = LearningSetup.from_scenario(scenario)
-        self.names, self.cfg, self.planar, self.mirror = setup.names, setup.cfg, setup.planar, setup.mirror
-        self.zone_c, self.zone_r = setup.zone_center, setup.zone_radius
+        self.names, self.cfg, self.mirror = setup.names, setup.cfg, setup.mirror
         self.progress = progress
         # presentations under way: fixed by the request, not by who joined, so runs reproduce;
         # by default 1 on one worker (the paper's loop), else twice the workers (a worker that is

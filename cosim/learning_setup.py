@@ -9,7 +9,8 @@ and outcome of a trial. `LearningSetup.from_scenario` gives them; nothing here s
     setup = LearningSetup.from_scenario(load_scenario("scenarios/reach_learning_2d.yaml"))
     learner = setup.learner()
     play = setup.player()                      # in-process physics (imports the engine)
-    learner.run_presentation(setup.sample_target(rng), play)
+    rng = setup.target_rng()
+    learner.run_presentation(setup.canonical(setup.sample_target(rng))[0], play)  # the learner's side
 """
 
 from __future__ import annotations
