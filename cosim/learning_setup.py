@@ -27,7 +27,7 @@ from learner.action import Action
 from learner.config import LearnerConfig
 from learner.loop import Learner, TrialResult
 from learner.mirror import Mirror
-from learner.reward import Reward, classify_outcome, trial_reward
+from learner.reward import Reward, score_trial
 from learner.seeds import SeedAction, SeedTemplate, build_seed_actions, random_templates
 
 
@@ -190,9 +190,6 @@ class LearningSetup:
         return np.tile(lo, c.n_stages), np.tile(hi, c.n_stages)
 
     def score(self, result: TrialResult, mean_zonal: float | None = None) -> tuple[Reward, str]:
-        """The reward and the outcome of a trial (failed: nothing, "none")."""
-        if result.failed:
-            return Reward(0.0, 0.0), "none"
-        r = trial_reward(result.distances, result.contact_speed, self.cfg)
-        return r, classify_outcome(result.contact_speed, r.zonal, mean_zonal, self.cfg.strike_speed_min)
+        """The reward and the outcome of a trial (failed: nothing, "none"), as the learner scores it."""
+        return score_trial(result, self.cfg, mean_zonal)
 

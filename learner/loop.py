@@ -69,7 +69,7 @@ from .config import LearnerConfig
 from .diagnostics import effective_contributors, store_diagnostics
 from .mutation import mutate
 from .policy import blend, weights
-from .reward import OUTCOMES, Reward, ZonalMean, classify_outcome, trial_reward
+from .reward import OUTCOMES, Reward, ZonalMean, score_trial
 from .seeds import SeedAction, build_seed_actions, random_templates
 from .store import SARStore, atomic_write_json
 
@@ -299,12 +299,8 @@ class Learner:
         """Digest the first trial: reward, outcome, credit to contributors. A failure ends the presentation."""
         target = np.asarray(target, dtype=float).reshape(3)
         st = self._stage_stats()
-        if result.failed:
-            reward = Reward(0.0, 0.0)
-            outcome = "none"
-        else:
-            reward = trial_reward(result.distances, result.contact_speed, self.cfg)
-            outcome = self.zonal.classify_and_update(result.contact_speed, reward.zonal, self.cfg.strike_speed_min)
+        reward, outcome = score_trial(result, self.cfg, self.zonal.mean)
+        self.zonal.add(outcome, reward.zonal)
         for sar_id, omega in contributions:
             sar = self.store.get(sar_id)
             if sar is not None:
@@ -328,13 +324,11 @@ class Learner:
         target = np.asarray(target, dtype=float).reshape(3)
         st = self._stage_stats()
         sar_id = None
+        reward, outcome = score_trial(result, self.cfg, self.zonal.mean)
         if result.failed:
-            reward, outcome = Reward(0.0, 0.0), "none"
             st["failed"] += 1
             self._log_failure("reappraisal", target, result.failure_reason)
         else:
-            reward = trial_reward(result.distances, result.contact_speed, self.cfg)
-            outcome = classify_outcome(result.contact_speed, reward.zonal, self.zonal.mean, self.cfg.strike_speed_min)
             origin = self.pending_seeds[0].origin if self.seeding else "learned"
             meta = {"name": self.pending_seeds[0].name} if self.seeding else {}
             compete = self.cfg.replacement_neighbours if self.cfg.replacement == "neighbourhood" else None

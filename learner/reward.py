@@ -74,6 +74,16 @@ def classify_outcome(
     return "low_zonal"
 
 
+def score_trial(result: Any, cfg: LearnerConfig, mean_zonal: float | None) -> tuple[Reward, str]:
+    """The reward and outcome of a trial result (anything with `failed`, `distances` and
+    `contact_speed`), its zonal reward judged against `mean_zonal`; a failed trial earns nothing
+    and counts as "none"."""
+    if result.failed:
+        return Reward(0.0, 0.0), "none"
+    r = trial_reward(result.distances, result.contact_speed, cfg)
+    return r, classify_outcome(result.contact_speed, r.zonal, mean_zonal, cfg.strike_speed_min)
+
+
 @dataclass
 class ZonalMean:
     """Running mean of the zonal reward of zonal-only (rewarded, no contact) trials."""
@@ -85,13 +95,11 @@ class ZonalMean:
     def mean(self) -> float | None:
         return self.total / self.count if self.count else None
 
-    def classify_and_update(self, contact_speed: float | None, zonal: float, strike_speed_min: float) -> str:
-        """Classify against the mean of earlier trials, then add this trial if it is zonal-only."""
-        outcome = classify_outcome(contact_speed, zonal, self.mean, strike_speed_min)
+    def add(self, outcome: str, zonal: float) -> None:
+        """Count a trial already classified against this mean, if it was zonal-only."""
         if outcome in ("low_zonal", "high_zonal"):
             self.total += zonal
             self.count += 1
-        return outcome
 
     def to_dict(self) -> dict[str, Any]:
         return {"total": self.total, "count": self.count}

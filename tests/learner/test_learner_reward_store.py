@@ -1,10 +1,11 @@
 import json
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from learner import Action, LearnerConfig, Stage, classify_outcome, strike_reward, trial_reward, zonal_reward
-from learner.reward import OUTCOMES, ZonalMean
+from learner.reward import OUTCOMES, Reward, ZonalMean, score_trial
 from learner.store import SARStore
 
 CFG = LearnerConfig()
@@ -42,12 +43,21 @@ def test_outcome_each_of_five():
 
 def test_running_zonal_mean_uses_zonal_only_trials():
     z = ZonalMean()
-    assert z.classify_and_update(None, 4.0, 0.1) == "high_zonal"
-    assert z.classify_and_update(0.5, 9.0, 0.1) == "strike"  # contact: not in the mean
-    assert z.classify_and_update(None, 0.0, 0.1) == "none"  # no reward: not in the mean
+
+    def play(speed, distances):
+        reward, outcome = score_trial(SimpleNamespace(failed=False, distances=np.array(distances), contact_speed=speed), CFG, z.mean)
+        z.add(outcome, reward.zonal)
+        return outcome
+
+    r = CFG.zonal_radius_m
+    assert play(None, [0.0] * 4) == "high_zonal"  # zonal 4
+    assert play(0.5, [0.0] * 9) == "strike"  # contact: not in the mean
+    assert play(None, [2 * r]) == "none"  # no reward: not in the mean
     assert z.mean == 4.0
-    assert z.classify_and_update(None, 2.0, 0.1) == "low_zonal"
+    assert play(None, [0.0, 0.0]) == "low_zonal"
     assert z.mean == 3.0
+    failed = SimpleNamespace(failed=True, distances=np.zeros(3), contact_speed=0.01)
+    assert score_trial(failed, CFG, z.mean) == (Reward(0.0, 0.0), "none")
 
 
 def _action(x):
