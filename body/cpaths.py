@@ -4,20 +4,20 @@ evaluation, per-bone wrenches, joint forces (J^T of the wrenches) and drawing po
 ``body.paths.MusclePaths`` (``compiled=True``, the default) calls it; its numpy code stays the
 reference (``compiled=False``), and tests/body/test_cpaths.py checks they agree to 1e-12.
 
-The C file is compiled with the same compiler and flags as the FMUs (``fmus.build``), into
-``$XDG_CACHE_HOME/cosim/paths/<hash>/`` keyed by the source, the flags and the compiler version,
-built in a temporary directory renamed into place (concurrent processes don't collide).
+The C file is compiled with the same compiler and flags as the FMUs, into the project's one C
+cache (``common.cbuild``: ``$XDG_CACHE_HOME/cosim/paths/<hash>/``).
 """
 
 from __future__ import annotations
 
 import ctypes
-import importlib
 import threading
 from ctypes import Structure, c_char, c_int, c_void_p
 from pathlib import Path
 
 import numpy as np
+
+from common.cbuild import build_library
 
 SOURCE = Path(__file__).resolve().parent / "src" / "paths.c"
 _lock = threading.Lock()
@@ -26,7 +26,7 @@ _lib: list[ctypes.CDLL] = []
 
 def library_path(source: Path = SOURCE, name: str = "paths") -> Path:
     """Compile `source` into a cached shared library (built on first use) and return its path."""
-    return importlib.import_module("fmus.build").build_library(source, name)
+    return build_library(source, name)
 
 
 class _Plan(Structure):

@@ -164,7 +164,7 @@ def run_synergies(run_dir: str | Path, method: str = "nmf", out_dir: str | Path 
         raise InputError(path, "sars", f"co-activation patterns that can be factored ({e})") from None
     d = a.to_dict()
     d["source"] = path.name
-    from learner.store import atomic_write_json
+    from common.files import atomic_write_json
 
     atomic_write_json(out / "synergies.json", d)
     plot_variance_explained(d, out / "variance_explained.png")
@@ -316,7 +316,7 @@ def compare_runs(run_a: str | Path, run_b: str | Path, out_dir: str | Path = "."
         }
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    from learner.store import atomic_write_json
+    from common.files import atomic_write_json
 
     atomic_write_json(out / "compare.json", res)
     plot_compare(runs, res, out / "compare.png")

@@ -40,7 +40,7 @@ from cosim.learning_setup import LearningSetup
 from learner.action import Action
 from learner.loop import TrialResult
 from learner.mutation import mutate
-from learner.store import atomic_write_json
+from common.files import atomic_write_json
 
 SIGMA0 = 0.1  # CMA-ES step size, as a fraction of each vector entry's bound range
 N_MUTANTS = 20  # mutants of each best action played to measure how wide its optimum is

@@ -48,7 +48,7 @@ import numpy as np
 
 from cosim.analysis import CONTACT, OUTCOME_KEYS, learning_curve, presentations_to_reach, read_summary, read_trials
 from cosim.errors import InputError
-from learner.store import atomic_write_json, atomic_write_text
+from common.files import atomic_write_json, atomic_write_text
 
 FORMAT, VERSION = "cosim-experiment", 1
 PHASES = ("phase1", "phase2")

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from cosim.master import write_json
-from learner.store import atomic_write_text
+from common.files import atomic_write_text
 from cosim.learning_setup import LearningSetup
 from learner.loop import Learner, Plan, TrialResult
 from learner.synergy_learner import SynergyLearner

@@ -48,7 +48,7 @@ def reserved_endpoint(endpoint: str):
 
 def write_json(path: Path, data: dict) -> None:
     """A summary or checkpoint, atomically and readable (a run's figures may be NaN or inf)."""
-    from learner.store import atomic_write_json
+    from common.files import atomic_write_json
 
     atomic_write_json(path, data, end="\n", indent=2, sort_keys=True, allow_nan=True)
 

@@ -14,7 +14,6 @@ The C file is compiled with the same compiler and flags as the FMUs, into
 from __future__ import annotations
 
 import ctypes
-import importlib
 import threading
 from ctypes import Structure, byref, c_double, c_int, c_int32, c_void_p
 from pathlib import Path
@@ -22,10 +21,11 @@ from typing import Sequence
 
 import numpy as np
 
+from common.cbuild import build_library
+
 from .metadata import SRC_DIR
 from .slave import Slave
 
-_build = importlib.import_module("fmus.build")  # the module (fmus.build is also a function)
 SOURCE = SRC_DIR / "batch.c"
 _FUNCS = {0: "SetReal", 1: "GetReal", 2: "DoStep"}
 _FUNCS3 = {0: "SetFloat64", 1: "GetFloat64", 2: "DoStep"}
@@ -51,7 +51,7 @@ _lib: list[ctypes.CDLL] = []
 
 def library_path() -> Path:
     """The compiled batch stepper, built on first use (cached per source hash)."""
-    return _build.build_library(SOURCE, "batch")
+    return build_library(SOURCE, "batch")
 
 
 def _library() -> ctypes.CDLL:

@@ -29,16 +29,12 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Iterable, Sequence
 
+from common.cbuild import CFLAGS, LIBS, BuildError, cache_root, compiler, compiler_version, shared_library_suffix
+
 from . import codegen
 from .metadata import INCLUDE_DIR, MODELS, MODELS_DIR, PACKAGE_DIR, SRC_DIR, load_model
 
-CFLAGS = ["-O2", "-fPIC", "-shared", "-std=c99", "-Wall", "-fvisibility=hidden"]
-LIBS = ["-lm"]
 CACHE_LAYOUT = "1"  # bump when the layout of the cache changes
-
-
-class BuildError(RuntimeError):
-    """The C compiler failed (or is missing); the message carries its stderr."""
 
 
 # ------------------------------------------------------------------ platform names
@@ -56,40 +52,14 @@ def platform_dir(version: int) -> str:
     return f"{arch}-linux"
 
 
-def shared_library_suffix() -> str:
-    return ".dylib" if platform.system() == "Darwin" else ".so"
-
-
 def fmu_filename(name: str, version: int) -> str:
     return f"{name}.fmu" if version == 2 else f"{name}_fmi3.fmu"
 
 
-# ------------------------------------------------------------------ compiler
+# ------------------------------------------------------------------ what the FMUs depend on
 
 
-def _compiler() -> list[str]:
-    return (os.environ.get("CC") or "cc").split()
-
-
-_VERSION_CACHE: dict[tuple[str, ...], str] = {}
 _HASH_CACHE: dict[tuple, str] = {}
-
-
-def _compiler_version(cc: list[str]) -> str:
-    key = tuple(cc)
-    if key not in _VERSION_CACHE:
-        _VERSION_CACHE[key] = _run_compiler_version(cc)
-    return _VERSION_CACHE[key]
-
-
-def _run_compiler_version(cc: list[str]) -> str:
-    try:
-        r = subprocess.run([*cc, "--version"], capture_output=True, text=True, timeout=60)
-    except (OSError, subprocess.SubprocessError) as e:
-        raise BuildError(f"C compiler {' '.join(cc)!r} not usable: {e}") from e
-    if r.returncode != 0:
-        raise BuildError(f"'{' '.join(cc)} --version' failed:\n{r.stderr}")
-    return r.stdout
 
 
 def _input_files() -> list[Path]:
@@ -103,7 +73,7 @@ def _input_files() -> list[Path]:
 
 def source_hash() -> str:
     """Hash of everything that determines the built FMUs."""
-    cc = _compiler()
+    cc = compiler()
     files = _input_files()
     key = (tuple(cc), tuple((str(f), f.stat().st_mtime_ns, f.stat().st_size) for f in files))
     if key in _HASH_CACHE:
@@ -111,7 +81,7 @@ def source_hash() -> str:
     h = hashlib.sha256()
     h.update(CACHE_LAYOUT.encode())
     h.update(repr((cc, CFLAGS, LIBS, platform.machine(), platform.system())).encode())
-    h.update(_compiler_version(cc).encode())
+    h.update(compiler_version(cc).encode())
     for f in files:
         h.update(f.relative_to(PACKAGE_DIR).as_posix().encode())
         h.update(b"\0")
@@ -119,11 +89,6 @@ def source_hash() -> str:
         h.update(b"\0")
     _HASH_CACHE[key] = h.hexdigest()[:20]
     return _HASH_CACHE[key]
-
-
-def _cache_root() -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "cosim" / "fmus"
 
 
 # ------------------------------------------------------------------ one FMU
@@ -155,7 +120,7 @@ def _write_fmu(name: str, version: int, work: Path, out_file: Path) -> Path:
     bindir = stage / "binaries" / platform_dir(version)
     bindir.mkdir(parents=True)
     lib = bindir / (name + shared_library_suffix())
-    cmd = [*_compiler(), *CFLAGS, "-I.", "-o", str(lib), *codegen.c_sources(version), *LIBS]
+    cmd = [*compiler(), *CFLAGS, "-I.", "-o", str(lib), *codegen.c_sources(version), *LIBS]
     try:
         r = subprocess.run(cmd, cwd=sources, capture_output=True, text=True, timeout=300)
     except (OSError, subprocess.SubprocessError) as e:
@@ -210,7 +175,7 @@ def build(out_dir: Path | str | None = None, versions: Sequence[int] = (2, 3)) -
     if out_dir is not None:
         return _build_into(Path(out_dir), MODELS, versions)
 
-    final = _cache_root() / source_hash()
+    final = cache_root() / "fmus" / source_hash()
     expected = [final / fmu_filename(n, v) for n in MODELS for v in versions]
     if all(p.is_file() for p in expected):
         return sorted(expected)
@@ -242,32 +207,3 @@ def fmu_path(name: str, version: int = 2) -> Path:
         if p.name == target:
             return p
     raise BuildError(f"{target} missing after the build")  # pragma: no cover
-
-
-def build_library(source: Path, name: str) -> Path:
-    """Compile one C file into a shared library cached like the FMUs: under
-    ``$XDG_CACHE_HOME/cosim/<name>/<hash>/``, keyed by the source, the flags and the compiler,
-    built in a temporary directory renamed into place (concurrent processes don't collide).
-    The project's own compiled helpers (the FMU batch stepper, the muscle-path kernel) use it."""
-    source = Path(source)
-    cc = _compiler()
-    h = hashlib.sha256()
-    h.update(repr((cc, CFLAGS, LIBS, platform.machine(), platform.system())).encode())
-    h.update(_compiler_version(cc).encode())
-    h.update(source.read_bytes())
-    out = _cache_root().parent / name / h.hexdigest()[:20] / (name + shared_library_suffix())
-    if out.is_file():
-        return out
-    out.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix=f"{name}-build-", dir=out.parent) as tmp:
-        lib = Path(tmp) / out.name
-        cmd = [*cc, *CFLAGS, "-o", str(lib), str(source), *LIBS]
-        try:
-            r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-        except (OSError, subprocess.SubprocessError) as e:
-            raise BuildError(f"building {source.name}: cannot run the C compiler: {e}") from e
-        if r.returncode != 0:
-            raise BuildError(f"building {source.name} failed (exit {r.returncode}):\n"
-                             f"$ {' '.join(cmd)}\n{r.stderr.strip()}")
-        os.replace(lib, out)
-    return out

@@ -71,7 +71,9 @@ from .mutation import mutate
 from .policy import blend, weights
 from .reward import OUTCOMES, Reward, ZonalMean, score_trial
 from .seeds import SeedAction, build_seed_actions, random_templates
-from .store import SARStore, atomic_write_json
+from common.files import atomic_write_json
+
+from .store import SARStore
 
 STATE_VERSION = 1
 Contributions = list[tuple[int, float]]

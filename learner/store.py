@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, Iterator
 
 import numpy as np
+
+from common.files import atomic_write_json
 
 from .action import Action
 from .config import LearnerConfig
@@ -189,29 +189,3 @@ class SARStore:
     def load(cls, path: str | os.PathLike[str]) -> "SARStore":
         with open(path, encoding="utf-8") as f:
             return cls.from_dict(json.load(f))
-
-
-def atomic_write_json(path: str | os.PathLike[str], data: Any, end: str = "", **dump: Any) -> None:
-    """Write JSON to a temporary file in the same directory, fsync, then os.replace it in place:
-    a reader sees the old file or the new one, never half of one. `dump`: json.dumps options
-    (NaN is refused unless allow_nan=True); `end` follows the document."""
-    atomic_write_text(path, json.dumps(data, **{"allow_nan": False, **dump}) + end)
-
-
-def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
-    """`atomic_write_json` for text already made (e.g. serialised now, written by another thread)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise

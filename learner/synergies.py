@@ -73,7 +73,9 @@ import numpy as np
 
 from .action import Action, Stage
 from .config import LearnerConfig
-from .store import SARStore, atomic_write_json
+from common.files import atomic_write_json
+
+from .store import SARStore
 
 FORMAT = "cosim-synergies"
 VERSION = 1

@@ -23,7 +23,9 @@ from .action import Action
 from .config import LearnerConfig
 from .loop import Contributions, Learner, Plan, TrialRecord, TrialResult
 from .seeds import SeedAction
-from .store import SARStore, atomic_write_json
+from common.files import atomic_write_json
+
+from .store import SARStore
 from .synergies import SynergyBasis
 
 STATE_VERSION = 1
