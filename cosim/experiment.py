@@ -57,7 +57,8 @@ STAGES = 6
 
 # --- the plan -----------------------------------------------------------------------------------
 def make_plan(scenario, runs: int, seed: int | None = None, presentations: int | None = None,
-              phase2_presentations: int | None = None, workers: int | None = None, method: str = "nmf") -> dict:
+              phase2_presentations: int | None = None, workers: int | None = None, method: str = "nmf",
+              criterion: str | None = None) -> dict:
     """What the experiment is (what a resume must agree with) and how it is served."""
     spec = scenario.learning
     s0 = int(scenario.seed if seed is None else seed)
@@ -66,6 +67,7 @@ def make_plan(scenario, runs: int, seed: int | None = None, presentations: int |
     return {"scenario": scenario.name, "scenario_file": Path(scenario.source).name if scenario.source else None,
             "runs": int(runs), "seeds": [s0 + i for i in range(runs)], "presentations": p1,
             "phase2_presentations": int(phase2_presentations or p1), "synergy_method": method,
+            "synergy_criterion": criterion,
             "batch": spec.batch or (1 if n_workers == 1 else 2 * n_workers), "workers": n_workers}
 
 
@@ -92,7 +94,8 @@ def _check_plan(out: Path, plan: dict) -> None:
     from cosim.analysis import _read_json
 
     old = _read_json(path).get("plan", {})
-    for key in ("scenario", "runs", "seeds", "presentations", "phase2_presentations", "synergy_method", "batch"):
+    for key in ("scenario", "runs", "seeds", "presentations", "phase2_presentations", "synergy_method",
+                "synergy_criterion", "batch"):
         if old.get(key) != plan[key]:
             raise InputError(path, f"plan.{key}", f"{old.get(key)!r} to resume with the same options (given "
                              f"{plan[key]!r}); start anew without --resume or in another folder")
@@ -159,7 +162,8 @@ class WorkerPool:
 # --- the experiment -----------------------------------------------------------------------------
 def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | None = None,
                    workers: int | None = None, resume: bool = False, presentations: int | None = None,
-                   phase2_presentations: int | None = None, method: str = "nmf", listen: str | None = None,
+                   phase2_presentations: int | None = None, method: str = "nmf", criterion: str | None = None,
+                   listen: str | None = None,
                    run_key: str | None = None, progress: bool = True,
                    log: Callable[[str], None] = print) -> dict:
     """The whole protocol (module docstring); returns experiment.json's content."""
@@ -170,7 +174,7 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
         raise InputError(scenario.source, "learning", "expected a learning block in a scenario for an experiment")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    plan = make_plan(scenario, runs, seed, presentations, phase2_presentations, workers, method)
+    plan = make_plan(scenario, runs, seed, presentations, phase2_presentations, workers, method, criterion)
     if resume:
         _check_plan(out, plan)
     atomic_write_json(out / "experiment.json", {"format": FORMAT, "version": VERSION, "status": "running", "plan": plan},
@@ -196,7 +200,7 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
         if resume and (run_dir / "synergies.json").is_file() and (run_dir / "synergies.rrd").is_file():
             return  # written last: the analysis is whole (and seeded: the same again)
         with served.kept_alive() if served is not None else contextlib.nullcontext():
-            r = run_synergies(run_dir, method)
+            r = run_synergies(run_dir, method, criterion=criterion)
         log(f"experiment: {run_dir.name}: {synergies_line(r)}")
 
     try:
@@ -371,7 +375,7 @@ def report_md(res: dict) -> str:
     lines = [f"# Experiment: {p['scenario']}", "",
              f"{p['runs']} runs per phase on seeds {', '.join(map(str, p['seeds']))}; phase 1: {p['presentations']} "
              f"presentations on the muscles; phase 2: {p['phase2_presentations']} over each phase-1 run's "
-             f"{p['synergy_method'].upper()} synergies; {p['batch']} presentation(s) under way, {p['workers']} local "
+             f"{p['synergy_method'].upper()} synergies (k by {p.get('synergy_criterion') or 'the default criterion'}); {p['batch']} presentation(s) under way, {p['workers']} local "
              f"worker(s). Mean ± s.d. (sample, across runs) of the share of trials (%), first trials of the learning "
              f"presentations in {STAGES} equal stages.", ""]
     for phase, label in zip(PHASES, ("Phase 1 (muscles)", "Phase 2 (synergies)")):
