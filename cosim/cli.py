@@ -211,8 +211,10 @@ def synergies(run_dir, method, criterion, out, k, seed) -> None:
 @click.option("--listen", default=None, help="Zenoh endpoint for the workers (default: the scenario's bus.endpoint); "
               "e.g. tcp/0.0.0.0:7447 for workers on other machines.")
 @click.option("--key", default=None, help="Bus key (default: generated and printed).")
-@click.option("--criterion", type=click.Choice(["vaf", "kaiser", "parallel"]), default=None,
-              help="What picks each phase-1 run's k for phase 2 (default: cosim synergies' own, vaf for nmf).")
+@click.option("--criterion", type=click.Choice(["vaf", "kaiser", "parallel"]), default="kaiser", show_default=True,
+              help="What picks each phase-1 run's k for phase 2. Kaiser's count (the paper's reading) gives a larger "
+              "basis than cosim synergies' default (vaf) and phase 2 plays better over it (torso, 4 runs: stage-6 "
+              "strike+touch 87 ± 6 % against 80 ± 9 %).")
 @click.option("--no-progress", is_flag=True, help="No progress bar.")
 def experiment(scenario, out, runs, seed, workers, resume, presentations, phase2_presentations, listen, key,
                criterion, no_progress) -> None:

@@ -6,7 +6,10 @@ run's stored co-activations into synergies, ran it four times more over those sy
 
     DIR/phase1/seed<S+i>/   an ordinary learning-run folder (trials.jsonl, summary.json,
                             store.json, figure8.png, learning.rrd, checkpoint.json) on seed S+i,
-                            with its synergies (synergies.json, two PNGs, synergies.rrd)
+                            with its synergies (synergies.json, two PNGs, synergies.rrd): NMF,
+                            k by `criterion` (default Kaiser's count, the paper's reading: a
+                            larger basis than the VAF criterion's, and phase 2 plays better
+                            over it; `cosim experiment --help`)
     DIR/phase2/seed<S+i>/   the same scenario and seed with `learning.synergies` set to
                             phase1/seed<S+i>/synergies.json (built in memory, no YAML written)
     DIR/figure8_phase1.png, figure8_phase2.png   the five outcomes at six stages, mean ± s.d.
@@ -29,7 +32,7 @@ their silence timeout does not end them.
 `resume`: runs whose summary.json says `completed` are skipped, an unfinished run continues from
 its checkpoint (LearningRun(resume=True)); a run's result does not depend on which workers
 serve it, so a killed and resumed experiment ends where an uninterrupted one ends. The options
-that make the result (runs, seeds, presentations, batch) must be those of the experiment being
+that make the result (runs, seeds, presentations, synergy criterion, batch) must be those of the experiment being
 resumed (experiment.json's `plan`).
 """
 
@@ -58,7 +61,7 @@ STAGES = 6
 # --- the plan -----------------------------------------------------------------------------------
 def make_plan(scenario, runs: int, seed: int | None = None, presentations: int | None = None,
               phase2_presentations: int | None = None, workers: int | None = None, method: str = "nmf",
-              criterion: str | None = None) -> dict:
+              criterion: str = "kaiser") -> dict:
     """What the experiment is (what a resume must agree with) and how it is served."""
     spec = scenario.learning
     s0 = int(scenario.seed if seed is None else seed)
@@ -162,7 +165,7 @@ class WorkerPool:
 # --- the experiment -----------------------------------------------------------------------------
 def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | None = None,
                    workers: int | None = None, resume: bool = False, presentations: int | None = None,
-                   phase2_presentations: int | None = None, method: str = "nmf", criterion: str | None = None,
+                   phase2_presentations: int | None = None, method: str = "nmf", criterion: str = "kaiser",
                    listen: str | None = None,
                    run_key: str | None = None, progress: bool = True,
                    log: Callable[[str], None] = print) -> dict:
@@ -375,7 +378,7 @@ def report_md(res: dict) -> str:
     lines = [f"# Experiment: {p['scenario']}", "",
              f"{p['runs']} runs per phase on seeds {', '.join(map(str, p['seeds']))}; phase 1: {p['presentations']} "
              f"presentations on the muscles; phase 2: {p['phase2_presentations']} over each phase-1 run's "
-             f"{p['synergy_method'].upper()} synergies (k by {p.get('synergy_criterion') or 'the default criterion'}); {p['batch']} presentation(s) under way, {p['workers']} local "
+             f"{p['synergy_method'].upper()} synergies (k by {p.get('synergy_criterion') or 'vaf'}); {p['batch']} presentation(s) under way, {p['workers']} local "
              f"worker(s). Mean ± s.d. (sample, across runs) of the share of trials (%), first trials of the learning "
              f"presentations in {STAGES} equal stages.", ""]
     for phase, label in zip(PHASES, ("Phase 1 (muscles)", "Phase 2 (synergies)")):

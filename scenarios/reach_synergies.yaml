@@ -5,7 +5,8 @@
 #   cosim experiment scenarios/reach_learning.yaml --runs 4 --out runs/experiment --workers 2
 # or by hand, one run:
 #   cosim run scenarios/reach_learning.yaml --out runs/reach_learning --workers 2
-#   cosim synergies runs/reach_learning            # writes runs/reach_learning/synergies.json
+#   cosim synergies runs/reach_learning --criterion kaiser   # writes runs/reach_learning/synergies.json
+#                                                   (the experiment's basis; the default k, by VAF, is smaller)
 #   cosim run scenarios/reach_synergies.yaml --out runs/reach_synergies --workers 2
 #   cosim compare runs/reach_learning runs/reach_synergies
 name: reach_synergies

@@ -51,9 +51,11 @@ def test_experiment_writes_every_promised_file(experiment):
         reduced = json.loads((out / "phase2" / run / "store_synergies.json").read_text())
         n = len(reduced["sars"][0]["action"]["stages"][0]["weights"])
         assert n == syn["k"] == len(syn["synergies"])  # phase 2 drives that run's synergies
+        assert syn["criterion"]["criterion"] == "kaiser" and syn["k"] == max(1, syn["k_by"]["kaiser"])
 
     e = json.loads((out / "experiment.json").read_text())
     assert e["status"] == "completed" and e["plan"]["seeds"] == [0, 1] and e["plan"]["phase2_presentations"] == 6
+    assert e["plan"]["synergy_criterion"] == "kaiser"
     for phase in ("phase1", "phase2"):
         assert [r["run"] for r in e[phase]["runs"]] == list(RUNS)
         fig8 = e[phase]["figure8"]
@@ -93,7 +95,7 @@ def test_resume_with_other_options_is_refused(experiment, tmp_path):
 def test_resume_with_another_synergy_criterion_is_refused(experiment, tmp_path):
     out = tmp_path / "exp"
     shutil.copytree(experiment[0], out)
-    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--criterion", "kaiser")
+    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--criterion", "vaf")
     assert code == 2 and "plan.synergy_criterion" in stderr, stderr
 
 
