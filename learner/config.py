@@ -111,7 +111,8 @@ class LearnerConfig(BaseModel):
             "against 22 -> 44 %. k = 2 on the torso (600 presentations, 4 seeds, with the two fields "
             "below): stage 1 -> 6 strike+touch 72 -> 87 %, touch 20 +- 5 % at stage 6, against "
             "76 -> 84 % and touch 10 +- 1 % at k = 4; the planar arm prefers k = 4 (stage 6 68 % "
-            "against 62 % at k = 2) and its scenario sets it."
+            "against 62 % at k = 2) and its scenario sets it. Torso, the zone-wide kernel with the "
+            "other defaults: 64 -> 62 %, touch 8 +- 4 %."
         ),
     )
     replacement: Literal["lowest_q", "neighbourhood"] = Field(
@@ -123,7 +124,8 @@ class LearnerConfig(BaseModel):
             "group goes (crowding, as niching in evolutionary search): the store keeps the zone "
             "covered instead of filling with whatever region pays the most. Measured with k = 4 "
             "(planar arm, 300 presentations, 4 seeds): stage 6 strike+touch 60 -> 66 %, coverage "
-            "1.11 -> 1.04."
+            "1.11 -> 1.04. Torso (600 presentations, 4 seeds, the other defaults): stage 6 79 +- 10 % "
+            "with 'lowest_q', 87 +- 3 % with 'neighbourhood'."
         ),
     )
     replacement_neighbours: int = Field(3, ge=1, description="Size of the group a new SAR competes with under replacement 'neighbourhood'.")
@@ -137,7 +139,8 @@ class LearnerConfig(BaseModel):
             "a weight of 1 lets the one hand-picked (reappraised) trial outweigh many credits. 0.2: "
             "Q follows the SAR's use as a contributor after a few credits. Measured with k = 4 and "
             "neighbourhood replacement (planar arm, 300 presentations, 4 seeds): stage 1 -> 6 "
-            "strike+touch 58 -> 66 % at 1, 52 -> 68 % at 0.2."
+            "strike+touch 58 -> 66 % at 1, 52 -> 68 % at 0.2. Torso (600 presentations, 4 seeds): "
+            "stage 6 85 +- 6 % and touch 13 +- 3 % at 1, 87 +- 3 % and 20 +- 5 % at 0.2."
         ),
     )
     zone_planar: bool = Field(False, description="The placement zone is the disc of the sphere in the x-z plane (a planar body), not the ball: set by the scenario.")
