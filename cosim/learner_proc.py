@@ -31,6 +31,8 @@ class LearningRun:
     def __init__(self, scenario, out_dir: Path, pool, *, resume: bool = False, progress: bool = True,
                  workers: int = 1):
         self.sc, self.out, self.pool = scenario, Path(out_dir), pool
+        # the pool may have served earlier runs (cosim experiment): this run reports its own share
+        self._pool_before = (len(pool.lost), pool.reissued, getattr(pool, "late", 0))
         self.spec = scenario.learning
         self.out.mkdir(parents=True, exist_ok=True)
         self.setup = setup = LearningSetup.from_scenario(scenario)
@@ -170,6 +172,12 @@ class LearningRun:
             self._writing.result()
             self._writing = None
 
+    def _pool_counts(self) -> dict:
+        """Workers lost, trials reissued and late replies dropped while this run was served."""
+        lost, reissued, late = self._pool_before
+        return {"workers_lost": list(self.pool.lost[lost:]), "trials_reissued": self.pool.reissued - reissued,
+                "late_replies": getattr(self.pool, "late", 0) - late}
+
     def _finish(self, wall: float, trials: int) -> dict:
         motor_store = getattr(self.learner, "motor_store", None)
         (motor_store() if motor_store else self.learner.store).save(self.out / "store.json")  # motor weights
@@ -186,7 +194,7 @@ class LearningRun:
             "outcomes_by_stage": stages, "store": "store.json", "muscles": self.names,
             "learner": "synergies" if self.spec.synergies is not None else "muscles",
             "nearest_hand": "mirror" if self.mirror is not None else "as_is", "store_size": len(self.learner.store),
-            "workers_lost": list(self.pool.lost), "trials_reissued": self.pool.reissued,
+            **self._pool_counts(),
             "wall_time_s": self.wall_before + wall, "trials_per_s": trials / wall if wall > 0 else 0.0,
             "learning_rrd": "learning.rrd", "figure8": "figure8.png",
             "diagnostics": self.learner.diagnostics(), "diagnostics_by_stage": diagnostics_by_stage(rows, 6),

@@ -99,8 +99,10 @@ def test_a_trial_whose_physics_blows_up_is_recorded_and_the_run_goes_on(scenario
                                                                   "cable": {"k": 5000, "c": 20},
                                                                   "motor": {"h_int": 0.003}}))
     pool = LocalPool(TrialRunner(sc), bad, bad_trials=[3, 31])  # a seed trial and the first learning proposal
+    pool.lost, pool.reissued = ["cosim/k/worker/9"], 4  # an earlier run's, on a shared pool (cosim experiment)
     s = LearningRun(sc, tmp_path, pool, progress=False).run()
     assert s["status"] == "completed" and s["presentations"] == 2
+    assert (s["workers_lost"], s["trials_reissued"], s["late_replies"]) == ([], 0, 0)  # this run's own share
     rows = [json.loads(x) for x in (tmp_path / "trials.jsonl").read_text().splitlines()]
     failed = [k for k, r in enumerate(rows) if r["failed"]]
     assert failed == [3, 31] and s["failed_trials"] == 2 and s["trials"] == len(rows) == pool.count
