@@ -64,6 +64,8 @@ from typing import Any, Callable
 
 import numpy as np
 
+from common.files import atomic_write_json
+
 from .action import Action
 from .config import LearnerConfig
 from .diagnostics import effective_contributors, store_diagnostics
@@ -71,8 +73,6 @@ from .mutation import mutate
 from .policy import blend, weights
 from .reward import OUTCOMES, Reward, ZonalMean, score_trial
 from .seeds import SeedAction, build_seed_actions, random_templates
-from common.files import atomic_write_json
-
 from .store import SARStore
 
 STATE_VERSION = 1

@@ -71,10 +71,10 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .action import Action, Stage
-from .config import LearnerConfig
 from common.files import atomic_write_json
 
+from .action import Action, Stage
+from .config import LearnerConfig
 from .store import SARStore
 
 FORMAT = "cosim-synergies"

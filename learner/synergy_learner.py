@@ -19,12 +19,12 @@ from typing import Any
 
 import numpy as np
 
+from common.files import atomic_write_json
+
 from .action import Action
 from .config import LearnerConfig
 from .loop import Contributions, Learner, Plan, TrialRecord, TrialResult
 from .seeds import SeedAction
-from common.files import atomic_write_json
-
 from .store import SARStore
 from .synergies import SynergyBasis
 
