@@ -54,6 +54,7 @@ from cosim.errors import InputError
 from common.files import atomic_write_json, atomic_write_text
 
 FORMAT, VERSION = "cosim-experiment", 1
+CRITERION = "kaiser"  # what picks phase 2's k by default (module docstring)
 PHASES = ("phase1", "phase2")
 STAGES = 6
 
@@ -61,7 +62,7 @@ STAGES = 6
 # --- the plan -----------------------------------------------------------------------------------
 def make_plan(scenario, runs: int, seed: int | None = None, presentations: int | None = None,
               phase2_presentations: int | None = None, workers: int | None = None, method: str = "nmf",
-              criterion: str = "kaiser") -> dict:
+              criterion: str = CRITERION) -> dict:
     """What the experiment is (what a resume must agree with) and how it is served."""
     spec = scenario.learning
     s0 = int(scenario.seed if seed is None else seed)
@@ -165,7 +166,7 @@ class WorkerPool:
 # --- the experiment -----------------------------------------------------------------------------
 def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | None = None,
                    workers: int | None = None, resume: bool = False, presentations: int | None = None,
-                   phase2_presentations: int | None = None, method: str = "nmf", criterion: str = "kaiser",
+                   phase2_presentations: int | None = None, method: str = "nmf", criterion: str = CRITERION,
                    listen: str | None = None,
                    run_key: str | None = None, progress: bool = True,
                    log: Callable[[str], None] = print) -> dict:
@@ -378,7 +379,7 @@ def report_md(res: dict) -> str:
     lines = [f"# Experiment: {p['scenario']}", "",
              f"{p['runs']} runs per phase on seeds {', '.join(map(str, p['seeds']))}; phase 1: {p['presentations']} "
              f"presentations on the muscles; phase 2: {p['phase2_presentations']} over each phase-1 run's "
-             f"{p['synergy_method'].upper()} synergies (k by {p.get('synergy_criterion') or 'vaf'}); {p['batch']} presentation(s) under way, {p['workers']} local "
+             f"{p['synergy_method'].upper()} synergies (k by {p['synergy_criterion']}); {p['batch']} presentation(s) under way, {p['workers']} local "
              f"worker(s). Mean ± s.d. (sample, across runs) of the share of trials (%), first trials of the learning "
              f"presentations in {STAGES} equal stages.", ""]
     for phase, label in zip(PHASES, ("Phase 1 (muscles)", "Phase 2 (synergies)")):
