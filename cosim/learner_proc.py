@@ -32,7 +32,7 @@ class LearningRun:
                  workers: int = 1):
         self.sc, self.out, self.pool = scenario, Path(out_dir), pool
         # the pool may have served earlier runs (cosim experiment): this run reports its own share
-        self._pool_before = (len(pool.lost), pool.reissued, getattr(pool, "late", 0))
+        self._pool_before = (len(pool.lost), pool.reissued, pool.late)
         self.spec = scenario.learning
         self.out.mkdir(parents=True, exist_ok=True)
         self.setup = setup = LearningSetup.from_scenario(scenario)
@@ -176,7 +176,7 @@ class LearningRun:
         """Workers lost, trials reissued and late replies dropped while this run was served."""
         lost, reissued, late = self._pool_before
         return {"workers_lost": list(self.pool.lost[lost:]), "trials_reissued": self.pool.reissued - reissued,
-                "late_replies": getattr(self.pool, "late", 0) - late}
+                "late_replies": self.pool.late - late}
 
     def _finish(self, wall: float, trials: int) -> dict:
         motor_store = getattr(self.learner, "motor_store", None)

@@ -67,7 +67,7 @@ class LocalPool:
         from learner.action import Action
 
         self.Action, self.good, self.bad, self.bad_trials = Action, good, bad, set(bad_trials)
-        self.lost, self.reissued, self.count, self.queued = [], 0, 0, []
+        self.lost, self.reissued, self.late, self.count, self.queued = [], 0, 0, 0, []
 
     def submit(self, job, follow=None):
         self.queued.append((job, follow))
@@ -99,7 +99,7 @@ def test_a_trial_whose_physics_blows_up_is_recorded_and_the_run_goes_on(scenario
                                                                   "cable": {"k": 5000, "c": 20},
                                                                   "motor": {"h_int": 0.003}}))
     pool = LocalPool(TrialRunner(sc), bad, bad_trials=[3, 31])  # a seed trial and the first learning proposal
-    pool.lost, pool.reissued = ["cosim/k/worker/9"], 4  # an earlier run's, on a shared pool (cosim experiment)
+    pool.lost, pool.reissued, pool.late = ["cosim/k/worker/9"], 4, 2  # an earlier run's, on a shared pool (cosim experiment)
     s = LearningRun(sc, tmp_path, pool, progress=False).run()
     assert s["status"] == "completed" and s["presentations"] == 2
     assert (s["workers_lost"], s["trials_reissued"], s["late_replies"]) == ([], 0, 0)  # this run's own share
