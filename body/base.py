@@ -57,6 +57,10 @@ class Body(ABC):
     def positions(self) -> np.ndarray:
         """Generalised coordinates."""
 
+    @abstractmethod
+    def velocities(self) -> np.ndarray:
+        """Generalised velocities, in the order of `positions`."""
+
     # shared ------------------------------------------------------------------------------------
     def path_state(self) -> PathState:
         if self._state is None:

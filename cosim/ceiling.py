@@ -82,13 +82,6 @@ class _Trials:
             self.play.runner.close()
 
 
-def _outcome(setup: LearningSetup, res: TrialResult) -> tuple[float, str, float | None]:
-    """(reward, strike|touch|zonal|none, contact speed) of one trial."""
-    r, o = setup.score(res)
-    speed = None if res.failed or res.contact_speed is None else abs(res.contact_speed)
-    return r.total, ("zonal" if o.endswith("zonal") else o), speed
-
-
 def _first(outcomes: list[str], wanted: tuple[str, ...]) -> int | None:
     return next((i + 1 for i, o in enumerate(outcomes) if o in wanted), None)
 
@@ -105,7 +98,7 @@ def _one_target(setup: LearningSetup, trials: _Trials, seeds, index: int, world:
     scored: list[tuple[float, str, float | None]] = []
 
     def play(batch: list[Action]) -> list[float]:
-        out = [_outcome(setup, r) for r in trials(target, batch)]
+        out = [setup.judge(r) for r in trials(target, batch)]
         actions.extend(batch)
         scored.extend(out)
         return [s[0] for s in out]
@@ -132,7 +125,7 @@ def _one_target(setup: LearningSetup, trials: _Trials, seeds, index: int, world:
     best = int(np.argmax(rewards))  # the earliest of the best
     mrng = np.random.default_rng([setup.seed, _STREAM, index, 1])
     mutants = [mutate(actions[best], mrng, setup.cfg) for _ in range(n_mutants)]
-    m_out = [_outcome(setup, r)[1] for r in trials(target, mutants)] if mutants else []
+    m_out = [setup.judge(r)[1] for r in trials(target, mutants)] if mutants else []
     share = (lambda want: sum(o in want for o in m_out) / len(m_out)) if m_out else (lambda want: None)
     return {
         "index": index,

@@ -193,3 +193,10 @@ class LearningSetup:
         """The reward and the outcome of a trial (failed: nothing, "none"), as the learner scores it."""
         return score_trial(result, self.cfg, mean_zonal)
 
+    def judge(self, result: TrialResult) -> tuple[float, str, float | None]:
+        """(total reward, strike|touch|zonal|none, contact speed) of a trial, for a tool that has no
+        running zonal mean (the ceiling, the environments, the baselines)."""
+        r, o = self.score(result)
+        speed = None if result.failed or result.contact_speed is None else abs(result.contact_speed)
+        return r.total, ("zonal" if o.endswith("zonal") else o), speed
+

@@ -21,9 +21,9 @@ from cosim.fmu_host import FmuHost
 
 
 class TrialRunner:
-    """Plays trials on one body and FMU host. `run` plays a learner's action; `start`, `advance`
-    and `tick_state` are the same loop a tick at a time, for a caller that picks the voltages as it
-    goes (cosim.envs)."""
+    """Plays trials on one body and FMU host. `run` plays a learner's action, `play` any per-step
+    voltages; `start`, `advance` and `done` are the same loop a tick at a time, for a caller that
+    picks the voltages as it goes (cosim.envs)."""
 
     def __init__(self, scenario):
         self.sc = scenario
@@ -45,9 +45,13 @@ class TrialRunner:
         """Play `action` (learner.action.Action) at `target` (3,); a JSON-friendly result."""
         from learner.signal import voltages
 
+        return self.play(target, voltages(action, self.h, self.max_steps, self.cfg))
+
+    def play(self, target, volts: np.ndarray) -> dict:
+        """Play per-step voltages (fractions of the supply, one row per physics step) at `target`."""
         t0 = time.perf_counter()
         try:
-            return self._run(np.asarray(target, dtype=float), voltages(action, self.h, self.max_steps, self.cfg), t0)
+            return self._run(np.asarray(target, dtype=float), volts, t0)
         except Exception as e:  # FMUError, RunError, NaN: the trial fails, the worker goes on
             reason = str(e) or type(e).__name__
             self.rebuild()
