@@ -27,6 +27,9 @@ BENCHES = [
     ("learning_study.py", ["--scenario", str(SCENARIOS / "reach_learning_2d.yaml"), "--presentations", "6", "--seeds", "0",
                            "--jobs", "1", "--variant", "final:", "--variant", "paper:proximity_neighbours=null"],
      ["scenario", "presentations", "variants"]),
+    ("env_overhead.py", ["--bodies", "planar", "--episodes", "1", "--repeat", "1"], ["episodes", "bodies"]),
+    ("baselines.py", ["--body", "planar", "--budget", "40", "--seeds", "0", "--methods", "learner", "cma", "--jobs", "1"],
+     ["body", "budget", "methods", "runs"]),
 ]
 
 
@@ -49,4 +52,9 @@ def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
         v = data["variants"]
         assert set(v) == {"final", "paper"} and v["paper"]["overrides"] == {"proximity_neighbours": None}
         assert all(len(x["strike_touch"]) == 6 and x["n"] == 1 for x in v.values())
+    if script == "env_overhead.py":
+        assert data["bodies"]["planar"]["ticks_per_episode"] == data["bodies"]["planar"]["raw_ticks_per_episode"] == 30
+    if script == "baselines.py":
+        assert set(data["methods"]) == {"learner", "cma"} and all(r["trials"] == 40 for r in data["runs"])
+        assert all(len(v["strike_touch"]) == 10 for v in data["methods"].values())
     assert not list(SCENARIOS.glob(".*.yaml"))  # no variant file left beside the scenarios
