@@ -13,9 +13,12 @@ reference.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 import fmus
+from fmus.foreign import is_fmu_file
 from cosim.participant import Participant
 from cosim.wiring import check_wiring
 
@@ -66,7 +69,8 @@ class FmuHost(Participant):
                     s.reset()
         else:
             self.close()
-            paths = {e: fmus.fmu_path(model, version=version) for e, model in self.wiring.elements.items()}
+            paths = {e: Path(model) if is_fmu_file(model) else fmus.fmu_path(model, version=version)
+                     for e, model in self.wiring.elements.items()}  # an FMU file is the version it is
             for e in self.wiring.elements:
                 self.instances[e] = [fmus.Slave(paths[e], f"{m}.{e}", p)
                                      for m, p in zip(self.muscles, params[e])]

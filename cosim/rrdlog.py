@@ -15,9 +15,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-SIGNALS = {"V": ("drive", "voltage", "V"), "i": ("motor", "i", "A"), "omega": ("motor", "omega", "rad/s"),
-           "T": ("cable", "T", "N"), "L": ("body", "length", "m"), "delta": ("cable", "delta", "m"),
-           "theta_s": ("gearbox", "theta_s", "rad")}
+from cosim.scenario import SIGNALS
 
 
 def tension_colors(T: np.ndarray, T_ref: float = 100.0) -> np.ndarray:

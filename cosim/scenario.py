@@ -39,6 +39,11 @@ DEFAULT_CONNECTIONS = [
 #: What the master itself offers to and takes from the FMU chain, per muscle.
 MASTER_OUTPUTS = {"drive": ("voltage",), "body": ("length", "speed")}
 MASTER_INPUTS = {"body": ("tension",)}
+#: The signals `logging.signals` may name: (element, variable, unit) of the chain slot each one plots.
+SIGNALS = {"V": ("drive", "voltage", "V"), "i": ("motor", "i", "A"), "omega": ("motor", "omega", "rad/s"),
+           "T": ("cable", "T", "N"), "L": ("body", "length", "m"), "delta": ("cable", "delta", "m"),
+           "theta_s": ("gearbox", "theta_s", "rad")}
+MASTER_UNITS = {("drive", "voltage"): "V", ("body", "length"): "m", ("body", "speed"): "m/s", ("body", "tension"): "N"}
 
 
 class Strict(BaseModel):
@@ -256,6 +261,11 @@ def load_scenario(path: Path, physics: bool = True) -> Scenario:
         if name not in muscles:
             raise InputError(path, f"body.pretension_N.{name}", f"expected a muscle of model '{model.name}' ({', '.join(muscles)})")
     wiring = check_wiring(sc, path)
+    slots = set(wiring.slots())
+    for k, name in enumerate(sc.logging.signals):
+        if SIGNALS[name][:2] not in slots:
+            raise InputError(path, f"logging.signals[{k}]", f"expected a signal the chain carries; '{name}' is "
+                             f"{'.'.join(SIGNALS[name][:2])}, which it has not")
     if sc.body.pretension_N:
         sc = _pretension_overrides(sc, model, wiring, path)
     return sc

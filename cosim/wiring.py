@@ -12,6 +12,7 @@ from pathlib import Path
 
 import fmus
 from cosim.errors import InputError
+from fmus.foreign import REAL_TYPES, describe_file, is_fmu_file
 
 MASTER = ("drive", "body")
 
@@ -25,12 +26,12 @@ class Visit:
 
 @dataclass
 class Wiring:
-    elements: dict[str, str]  # element -> FMU model name
+    elements: dict[str, str]  # element -> built-in FMU model name, or the absolute path of an FMU file
     source: dict[tuple[str, str], tuple[str, str]]  # (element, input) -> (element | drive | body, output)
     plan: list[Visit]  # feed-through evaluation, in order
     state_inputs: dict[str, tuple[str, ...]]  # per element, inputs set just before doStep
     to_master: dict[str, tuple[str, str]]  # body input -> (element, output)
-    variables: dict[str, dict] = field(default_factory=dict)  # model -> fmus.describe(model)
+    variables: dict[str, dict] = field(default_factory=dict)  # model -> fmus.describe(model) or describe_file
 
     def slots(self) -> list[tuple[str, str]]:
         """Every value the chain carries per muscle: master sources, then each element's outputs."""
@@ -40,31 +41,54 @@ class Wiring:
         return out
 
 
+def element_model(path: Path | str, field_: str, model: str) -> tuple[str, dict]:
+    """(model key, its variables) of one chain element: a built-in model, or an FMU file (relative
+    to the scenario's folder) described by its own modelDescription.xml."""
+    if is_fmu_file(model):
+        p = Path(model)
+        p = p if p.is_absolute() else Path(path).resolve().parent / p
+        if not p.is_file():
+            raise InputError(path, field_, f"expected an FMU file, got '{model}' (not found)")
+        try:
+            return str(p.resolve()), describe_file(p)
+        except fmus.FMUError as e:
+            raise InputError(path, field_, f"expected a usable co-simulation FMU: {e}") from None
+    if model not in fmus.MODELS:
+        raise InputError(path, field_, f"expected one of the FMU models {', '.join(fmus.MODELS)} or an .fmu file, got {model!r}")
+    return model, fmus.describe(model)
+
+
 def check_wiring(scenario, path: Path | str) -> Wiring:
-    from cosim.scenario import MASTER_INPUTS, MASTER_OUTPUTS
+    from cosim.scenario import MASTER_INPUTS, MASTER_OUTPUTS, MASTER_UNITS
 
     spec = scenario.muscles
     where = "muscles.chain"
     variables: dict[str, dict] = {}
+    chain: dict[str, str] = {}
     for e, model in spec.chain.items():
         if e in MASTER:
             raise InputError(path, f"{where}.{e}", f"'{e}' is reserved for the master; expected another element name")
-        if model not in fmus.MODELS:
-            raise InputError(path, f"{where}.{e}", f"expected one of the FMU models {', '.join(fmus.MODELS)}, got {model!r}")
-        variables[model] = fmus.describe(model)
+        chain[e], variables[chain[e]] = element_model(path, f"{where}.{e}", model)
+    label = {m: (Path(m).name if is_fmu_file(m) else m) for m in chain.values()}
 
-    def var(e: str, v: str, causality: str, field_: str):
+    def var(e: str, v: str, causality: str, field_: str) -> str | None:
+        """Check one end of a connection; its unit (None: undeclared)."""
         if e in MASTER:
             allowed = (MASTER_OUTPUTS if causality == "output" else MASTER_INPUTS).get(e, ())
             if v not in allowed:
                 raise InputError(path, field_, f"expected {e}.{'|'.join(allowed) or '(nothing)'} as {'a source' if causality == 'output' else 'a destination'}, got {e}.{v}")
-            return
-        if e not in spec.chain:
-            raise InputError(path, field_, f"expected an element of the chain ({', '.join(list(spec.chain) + list(MASTER))}), got '{e}'")
-        info = variables[spec.chain[e]].get(v)
+            return MASTER_UNITS[(e, v)]
+        if e not in chain:
+            raise InputError(path, field_, f"expected an element of the chain ({', '.join(list(chain) + list(MASTER))}), got '{e}'")
+        m = label[chain[e]]
+        info = variables[chain[e]].get(v)
         if info is None or info["causality"] != causality:
-            have = [n for n, d in variables[spec.chain[e]].items() if d["causality"] == causality]
-            raise InputError(path, field_, f"expected an {causality} of {spec.chain[e]} ({', '.join(have)}), got '{v}'")
+            have = [n for n, d in variables[chain[e]].items() if d["causality"] == causality]
+            raise InputError(path, field_, f"expected an {causality} of {m} ({', '.join(have)}), got '{v}'")
+        if info.get("type", "Real") not in REAL_TYPES or info.get("shape"):
+            raise InputError(path, field_, f"expected a scalar Real/Float64 {causality} of {m}, got '{v}' of type "
+                             f"{info['type']}{list(info['shape']) if info.get('shape') else ''}")
+        return info.get("unit")
 
     source: dict[tuple[str, str], tuple[str, str]] = {}
     to_master: dict[str, tuple[str, str]] = {}
@@ -72,43 +96,50 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
         f = f"muscles.connections[{k}]"
         a, b = (s.strip() for s in c.split("->"))
         (ae, av), (be, bv) = a.split("."), b.split(".")
-        var(ae, av, "output", f)
-        var(be, bv, "input", f)
+        ua, ub = var(ae, av, "output", f), var(be, bv, "input", f)
+        if ua and ub and ua != ub:
+            raise InputError(path, f, f"expected the same unit at both ends, got {a} in {ua} and {b} in {ub}")
         if (be, bv) in source or (be == "body" and bv in to_master):
             raise InputError(path, f, f"expected each input connected once, got a second source for {b}")
         if be == "body":
             to_master[bv] = (ae, av)
         else:
             source[(be, bv)] = (ae, av)
-    for e, model in spec.chain.items():
+    for e, model in chain.items():
         for v, d in variables[model].items():
             if d["causality"] == "input" and (e, v) not in source:
-                raise InputError(path, "muscles.connections", f"expected a connection into {e}.{v} ({model} input)")
+                raise InputError(path, "muscles.connections", f"expected a connection into {e}.{v} ({label[model]} input)")
     for v in MASTER_INPUTS["body"]:
         if v not in to_master:
             raise InputError(path, "muscles.connections", f"expected a connection into body.{v}")
     for k, e in enumerate(spec.parameters):
-        _check_params(path, f"muscles.parameters.{e}", e, spec.parameters[e], spec.chain, variables)
+        _check_params(path, f"muscles.parameters.{e}", e, spec.parameters[e], chain, variables, label)
     for m, per in spec.overrides.items():
         for e, params in per.items():
-            _check_params(path, f"muscles.overrides.{m}.{e}", e, params, spec.chain, variables)
+            _check_params(path, f"muscles.overrides.{m}.{e}", e, params, chain, variables, label)
 
-    plan = _plan(spec.chain, variables, source, path)
+    plan = _plan(chain, variables, source, path, label)
     state_inputs = {e: tuple(v for v, d in variables[model].items() if d["causality"] == "input")
-                    for e, model in spec.chain.items()}
-    return Wiring(dict(spec.chain), source, plan, state_inputs, to_master, variables)
+                    for e, model in chain.items()}
+    return Wiring(chain, source, plan, state_inputs, to_master, variables)
 
 
-def _check_params(path, field_, e, params, chain, variables):
+def _check_params(path, field_, e, params, chain, variables, label):
     if e not in chain:
         raise InputError(path, field_, f"expected an element of the chain ({', '.join(chain)})")
-    declared = {n for n, d in variables[chain[e]].items() if d["causality"] == "parameter"}
+    have = variables[chain[e]]
+    declared = {n for n, d in have.items() if d["causality"] == "parameter" and d.get("type", "Real") in REAL_TYPES
+                and not d.get("shape")}
     for p in params:
         if p not in declared:
-            raise InputError(path, f"{field_}.{p}", f"expected a parameter of {chain[e]} ({', '.join(sorted(declared))})")
+            m = label[chain[e]]
+            if p in have and have[p]["causality"] == "parameter":
+                shape = list(have[p]["shape"]) if have[p].get("shape") else ""
+                raise InputError(path, f"{field_}.{p}", f"expected a scalar Real/Float64 parameter of {m}, got '{p}' of type {have[p]['type']}{shape}")
+            raise InputError(path, f"{field_}.{p}", f"expected a parameter of {m} ({', '.join(sorted(declared))})")
 
 
-def _plan(chain, variables, source, path) -> list[Visit]:
+def _plan(chain, variables, source, path, label) -> list[Visit]:
     """Topological order of the feed-through outputs (those that depend on inputs)."""
     nodes: list[tuple[str, str]] = []
     deps: dict[tuple[str, str], list[tuple[str, str]]] = {}
@@ -128,7 +159,10 @@ def _plan(chain, variables, source, path) -> list[Visit]:
         ready = [n for n in pending if all(u in done for u in deps[n])]
         if not ready:
             loop = ", ".join(f"{e}.{v}" for e, v in pending)
-            raise InputError(path, "muscles.connections", f"expected no algebraic loop, got one through {loop}")
+            vague = sorted({label[chain[e]] for e, v in pending if not variables[chain[e]][v].get("dependencies_declared", True)})
+            hint = (f" ({', '.join(vague)} declares no output dependencies, so each output may feed through every input:"
+                    " declare them in its modelDescription.xml, e.g. dependencies=\"\" for a state)") if vague else ""
+            raise InputError(path, "muscles.connections", f"expected no algebraic loop, got one through {loop}{hint}")
         same = [r for r in ready if order and r[0] == order[-1][0]]
         n = (same or ready)[0]  # stay on the same element while we can: fewer calls per step
         order.append(n)

@@ -106,7 +106,7 @@ def _platform_dirs(version: int) -> list[str]:
     return [platform_dir(version)]
 
 
-def _unpack(fmu: Path) -> tuple[Path, object]:
+def unpack(fmu: Path) -> tuple[Path, object]:
     """Extract an FMU once per (path, mtime, size) in this process; read its description."""
     try:
         st = fmu.stat()
@@ -226,7 +226,7 @@ class Slave:
         self._nlog = 0
         self._reported = 0
 
-        root, md = _unpack(self.fmu_path)
+        root, md = unpack(self.fmu_path)
         self._md = md
         self.model_name = md.modelName
         self.fmi_version = 2 if md.fmiVersion.startswith("2") else 3

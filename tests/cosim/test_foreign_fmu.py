@@ -1,0 +1,142 @@
+"""A chain element that is an FMU file of another tool: the DC motor written with pythonfmu
+(examples/pythonfmu_motor, built here from the registry package), checked at load against its own
+modelDescription.xml and run in place of the built-in DCMotor."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cosim.errors import InputError
+from cosim.master import run
+from cosim.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[2]
+SOURCE = ROOT / "examples" / "pythonfmu_motor" / "DCMotorPy.py"
+CHAIN = {"gearbox": "Gearbox", "cable": "ElasticCable"}
+
+
+def build(source: Path, out: Path) -> Path:
+    out.mkdir(parents=True, exist_ok=True)
+    r = subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", str(source), "-d", str(out)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return out / (source.stem + ".fmu")
+
+
+@pytest.fixture(scope="module")
+def motor_fmu(tmp_path_factory) -> Path:
+    return build(SOURCE, tmp_path_factory.mktemp("pythonfmu"))
+
+
+def variant(tmp_path, source_text: str, name: str) -> Path:
+    """A variant of the pythonfmu motor (its source edited), built into tmp_path."""
+    src = tmp_path / f"{name}.py"
+    src.write_text(source_text.replace("class DCMotorPy(", f"class {name}("))
+    return build(src, tmp_path)
+
+
+def test_the_pythonfmu_motor_is_a_valid_fmu(motor_fmu):
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(str(motor_fmu)) == []
+
+
+def test_its_variables_come_from_its_own_model_description(motor_fmu):
+    from fmus import describe
+    from fmus.foreign import describe_file
+
+    mine, ours = describe_file(motor_fmu), describe("DCMotor")
+    for name, d in mine.items():  # the same names, causalities, units and defaults as DCMotor's
+        assert (d["causality"], d["unit"], d["start"]) == (ours[name]["causality"], ours[name]["unit"], ours[name]["start"])
+        if d["causality"] == "output":
+            assert d["depends_on"] == ours[name]["depends_on"] and d["dependencies_declared"]
+    assert set(ours) - set(mine) == {"h_int"}  # it always steps exactly
+
+
+def test_single_muscle_with_the_foreign_motor_matches_the_builtin(motor_fmu, scenario_file, tmp_path):
+    """Same equations, both stepped exactly: the arm's path agrees to 1e-9 rad and 1e-9 N (rounding
+    in two matrix exponentials, carried through 1800 steps of the closed loop)."""
+    ours = run(load_scenario(scenario_file("single_muscle", name="ours.yaml")), tmp_path / "ours", progress=False)
+    theirs = run(load_scenario(scenario_file("single_muscle", name="theirs.yaml",
+                                             muscles__chain={"motor": str(motor_fmu), **CHAIN})),
+                 tmp_path / "theirs", progress=False)
+    assert theirs["status"] == ours["status"] == "completed" and theirs["steps"] == ours["steps"] == 1800
+    for k in ("q_min", "q_max", "q_final"):
+        assert np.allclose(theirs["joints"][k], ours["joints"][k], rtol=0, atol=1e-9), k
+    assert ours["joints"]["q_max"][0] - ours["joints"]["q_min"][0] > 1.0  # it did lift the arm
+    assert theirs["muscle_peak_tension_N"]["flexor"] == pytest.approx(ours["muscle_peak_tension_N"]["flexor"], abs=1e-9)
+
+
+def test_the_shipped_scenario_names_the_example_fmu():
+    sc = ROOT / "scenarios" / "single_muscle_foreign_motor.yaml"
+    text = sc.read_text()
+    assert "examples/pythonfmu_motor/DCMotorPy.fmu" in text and "pythonfmu build -f examples/pythonfmu_motor/DCMotorPy.py" in text
+
+
+def test_a_builtin_fmu_given_as_a_file_runs_bit_for_bit_like_its_name(scenario_file, tmp_path):
+    import fmus
+
+    by_name = run(load_scenario(scenario_file("single_muscle", name="a.yaml", duration=0.6)), tmp_path / "a", progress=False, rrd=False)
+    by_file = run(load_scenario(scenario_file("single_muscle", name="b.yaml", duration=0.6, muscles__chain={
+        "motor": str(fmus.fmu_path("DCMotor", version=3)), **CHAIN})), tmp_path / "b", progress=False, rrd=False)
+    assert by_file["joints"] == by_name["joints"]
+
+
+def _refused(scenario_file, match: str, **changes):
+    with pytest.raises(InputError) as e:
+        load_scenario(scenario_file("single_muscle", **changes))
+    msg = str(e.value)
+    assert match in msg and "\n" not in msg, msg
+    return msg
+
+
+def test_connections_are_checked_against_the_fmu(motor_fmu, scenario_file):
+    from cosim.scenario import DEFAULT_CONNECTIONS
+
+    chain = {"motor": str(motor_fmu), **CHAIN}
+    conns = list(DEFAULT_CONNECTIONS)
+    bad = [c.replace("motor.omega ->", "motor.speed ->") for c in conns]
+    msg = _refused(scenario_file, "expected an output of DCMotorPy.fmu", muscles__chain=chain, muscles__connections=bad)
+    assert "muscles.connections[" in msg and "'speed'" in msg
+    wrong_way = [c.replace("motor.omega -> gearbox.omega_m", "motor.V -> gearbox.omega_m") for c in conns]
+    _refused(scenario_file, "expected an output of DCMotorPy.fmu (i, omega, theta, tau_em, P_elec), got 'V'",
+             muscles__chain=chain, muscles__connections=wrong_way)
+    _refused(scenario_file, "muscles.parameters.motor.h_int: expected a parameter of DCMotorPy.fmu",
+             muscles__chain=chain, muscles__parameters={"motor": {"h_int": 0.001}})
+
+
+def test_units_must_agree_where_both_ends_declare_them(scenario_file):
+    from cosim.scenario import DEFAULT_CONNECTIONS
+
+    conns = [c.replace("motor.omega -> gearbox.omega_m", "body.speed -> gearbox.omega_m") for c in DEFAULT_CONNECTIONS]
+    _refused(scenario_file, "expected the same unit at both ends, got body.speed in m/s and gearbox.omega_m in rad/s",
+             muscles__connections=conns)
+
+
+def test_a_variable_of_another_type_is_refused_by_name(motor_fmu, scenario_file, tmp_path):
+    text = SOURCE.read_text().replace(
+        "from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real",
+        "from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real").replace(
+        '        self._key = None\n',
+        '        self._key = None\n        self.mode = 0\n'
+        '        self.register_variable(Integer("mode", causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed))\n')
+    text = text.replace('sv.find("Real").set("unit", units[sv.get("name")])',
+                        'sv.find("Real") is not None and sv.find("Real").set("unit", units[sv.get("name")])')
+    fmu = variant(tmp_path, text, "TypedMotor")
+    _refused(scenario_file, "muscles.parameters.motor.mode: expected a scalar Real/Float64 parameter of TypedMotor.fmu, "
+             "got 'mode' of type Integer", muscles__chain={"motor": str(fmu), **CHAIN},
+             muscles__parameters={"motor": {"mode": 1}, "gearbox": {"N": 53}})
+
+
+def test_undeclared_dependencies_feed_through_and_the_loop_is_named(scenario_file, tmp_path):
+    """pythonfmu's own description declares no output dependencies: by the standard each output may
+    then feed every input through, and the motor-gearbox loop is refused with the way out."""
+    text = SOURCE.read_text().replace('            u.set("dependencies", index["V"] if name == "P_elec" else "")\n', "")
+    fmu = variant(tmp_path, text, "VagueMotor")
+    msg = _refused(scenario_file, "expected no algebraic loop", muscles__chain={"motor": str(fmu), **CHAIN})
+    assert "VagueMotor.fmu declares no output dependencies" in msg
