@@ -168,7 +168,7 @@ def worker(scenario, connect, key, worker_id, timeout) -> None:
 
 @cli.group()
 def fmus() -> None:
-    """The FMUs: build them from their C sources."""
+    """The FMUs: build them from their C sources; check one of your own."""
 
 
 @fmus.command("build")
@@ -179,6 +179,20 @@ def fmus_build(out) -> None:
 
     for p in fmus_pkg.build(Path(out) if out else None):
         click.echo(str(p))
+
+
+@fmus.command("check")
+@click.argument("fmu_file", type=click.Path(dir_okay=False))
+@click.option("--json", "json_out", type=click.Path(dir_okay=False), default=None, help="Also write the report as JSON.")
+def fmus_check(fmu_file, json_out) -> None:
+    """Validate an FMU, list its variables, step it once, and say where it fits in the muscle chain."""
+    from common.files import atomic_write_json
+    from cosim.fmu_check import check, report
+
+    r = check(fmu_file)
+    click.echo(report(r))
+    if json_out:
+        atomic_write_json(json_out, r)
 
 
 @cli.command()

@@ -140,3 +140,40 @@ def test_undeclared_dependencies_feed_through_and_the_loop_is_named(scenario_fil
     fmu = variant(tmp_path, text, "VagueMotor")
     msg = _refused(scenario_file, "expected no algebraic loop", muscles__chain={"motor": str(fmu), **CHAIN})
     assert "VagueMotor.fmu declares no output dependencies" in msg
+
+
+def _check_cli(monkeypatch, capsys, *args) -> tuple[int, str, str]:
+    from cosim.cli import main
+
+    monkeypatch.setattr("sys.argv", ["cosim", "fmus", "check", *map(str, args)])
+    code = 0
+    try:
+        main()
+    except SystemExit as e:
+        code = e.code
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_fmus_check_says_where_an_fmu_fits(motor_fmu, monkeypatch, capsys, tmp_path):
+    import json
+
+    import fmus
+
+    code, out, _ = _check_cli(monkeypatch, capsys, motor_fmu, "--json", tmp_path / "r.json")
+    assert code == 0 and "validation (fmpy): no problems" in out
+    assert "motor: fits, in place of DCMotor (inputs V, tau_load; outputs omega, theta)" in out
+    assert "gearbox: does not fit in place of Gearbox: missing input omega_m" in out
+    assert "  tau_load     input      continuous   Real  N.m" in out
+    r = json.loads((tmp_path / "r.json").read_text())
+    assert [f["fits"] for f in r["roles"]] == [True, False, False] and r["fmi_version"] == 2
+    code, out, _ = _check_cli(monkeypatch, capsys, fmus.fmu_path("Gearbox", version=3))
+    assert code == 0 and "gearbox: fits" in out and "motor: does not fit" in out and "FMI 3.0" in out
+
+
+def test_fmus_check_names_what_it_cannot_use(monkeypatch, capsys, tmp_path):
+    code, out, err = _check_cli(monkeypatch, capsys, ROOT / "tests" / "bad_scenarios" / "models" / "not_an_fmu.fmu")
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
+    assert "not_an_fmu.fmu: FMU: expected a usable co-simulation FMU" in err and "bad zip file" in err
+    code, _, err = _check_cli(monkeypatch, capsys, tmp_path / "missing.fmu")
+    assert code == 2 and "cannot be read" in err and "Traceback" not in err
