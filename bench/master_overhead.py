@@ -16,7 +16,10 @@ parameters, a fixed drive voltage and a fixed path length (speed 0), stepped at 
 The three Gauss-Seidel runs make identical calls, so their slot tables must be bit-identical at
 the end; the bench checks that.  libcosim's coupling differs, so its tensions are only reported.
 
-    python bench/master_overhead.py [--steps 2000] [--muscles 36] [--repeat 3] [--json out.json]
+`--motor FILE.fmu` puts an FMU of your own (e.g. the pythonfmu motor of examples/) in every
+muscle's motor place for all four, and adds the built-in chain, compiled, as the reference row.
+
+    python bench/master_overhead.py [--steps 2000] [--muscles 36] [--repeat 3] [--motor F.fmu] [--json out.json]
 """
 
 from __future__ import annotations
@@ -41,10 +44,16 @@ if str(ROOT) not in sys.path:
 import fmus  # noqa: E402
 from cosim.fmu_host import FmuHost  # noqa: E402
 from cosim.scenario import load_scenario  # noqa: E402
+from fmus.foreign import is_fmu_file  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "single_muscle.yaml"
 VOLTAGE = 6.0  # V, every muscle
 L0 = 0.30  # m, fixed path length
+
+
+def model_file(model: str) -> Path:
+    """The FMI 2.0 file of a chain element: a built-in model's, or the FMU file itself."""
+    return Path(model) if is_fmu_file(model) else fmus.fmu_path(model, version=2)
 
 
 def _names(M: int) -> list[str]:
@@ -87,7 +96,7 @@ def run_fmpy(sc, M: int, steps: int, host: FmuHost) -> tuple[float, np.ndarray]:
     insts: dict[str, list] = {}
     try:
         for e, model in w.elements.items():
-            path = fmus.fmu_path(model, version=2)
+            path = model_file(model)
             md = read_model_description(str(path))
             unz = extract(str(path), unzipdir=str(tmp / e))
             vr = {v.name: v.valueReference for v in md.modelVariables}
@@ -172,7 +181,7 @@ def osp_system_structure(host: FmuHost, M: int, fmu_dir: Path) -> str:
                     init[dv] = master[src]
             iv = "".join(f'<InitialValue variable={quoteattr(k)}><Real value="{float(v)!r}"/></InitialValue>'
                          for k, v in init.items())
-            sims.append(f'    <Simulator name="{m}_{e}" source={quoteattr((fmu_dir / (model + ".fmu")).as_uri())} '
+            sims.append(f'    <Simulator name="{m}_{e}" source={quoteattr((fmu_dir / model_file(model).name).as_uri())} '
                         f'stepSize="{h!r}"><InitialValues>{iv}</InitialValues></Simulator>')
         for (de, dv), (se, sv) in w.source.items():
             if se in ("drive", "body"):
@@ -199,7 +208,7 @@ def run_libcosim(host: FmuHost, M: int, steps: int) -> tuple[float | None, dict]
     tmp = Path(tempfile.mkdtemp(prefix="bench-osp-"))
     try:
         for model in host.wiring.elements.values():
-            shutil.copy2(fmus.fmu_path(model, version=2), tmp / (model + ".fmu"))
+            shutil.copy2(model_file(model), tmp / model_file(model).name)
         xml = tmp / "OspSystemStructure.xml"
         xml.write_text(osp_system_structure(host, M, tmp), encoding="utf-8")
         log_output_level(CosimLogLevel.ERROR)
@@ -238,11 +247,15 @@ def main(argv=None) -> int:
     ap.add_argument("--json", type=Path, default=None, help="write the figures to this file")
     ap.add_argument("--repeat", type=int, default=3, help="runs of each; the fastest counts (shared machines)")
     ap.add_argument("--skip", default="", help="comma list of runs to skip: fmpy,libcosim,python")
+    ap.add_argument("--motor", type=Path, default=None, help="an FMU file in every motor's place")
     a = ap.parse_args(argv)
     skip = set(filter(None, a.skip.split(",")))
     M, steps = a.muscles, a.steps
-    sc = load_scenario(SCENARIO)
+    builtin = sc = load_scenario(SCENARIO)
     fmus.build(versions=(2,))  # build outside the timings
+    if a.motor is not None:
+        chain = {**sc.muscles.chain, "motor": str(a.motor.resolve())}
+        sc = sc.model_copy(update={"muscles": sc.muscles.model_copy(update={"chain": chain})})
 
     res: dict = {"muscles": M, "instances": 3 * M, "steps": steps, "step_s": sc.step,
                  "machine": f"{platform.machine()} {platform.system()}, {os.cpu_count()} CPUs",
@@ -254,6 +267,9 @@ def main(argv=None) -> int:
     def best(runs):
         return min(runs, key=lambda r: r[0] if r[0] is not None else float("inf"))
 
+    res["motor"] = "DCMotor" if a.motor is None else a.motor.name
+    if a.motor is not None:
+        res["builtin_step_us"] = best([run_ours(builtin, M, steps, compiled=True) for _ in range(R)])[0] * us
     t_c, v_c, host = best([run_ours(sc, M, steps, compiled=True) for _ in range(R)])
     res["ours_step_us"] = t_c * us
     res["ours_python_step_us"] = None
@@ -278,12 +294,13 @@ def main(argv=None) -> int:
     res["checks"] = checks
     res["ours_tension_N"] = float(np.mean(v_c[host._to_body]))
 
-    rows = [("ours (compiled)", res["ours_step_us"], "", None),
+    rows = [("built-in chain, compiled", res["builtin_step_us"], "", None)] if a.motor is not None else []
+    rows += [("ours (compiled)", res["ours_step_us"], "", None),
             ("ours (python loop)", res["ours_python_step_us"], "python", None),
             ("fmpy FMU2Slave loop", res["fmpy_step_us"], "fmpy", res.get("fmpy_error")),
             ("libcosim (libcosimpy)", res["libcosim_step_us"], "libcosim", res.get("libcosim", {}).get("error"))]
-    print(f"{3 * M} FMU instances ({M} muscles x 3), {steps} steps of {sc.step * 1e3:g} ms, best of {R}, "
-          f"{res['machine']}")
+    print(f"{3 * M} FMU instances ({M} muscles x 3, motor {res['motor']}), {steps} steps of {sc.step * 1e3:g} ms, "
+          f"best of {R}, {res['machine']}")
     print(f"{'':24s} {'us/step':>10s} {'us/instance':>12s} {'x ours':>8s}")
     for name, v, key, error in rows:
         if v is None:
