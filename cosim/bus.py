@@ -6,8 +6,8 @@ Peer mode, scouting off, explicit endpoints: the master listens, hosts connect. 
   figures as JSON) · J + JSON (a request, e.g. a trial) · C (close) · P (ping).
 A reply is O + body, or E + UTF-8 error text. Everything but steps is a zenoh query on the
 participant's key, answered on the host's main thread. Steps, the hot path, are published on
-`<key>/step` and answered on `<key>/out` (O + int64 step + float64 values, or E + int64 step +
-text), by the host on zenoh's callback thread: a put/subscribe round trip costs about 2/3 of a
+`<key>/step` and answered on `<key>/out` (O + int64 step + float64 values, E + int64 step +
+text, or X + int64 step + text when an FMU ended the simulation: a clean end), by the host on zenoh's callback thread: a put/subscribe round trip costs about 2/3 of a
 query's here. A silent host is caught by a watchdog thread that ends the master's wait with a
 timeout mark (T + int64 step).
 Every reply says what it answers: a step's reply its step number, a query's reply the request
@@ -227,6 +227,10 @@ class Remote:
                     return np.frombuffer(body, dtype=np.float64, offset=1 + _STEP.size)
                 if op == b"E":
                     raise RunError(body[1 + _STEP.size:].decode("utf-8", "replace"))
+                if op == b"X":
+                    from fmus import FMUTerminated
+
+                    raise FMUTerminated(body[1 + _STEP.size:].decode("utf-8", "replace"))
                 if op == b"T":
                     raise self._gone(f"step {n}")
         finally:
@@ -286,7 +290,8 @@ def serve(participant: Participant, session: zenoh.Session, run_key: str, timeou
             try:
                 res = b"O" + _STEP.pack(n) + _step(participant, msg)[1]
             except Exception as e:  # reported to the master (for step n), which stops the run with it
-                res = b"E" + _STEP.pack(n) + str(e).encode("utf-8", "replace")
+                ended = type(e).__name__ == "FMUTerminated"  # an FMU ended the simulation: a clean end
+                res = (b"X" if ended else b"E") + _STEP.pack(n) + str(e).encode("utf-8", "replace")
             out.put(res)
 
     def on_query(q) -> None:

@@ -85,6 +85,8 @@ def run(scenario, out, seed, split, external, key, workers, resume, no_progress)
         return
     s = run_master(sc, Path(out), processes=_parts(split, "--split"), external=_parts(external, "--external") or [],
                    progress=not no_progress, run_key=key, log=lambda m: click.echo(m, err=True))
+    if s["status"] == "ended_by_fmu":  # a clean end an FMU asked for: one line naming it and the time
+        click.echo(f"{sc.name}: ended by {s['ended_by']['message']}", err=True)
     click.echo(f"{sc.name}: {s['steps']} steps, {s['sim_time_s']:.3f} s simulated in {s['wall_time_s']:.2f} s "
                f"(x{s['real_time_factor']:.1f} real time) -> {Path(out) / 'summary.json'}")
 

@@ -26,7 +26,7 @@ from cosim.wiring import check_wiring
 class FmuHost(Participant):
     name = "fmu"
 
-    def __init__(self, scenario, muscles: list[str], compiled: bool = True):
+    def __init__(self, scenario, muscles: list[str], compiled: bool = True, duration_s: float | None = None):
         self.sc = scenario
         self.compiled = bool(compiled)
         self._batch = None
@@ -38,6 +38,8 @@ class FmuHost(Participant):
         self.instances: dict[str, list] = {}
         self._made_with = None  # (FMI version, parameters) the instances were made with
         self.h = scenario.step
+        self.t0 = float(scenario.start_time)  # the FMUs' clock: t = t0 + n h
+        self.stop = self.t0 + (scenario.duration if duration_s is None else duration_s)
         self.n = 0
 
     # setup ---------------------------------------------------------------------------------------
@@ -72,7 +74,7 @@ class FmuHost(Participant):
             paths = {e: Path(model) if is_fmu_file(model) else fmus.fmu_path(model, version=version)
                      for e, model in self.wiring.elements.items()}  # an FMU file is the version it is
             for e in self.wiring.elements:
-                self.instances[e] = [fmus.Slave(paths[e], f"{m}.{e}", p)
+                self.instances[e] = [fmus.Slave(paths[e], f"{m}.{e}", p, start_time=self.t0, stop_time=self.stop)
                                      for m, p in zip(self.muscles, params[e])]
             self._compile()
             self._made_with = (version, params)
@@ -130,21 +132,29 @@ class FmuHost(Participant):
         vals[self.slot[("drive", "voltage")]] = inputs[:M]
         vals[self.slot[("body", "length")]] = inputs[M:2 * M]
         vals[self.slot[("body", "speed")]] = inputs[2 * M:3 * M]
-        t = n * self.h
+        t = self.t0 + n * self.h
         if self._batch is not None:
             self._batch.step(vals, t, self.h, self._values_addr)
             self.n = n + 1
             return np.concatenate([vals[self._to_body].ravel(), vals.ravel()])
         self._evaluate()
+        ended = None
         for e, insts in self.instances.items():
             in_vr, in_rows = self._state_writes[e]
             out_vr, out_rows = self._state_reads[e]
             for k, s in enumerate(insts):
                 s.set_real(in_vr, vals[in_rows, k])
-                s.do_step(t, self.h)
+                try:
+                    s.do_step(t, self.h)
+                except fmus.FMUTerminated as end:  # FMI 3.0: the step is complete; finish it, as batch.c does
+                    if s.fmi_version == 2:
+                        raise
+                    ended = ended or end
                 vals[out_rows, k] = s.get_real(out_vr)
         self._evaluate()
         self.n = n + 1
+        if ended is not None:
+            raise ended
         return np.concatenate([vals[self._to_body].ravel(), vals.ravel()])
 
     def close(self) -> None:

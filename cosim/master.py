@@ -8,6 +8,7 @@ Observers (the rerun log, the summary) see every step; nothing they wrote is los
 
 from __future__ import annotations
 
+import logging
 import socket
 import subprocess
 import sys
@@ -130,6 +131,7 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
     t_start = time.perf_counter()
     logger = None
     with ExitStack() as stack:
+        stack.enter_context(fmu_log(out_dir / "fmu.log"))
         try:
             endpoint = stack.enter_context(reserved_endpoint(scenario.bus.endpoint))
             body, fmu, muscles = make_participants(scenario, stack, processes, list(external), endpoint, run_key, log)
@@ -156,8 +158,15 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
             bar = _bar(N, scenario.name, progress)
             stack.callback(bar.close)
             t_loop = time.perf_counter()
+            from fmus import FMUTerminated
+
+            ended = None
             for n in range(N):
-                fmu_out = fmu.step(n, np.concatenate([volts[n], L, v]))
+                try:
+                    fmu_out = fmu.step(n, np.concatenate([volts[n], L, v]))
+                except FMUTerminated as e:  # an FMU ended the simulation: the run ends here, cleanly
+                    ended = e
+                    break
                 T = fmu_out[:M]
                 draw = logger is not None and (n + 1) % dec == 0
                 b = body.step(n, T, LOG_FLAG if draw else 0)
@@ -174,11 +183,14 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
                             o += 7 * B + 3 * P
                             drawing += (b[o:o + 3], b[o + 3:o + 6])
                     slot_vals = fmu_out[M:].reshape(S, M)
-                    logger.on_step((n + 1) * h, slot_vals, drawing, T)
+                    logger.on_step(scenario.start_time + (n + 1) * h, slot_vals, drawing, T)
                 if n % 50 == 0:
                     bar.update(min(50, N - n))
             summary["metrics"] = body.finish()
-            summary["status"] = "completed"
+            summary["status"] = "completed" if ended is None else "ended_by_fmu"
+            if ended is not None:
+                summary["ended_by"] = {"fmu": ended.instance, "model": ended.model, "time_s": ended.time,
+                                       "message": str(ended)}
             summary["loop_wall_time_s"] = time.perf_counter() - t_loop
         except KeyboardInterrupt as e:
             summary["status"] = "terminated" if type(e).__name__ == "Terminated" else "interrupted"
@@ -209,6 +221,23 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
                 summary["rrd"] = "run.rrd"
             write_json(out_dir / "summary.json", summary)
     return summary
+
+
+@contextmanager
+def fmu_log(path: Path):
+    """The FMUs' own log messages of this process (fmus.slave.LOG) into the run's `fmu.log`, one line
+    each: the instance's time, instance, category and status; the file appears only if one logs."""
+    from fmus.slave import LOG
+
+    h = logging.FileHandler(path, delay=True, encoding="utf-8")
+    h.setFormatter(logging.Formatter("t=%(fmu_time).6f s %(fmu_instance)s [%(fmu_category)s] %(fmu_status)s: %(message)s"))
+    LOG.addHandler(h)
+    LOG.setLevel(logging.DEBUG)
+    try:
+        yield
+    finally:
+        LOG.removeHandler(h)
+        h.close()
 
 
 def _bar(total: int, name: str, enabled: bool):

@@ -207,6 +207,7 @@ class Scenario(Strict):
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_\-]+$")
     step: Positive = 0.003
     duration: Positive
+    start_time: Annotated[float, Field(allow_inf_nan=False)] = 0.0  # s: the FMUs' start; they stop at start_time + duration
     seed: Annotated[int, Field(ge=0)] = 0
     body: BodySpec
     muscles: MuscleSpec = Field(default_factory=MuscleSpec)

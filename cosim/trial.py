@@ -39,7 +39,7 @@ class TrialRunner:
         self.body = self.host.body
         info = self.host.init({})
         self.muscles = info["muscles"]
-        self.fmu = FmuHost(self.sc, self.muscles)
+        self.fmu = FmuHost(self.sc, self.muscles, duration_s=self.cfg.trial_max_s)
 
     def run(self, target, action) -> dict:
         """Play `action` (learner.action.Action) at `target` (3,); a JSON-friendly result."""

@@ -28,6 +28,7 @@ from .slave import Slave
 
 SOURCE = SRC_DIR / "batch.c"
 _FUNCS = {0: "SetReal", 1: "GetReal", 2: "DoStep"}
+ENDED = 16  # batch.c's BATCH_ENDED
 _FUNCS3 = {0: "SetFloat64", 1: "GetFloat64", 2: "DoStep"}
 
 
@@ -157,4 +158,9 @@ class BatchStepper:
         s = self.flat[err.instance]
         s._time = err.time
         names = _FUNCS if s.fmi_version == 2 else _FUNCS3
+        if err.status == ENDED:  # an FMI 3.0 terminateSimulation, after a complete step
+            s._term.value = True
+            raise s._ended("fmi3DoStep", 0)
+        if err.status == 2 and err.function == 2 and s.terminated():  # FMI 2.0 Discard + fmi2Terminated
+            raise s._ended("fmi2DoStep", 2)
         raise s._error(s._fn(names[err.function]), err.status)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import atexit
 import ctypes
+import logging
 import os
 import shutil
 import sys
@@ -72,6 +73,15 @@ class FMUError(RuntimeError):
                                  self.time, self.status, self.path))
 
 
+class FMUTerminated(FMUError):
+    """The FMU ended the simulation (FMI 2: doStep returned Discard and fmi2Terminated is true;
+    FMI 3: doStep set terminateSimulation). Not a fault: the run ends cleanly at ``time``."""
+
+    def __reduce__(self):
+        return (_rebuild_terminated, (self.message, self.instance, self.model, self.function,
+                                      self.time, self.status, self.path))
+
+
 class FMUVariableError(FMUError, KeyError):
     """A variable asked for by name is not in the FMU's modelDescription (a KeyError too)."""
 
@@ -82,6 +92,11 @@ class FMUVariableError(FMUError, KeyError):
 def _rebuild_error(message, instance, model, function, time, status, path):
     return FMUError(message, instance=instance, model=model, function=function, time=time,
                     status=status, path=path)
+
+
+def _rebuild_terminated(message, instance, model, function, time, status, path):
+    return FMUTerminated(message, instance=instance, model=model, function=function, time=time,
+                         status=status, path=path)
 
 
 # ------------------------------------------------------------------ unpacking and loading
@@ -193,6 +208,23 @@ _FREE = ctypes.cast(_libc.free, c_void_p).value
 _U32P = POINTER(c_uint32)
 _DBLP = POINTER(c_double)
 
+# FMI type -> (numpy dtype of one value, or None for text and bytes; the get/set function suffix)
+_TYPES = {
+    2: {"Real": (np.float64, "Real"), "Integer": (np.int32, "Integer"), "Enumeration": (np.int32, "Integer"),
+        "Boolean": (np.int32, "Boolean"), "String": (None, "String")},
+    3: {"Float64": (np.float64, "Float64"), "Float32": (np.float32, "Float32"), "Int8": (np.int8, "Int8"),
+        "UInt8": (np.uint8, "UInt8"), "Int16": (np.int16, "Int16"), "UInt16": (np.uint16, "UInt16"),
+        "Int32": (np.int32, "Int32"), "UInt32": (np.uint32, "UInt32"), "Int64": (np.int64, "Int64"),
+        "UInt64": (np.uint64, "UInt64"), "Enumeration": (np.int64, "Int64"), "Boolean": (np.bool_, "Boolean"),
+        "String": (None, "String"), "Binary": (None, "Binary")},
+}
+_SETTABLE = ("input", "parameter", "structuralParameter")
+_FMI2_LAST_SUCCESSFUL_TIME, _FMI2_TERMINATED = 2, 3  # fmi2StatusKind
+_LEVELS = {0: logging.INFO, 1: logging.WARNING, 2: logging.WARNING, 3: logging.ERROR, 4: logging.CRITICAL,
+           5: logging.INFO}
+LOG = logging.getLogger("cosim.fmu")  # every instance's own log: instance, category, status, message
+LOG.addHandler(logging.NullHandler())
+
 
 def _bind(lib: ctypes.CDLL, name: str, restype, argtypes):
     try:
@@ -212,16 +244,28 @@ class Slave:
 
     ``Slave(fmu_path, instance_name, params)`` unpacks the FMU (once per file per process),
     loads its binary, instantiates it, sets ``params`` (name -> value; parameters or input
-    start values) and initializes it (start time 0).
+    start values, structural parameters in FMI 3's configuration mode) and initializes it at
+    ``start_time`` (``stop_time``, when given, is passed on as defined). ``set_real`` /
+    ``get_real`` move float64 scalars by value reference (the hot path); ``get`` / ``set`` move
+    any variable by name: every FMI 2 and FMI 3 type, FMI 3 arrays in buffers sized from their
+    ``<Dimension>`` (structural parameters included). Setting a ``fixed`` parameter after
+    initialization, a constant, or an output is an FMUError. The FMU's log goes to the logger
+    ``cosim.fmu`` (instance, category, status) and into the message of any FMUError.
     """
 
     def __init__(self, fmu_path: str | os.PathLike, instance_name: str,
-                 params: Mapping[str, float] | None = None):
+                 params: Mapping[str, float] | None = None, start_time: float = 0.0,
+                 stop_time: float | None = None):
+        from .foreign import describe_file
+
         self.fmu_path = Path(fmu_path)
         self._name = str(instance_name)
         self._params = dict(params or {})
         self._inst = None
-        self._time = 0.0
+        self.start_time = float(start_time)
+        self.stop_time = None if stop_time is None else float(stop_time)
+        self._time = self.start_time
+        self._initialized = False
         self._log: deque[tuple[int, str]] = deque(maxlen=64)
         self._nlog = 0
         self._reported = 0
@@ -232,17 +276,23 @@ class Slave:
         self.fmi_version = 2 if md.fmiVersion.startswith("2") else 3
         self._lib = _load_library(self.fmu_path, root, md)
         self._root = root
+        self._info = describe_file(self.fmu_path)
         self._vars: dict[str, tuple[int, str, str | None]] = {}
-        for v in md.modelVariables:
-            if v.type in ("Real", "Float64"):
-                self._vars[v.name] = (int(v.valueReference), v.causality, v.unit)
+        for name, d in self._info.items():
+            if d["type"] in ("Real", "Float64") and not d["shape"]:
+                self._vars[name] = (d["vr"], d["causality"], d["unit"])
+        self._fixed_vrs = np.array(sorted(d["vr"] for d in self._info.values() if d["type"] in ("Real", "Float64")
+                                          and d["causality"] in _SETTABLE[1:] and d["variability"] == "fixed"),
+                                   dtype=np.uint32)
+        self._structural = {d["vr"]: d["start"] for d in self._info.values() if d["causality"] == "structuralParameter"}
+        self._typed: dict[tuple[str, bool], object] = {}
         # preallocated transfer buffers, large enough for every variable once
         self._nbuf = len(self._vars) + 1
         self._vbuf = np.zeros(self._nbuf)
         self._obuf = np.zeros(self._nbuf)
         self._vbuf_addr = self._vbuf.ctypes.data
         self._obuf_addr = self._obuf.ctypes.data
-        self._vr_cache: dict[int, tuple[np.ndarray, int, int]] = {}
+        self._vr_cache: dict[int, tuple[np.ndarray, int, int, bool]] = {}
         self._vr_keep = None
         self._bind_functions()
         self._instantiate()
@@ -277,6 +327,8 @@ class Slave:
             self._f_get = _bind(lib, "fmi2GetReal", c_int, [c_void_p, c_void_p, c_size_t, c_void_p])
             self._f_set = _bind(lib, "fmi2SetReal", c_int, [c_void_p, c_void_p, c_size_t, c_void_p])
             self._f_step = _bind(lib, "fmi2DoStep", c_int, [c_void_p, c_double, c_double, c_int])
+            self._f_bstatus = _bind(lib, "fmi2GetBooleanStatus", c_int, [c_void_p, c_int, POINTER(c_int)])
+            self._f_rstatus = _bind(lib, "fmi2GetRealStatus", c_int, [c_void_p, c_int, POINTER(c_double)])
         else:
             self._f_inst = _bind(lib, "fmi3InstantiateCoSimulation", c_void_p,
                                  [c_char_p, c_char_p, c_char_p, c_bool, c_bool, c_bool, c_bool,
@@ -290,6 +342,8 @@ class Slave:
             self._f_step = _bind(lib, "fmi3DoStep", c_int,
                                  [c_void_p, c_double, c_double, c_bool, c_void_p, c_void_p,
                                   c_void_p, c_void_p])
+            self._f_config = _bind(lib, "fmi3EnterConfigurationMode", c_int, [c_void_p])
+            self._f_end_config = _bind(lib, "fmi3ExitConfigurationMode", c_int, [c_void_p])
             self._evt, self._term, self._early = c_bool(), c_bool(), c_bool()
             self._last = c_double()
             self._step_refs = (byref(self._evt), byref(self._term), byref(self._early),
@@ -299,17 +353,21 @@ class Slave:
         self._f_reset = _bind(lib, p + "Reset", c_int, [c_void_p])
         self._f_free = _bind(lib, p + "FreeInstance", None, [c_void_p])
 
-    def _on_log(self, status: int, message: bytes | None) -> None:
+    def _on_log(self, status: int, category: bytes | None, message: bytes | None) -> None:
         self._nlog += 1
         text = (message or b"").decode("utf-8", "replace")
+        cat = (category or b"").decode("utf-8", "replace")
         self._log.append((self._nlog, f"[{STATUS_NAMES.get(status, status)}] {text}"
                           if status not in (3, 4) else text))
+        LOG.log(_LEVELS.get(status, logging.INFO), text, extra={
+            "fmu_instance": self._name, "fmu_category": cat, "fmu_status": STATUS_NAMES.get(status, status),
+            "fmu_time": self._time})
 
     def _instantiate(self) -> None:
         name = self._name.encode()
         if self.fmi_version == 2:
             def log2(env, inst, status, category, message):
-                self._on_log(status, message)
+                self._on_log(status, category, message)
             self._logger = _fmi2Logger(log2)
             self._callbacks = _fmi2Callbacks(self._logger, _CALLOC, _FREE, None, None)
             uri = (self._root / "resources").as_uri().encode()
@@ -318,7 +376,7 @@ class Slave:
             fn = "fmi2Instantiate"
         else:
             def log3(env, status, category, message):
-                self._on_log(status, message)
+                self._on_log(status, category, message)
             self._logger = _fmi3Logger(log3)
             res = (str(self._root / "resources") + os.sep).encode()
             inst = self._f_inst(name, self._md.instantiationToken.encode(), res, False, False,
@@ -332,28 +390,40 @@ class Slave:
         if not self._params:
             return
         names = list(self._params)
-        bad = [n for n in names if n not in self._vars
-               or self._vars[n][1] not in ("parameter", "input")]
+        bad = [n for n in names if n not in self._info or self._info[n]["causality"] not in _SETTABLE]
         if bad:
-            known = sorted(n for n, (_, c, _) in self._vars.items() if c == "parameter")
+            known = sorted(n for n, d in self._info.items() if d["causality"] in _SETTABLE[1:])
             raise FMUError(f"no parameter or input named {', '.join(map(repr, bad))}; "
                            f"parameters are {', '.join(known)}",
                            instance=self._name, model=self.model_name, function="set parameters")
-        self.set_real(self.vrs(names), np.array([float(self._params[n]) for n in names]))
+        structural = [n for n in names if self._info[n]["causality"] == "structuralParameter"]
+        if structural:
+            self._check(self._f_config(self._inst), "fmi3EnterConfigurationMode")
+            for n in structural:
+                self.set(n, self._params[n])
+            self._check(self._f_end_config(self._inst), "fmi3ExitConfigurationMode")
+        real = [n for n in names if n in self._vars]
+        if real:
+            self.set_real(self.vrs(real), np.array([float(self._params[n]) for n in real]))
+        for n in names:
+            if n not in real and n not in structural:
+                self.set(n, self._params[n])
 
     def _enter_initialization(self) -> None:
         inst = self._inst
+        stop = self.stop_time is not None
+        t0, t1 = self.start_time, self.stop_time or 0.0
         if self.fmi_version == 2:
-            self._check(self._f_setup(inst, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")
+            self._check(self._f_setup(inst, 0, 0.0, t0, int(stop), t1), "fmi2SetupExperiment")
             self._check(self._f_enter(inst), "fmi2EnterInitializationMode")
         else:
-            self._check(self._f_enter(inst, False, 0.0, 0.0, False, 0.0),
-                        "fmi3EnterInitializationMode")
+            self._check(self._f_enter(inst, False, 0.0, t0, stop, t1), "fmi3EnterInitializationMode")
 
     def _initialize(self) -> None:
         self._enter_initialization()
         self._check(self._f_exit(self._inst), self._fn("ExitInitializationMode"))
-        self._time = 0.0
+        self._time = self.start_time
+        self._initialized = True
 
     def _check_description(self) -> None:
         """Once, before the parameters: in initialization mode the binary must know every real
@@ -437,28 +507,37 @@ class Slave:
         a.flags.writeable = False
         return a
 
-    def _vr_address(self, vrs) -> tuple[int, int]:
-        """(address, length) of a uint32 value-reference array.  Arrays made by vrs() and
-        reused are looked up by identity (kept alive in the cache, so ids stay unique)."""
+    def _vr_address(self, vrs) -> tuple[int, int, bool]:
+        """(address, length, has a fixed parameter) of a uint32 value-reference array. Arrays made
+        by vrs() and reused are looked up by identity (kept alive in the cache, so ids stay unique)."""
         hit = self._vr_cache.get(id(vrs))
         if hit is not None and hit[0] is vrs:
-            return hit[1], hit[2]
+            return hit[1], hit[2], hit[3]
         arr = np.ascontiguousarray(vrs, dtype=np.uint32)
         if arr.ndim != 1:
             arr = arr.ravel()
+        fixed = bool(self._fixed_vrs.size and np.isin(arr, self._fixed_vrs).any())
         if arr is vrs and not arr.flags.writeable:
             if len(self._vr_cache) > 256:
                 self._vr_cache.clear()
-            self._vr_cache[id(vrs)] = (vrs, arr.ctypes.data, arr.size)
+            self._vr_cache[id(vrs)] = (vrs, arr.ctypes.data, arr.size, fixed)
         else:
             self._vr_keep = arr  # alive during the call
-        return arr.ctypes.data, arr.size
+        return arr.ctypes.data, arr.size, fixed
+
+    def _refuse_fixed(self, vrs) -> None:
+        names = [n for n, (vr, _, _) in self._vars.items() if vr in set(np.asarray(vrs).tolist()) and vr in self._fixed_vrs]
+        raise FMUError(f"parameter {', '.join(names)} is fixed: it can only be set before initialization",
+                       instance=self._name, model=self.model_name, function=self._fn("SetReal" if self.fmi_version == 2 else "SetFloat64"),
+                       time=self._time)
 
     def set_real(self, vrs, values) -> None:
         """Set real variables (inputs; parameters only before initialization ends).
         ``values`` is anything numpy converts to float64 of the same length (a scalar is
         broadcast)."""
-        addr, n = self._vr_address(vrs)
+        addr, n, fixed = self._vr_address(vrs)
+        if fixed and self._initialized:
+            self._refuse_fixed(vrs)
         if n <= self._nbuf:
             try:
                 self._vbuf[:n] = values
@@ -480,7 +559,7 @@ class Slave:
 
     def get_real(self, vrs) -> np.ndarray:
         """Values of real variables, as a new float64 array."""
-        addr, n = self._vr_address(vrs)
+        addr, n, _ = self._vr_address(vrs)
         if n <= self._nbuf:
             out = None
             oaddr = self._obuf_addr
@@ -495,23 +574,173 @@ class Slave:
             self._check(st, self._fn("GetReal" if self.fmi_version == 2 else "GetFloat64"))
         return self._obuf[:n].copy() if out is None else out
 
+    # ---- any variable, by name ----
+
+    def info(self, name: str) -> dict:
+        """What the modelDescription says of a variable (fmus.foreign.describe_file's entry)."""
+        try:
+            return dict(self._info[name])
+        except KeyError:
+            raise FMUVariableError(f"FMU file {self.fmu_path}: {self.model_name} has no variable {name!r} in its "
+                                   f"modelDescription.xml; it has {', '.join(self._info)}",
+                                   model=self.model_name, path=self.fmu_path) from None
+
+    def shape(self, name: str) -> tuple[int, ...]:
+        """A variable's shape now: () for a scalar; an array's extents, from fixed sizes and the
+        structural parameters' current values."""
+        d = self.info(name)
+        if not d["shape"]:
+            return ()
+        out = []
+        for dim in self._md_variable(name).dimensions:
+            ref = getattr(dim, "valueReference", None)
+            out.append(int(dim.start) if dim.start not in (None, "") else int(self._structural[int(ref)]))
+        return tuple(out)
+
+    def _md_variable(self, name: str):
+        return next(v for v in self._md.modelVariables if v.name == name)
+
+    def _typed_fn(self, suffix: str, get: bool):
+        key = (suffix, get)
+        f = self._typed.get(key)
+        if f is None:
+            p = "fmi2" if self.fmi_version == 2 else "fmi3"
+            name = f"{p}{'Get' if get else 'Set'}{suffix}"
+            if suffix == "Binary":
+                args = [c_void_p, c_void_p, c_size_t, c_void_p, c_void_p, c_size_t]
+            else:
+                args = [c_void_p, c_void_p, c_size_t, c_void_p] + ([c_size_t] if self.fmi_version == 3 else [])
+            f = _bind(self._lib, name, c_int, args)
+            if f is None:
+                raise FMUError(f"the binary does not export {name}", instance=self._name, model=self.model_name,
+                               function=name)
+            self._typed[key] = (f, name)
+        return self._typed[key]
+
+    def _kind(self, name: str) -> tuple[dict, object, str]:
+        d = self.info(name)
+        try:
+            dtype, suffix = _TYPES[self.fmi_version][d["type"]]
+        except KeyError:
+            raise FMUError(f"variable {name!r} is of type {d['type']}, which cannot be read or set",
+                           instance=self._name, model=self.model_name, function="get/set") from None
+        return d, dtype, suffix
+
+    def get(self, name: str):
+        """A variable's value: a Python scalar (float, int, bool, str or bytes), or an array
+        (numpy, of the FMI type's dtype; a list for strings and bytes) of its current shape."""
+        self._require_open()
+        d, dtype, suffix = self._kind(name)
+        shape = self.shape(name)
+        n = int(np.prod(shape)) if shape else 1
+        vr = np.array([d["vr"]], dtype=np.uint32)
+        f, fname = self._typed_fn(suffix, True)
+        tail = (n,) if self.fmi_version == 3 else ()
+        if suffix == "String":
+            buf = (c_char_p * n)()
+            st = f(self._inst, vr.ctypes.data, 1, buf, *tail)
+            vals = [(b or b"").decode("utf-8", "replace") for b in buf]
+        elif suffix == "Binary":
+            sizes, ptrs = (c_size_t * n)(), (c_void_p * n)()
+            st = f(self._inst, vr.ctypes.data, 1, sizes, ptrs, n)
+            vals = [ctypes.string_at(p, k) if p else b"" for p, k in zip(ptrs, sizes)]
+        else:
+            vals = np.zeros(n, dtype=dtype)
+            st = f(self._inst, vr.ctypes.data, 1, vals.ctypes.data, *tail)
+        self._check(st, fname)
+        if suffix == "Boolean":
+            vals = vals.astype(bool)
+        if shape:
+            return np.asarray(vals).reshape(shape) if dtype is not None else vals
+        v = vals[0]
+        return v.item() if hasattr(v, "item") else v
+
+    def set(self, name: str, value) -> None:
+        """Set a variable by name (an input, or a parameter: fixed ones only before initialization
+        ends; structural ones in configuration mode), any type, scalar or array of its shape."""
+        self._require_open()
+        d, dtype, suffix = self._kind(name)
+        why = None
+        if d["causality"] not in _SETTABLE:
+            why = f"is {'an' if d['causality'][0] in 'aeiou' else 'a'} {d['causality']}: it cannot be set"
+        elif d["variability"] == "constant":
+            why = "is a constant: it cannot be set"
+        elif self._initialized and d["variability"] == "fixed" and d["causality"] != "input":
+            why = "is fixed: it can only be set before initialization"
+        if why:
+            raise FMUError(f"{d['causality']} {name!r} {why}", instance=self._name, model=self.model_name,
+                           function=f"set {name}", time=self._time)
+        shape = self.shape(name)
+        n = int(np.prod(shape)) if shape else 1
+        vr = np.array([d["vr"]], dtype=np.uint32)
+        f, fname = self._typed_fn(suffix, False)
+        tail = (n,) if self.fmi_version == 3 else ()
+        items = list(np.ravel(np.asarray(value, dtype=object))) if suffix in ("String", "Binary") else None
+        if items is not None and len(items) != n or items is None and np.size(value) != n:
+            raise ValueError(f"set {name}: expected {n} value(s) for shape {shape or '()'}, got {np.size(value)}")
+        if suffix == "String":
+            buf = (c_char_p * n)(*[str(x).encode("utf-8") for x in items])
+            st = f(self._inst, vr.ctypes.data, 1, buf, *tail)
+        elif suffix == "Binary":
+            data = [bytes(x) for x in items]
+            sizes, ptrs = (c_size_t * n)(*map(len, data)), (c_char_p * n)(*data)
+            st = f(self._inst, vr.ctypes.data, 1, sizes, ptrs, n)
+        else:
+            vals = np.ascontiguousarray(np.ravel(value), dtype=dtype)
+            st = f(self._inst, vr.ctypes.data, 1, vals.ctypes.data, *tail)
+        self._check(st, fname)
+        if d["causality"] == "structuralParameter":
+            self._structural[d["vr"]] = int(np.ravel(value)[0])
+
+    # ---- stepping ----
+
     def do_step(self, t: float, h: float) -> None:
+        """One communication step from t to t + h. An FMU that ends the simulation raises
+        FMUTerminated (FMI 2: Discard with fmi2Terminated; FMI 3: terminateSimulation)."""
         if self.fmi_version == 2:
             st = self._f_step(self._inst, t, h, 1)
         else:
             st = self._f_step(self._inst, t, h, True, *self._step_refs)
         if st > 1:
             self._time = t
+            if st == 2 and self.terminated():
+                raise self._ended(self._fn("DoStep"), st)
             raise self._error(self._fn("DoStep"), st)
         self._time = t + h
+        if self.fmi_version == 3 and self._term.value:
+            raise self._ended("fmi3DoStep", st)
+
+    def terminated(self) -> bool:
+        """FMI 2: the FMU says, after a Discard, that it ended the simulation (fmi2Terminated);
+        then its time is the last successful one. FMI 3: doStep's terminateSimulation was set."""
+        if self.fmi_version == 3:
+            return bool(self._term.value)
+        if self._f_bstatus is None:
+            return False
+        flag = c_int(0)
+        if self._f_bstatus(self._inst, _FMI2_TERMINATED, byref(flag)) > 1 or not flag.value:
+            return False
+        last = c_double(self._time)
+        if self._f_rstatus is not None and self._f_rstatus(self._inst, _FMI2_LAST_SUCCESSFUL_TIME, byref(last)) <= 1:
+            self._time = last.value
+        return True
+
+    def _ended(self, function: str, status: int) -> "FMUTerminated":
+        e = self._error(function, status, "the FMU ended the simulation")
+        return FMUTerminated(e.message, instance=e.instance, model=e.model, function=function, time=self._time,
+                             status=status)
 
     def reset(self) -> None:
         """fmiReset, re-apply the parameters given at construction, initialize again."""
         self._require_open()
         self._check(self._f_reset(self._inst), self._fn("Reset"))
-        self._time = 0.0
+        self._time = self.start_time
+        self._initialized = False
+        self._structural = {d["vr"]: d["start"] for d in self._info.values() if d["causality"] == "structuralParameter"}
         self._apply_params()
         self._initialize()
+        if self.fmi_version == 3:
+            self._term.value = False
 
     def close(self) -> None:
         """Terminate and free the instance (idempotent)."""

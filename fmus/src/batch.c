@@ -16,7 +16,9 @@
  *
  * Any status > Warning stops the step: batch_step returns it and fills *err with the instance,
  * the function (BATCH_SET / BATCH_GET / BATCH_STEP) and the communication point the instance was
- * at, so Python raises the same FMUError as the Python loop.
+ * at, so Python raises the same FMUError as the Python loop (or FMUTerminated, for an FMI 2.0
+ * Discard with fmi2Terminated). An FMI 3.0 instance that sets terminateSimulation lets the step
+ * finish for every instance; then batch_step returns BATCH_ENDED with that instance in *err.
  */
 
 #include <stdbool.h>
@@ -30,7 +32,8 @@
 #endif
 
 #define BATCH_MAX_VARS 256
-#define BATCH_ABI 1
+#define BATCH_ABI 2
+#define BATCH_ENDED 16 /* not an FMI status: an FMI 3 instance set terminateSimulation (the step is complete) */
 
 enum { BATCH_SET = 0, BATCH_GET = 1, BATCH_STEP = 2 };
 
@@ -78,11 +81,13 @@ static int get_real(const batch_plan *p, int i, const uint32_t *vr, size_t n, do
     return ((get3_t)p->f_get[i])(p->comp[i], vr, n, v, n);
 }
 
-static int do_step(const batch_plan *p, int i, double t, double h) {
+static int do_step(const batch_plan *p, int i, double t, double h, bool *ended) {
     if (p->version[i] == 2) return ((step2_t)p->f_step[i])(p->comp[i], t, h, 1);
     bool evt = false, term = false, early = false;
     double last = 0.0;
-    return ((step3_t)p->f_step[i])(p->comp[i], t, h, true, &evt, &term, &early, &last);
+    int st = ((step3_t)p->f_step[i])(p->comp[i], t, h, true, &evt, &term, &early, &last);
+    if (term) *ended = true;
+    return st;
 }
 
 static int fail(batch_error *err, int i, int function, int status, double time) {
@@ -135,17 +140,20 @@ BATCH_EXPORT int batch_evaluate(const batch_plan *p, double *values, double time
 /* The whole step from t to t + h (the inputs already in their slots). */
 BATCH_EXPORT int batch_step(const batch_plan *p, double *values, double t, double h, batch_error *err) {
     const int M = p->n_cols;
-    int st = batch_evaluate(p, values, t, err);
+    int st = batch_evaluate(p, values, t, err), ended_by = -1;
     if (st > 1) return st;
     for (int e = 0; e < p->n_elem; e++) {
         const int32_t *in = p->s_in + 2 * e, *out = p->s_out + 2 * e;
         for (int k = 0; k < M; k++) {
             const int i = e * M + k;
+            bool ended = false;
             /* Slave.set_real is called even with no inputs in the Python loop */
             if ((st = put(p, i, k, in, values)) > 1) return fail(err, i, BATCH_SET, st, t);
-            if ((st = do_step(p, i, t, h)) > 1) return fail(err, i, BATCH_STEP, st, t);
+            if ((st = do_step(p, i, t, h, &ended)) > 1) return fail(err, i, BATCH_STEP, st, t);
+            if (ended && ended_by < 0) ended_by = i;
             if ((st = take(p, i, k, out, values)) > 1) return fail(err, i, BATCH_GET, st, t + h);
         }
     }
-    return batch_evaluate(p, values, t + h, err);
+    if ((st = batch_evaluate(p, values, t + h, err)) > 1) return st;
+    return ended_by >= 0 ? fail(err, ended_by, BATCH_STEP, BATCH_ENDED, t + h) : st;
 }

@@ -177,3 +177,46 @@ def test_fmus_check_names_what_it_cannot_use(monkeypatch, capsys, tmp_path):
     assert "not_an_fmu.fmu: FMU: expected a usable co-simulation FMU" in err and "bad zip file" in err
     code, _, err = _check_cli(monkeypatch, capsys, tmp_path / "missing.fmu")
     assert code == 2 and "cannot be read" in err and "Traceback" not in err
+
+
+def test_a_run_an_fmu_ends_stops_cleanly_with_one_line(scenario_file, tmp_path, monkeypatch, capsys):
+    """An FMU that ends the simulation at step 100 (the importer raises FMUTerminated: see
+    tests/fmus/test_foreign_importer.py): exit 0, one line naming it and the time, a summary and an
+    .rrd that hold the 100 steps, and the FMU's log in the run's fmu.log."""
+    import json
+    import logging
+
+    from cosim.cli import main
+    from cosim.fmu_host import FmuHost
+    from fmus import FMUTerminated
+    from fmus.slave import LOG
+    from tests.cosim.conftest import read_rrd
+
+    step = FmuHost.step
+
+    def ending(self, n, inputs, flags=0):
+        if n == 100:
+            LOG.warning("the motor is tired", extra={"fmu_instance": "flexor.motor", "fmu_category": "logEvents",
+                                                      "fmu_status": "Warning", "fmu_time": 0.3})
+            raise FMUTerminated("the motor is tired", instance="flexor.motor", model="DCMotor", function="fmi2DoStep", time=0.3)
+        return step(self, n, inputs, flags)
+
+    monkeypatch.setattr(FmuHost, "step", ending)
+    out = tmp_path / "out"
+    monkeypatch.setattr("sys.argv", ["cosim", "run", str(scenario_file("single_muscle")), "--out", str(out), "--no-progress"])
+    try:
+        main()
+        code = 0
+    except SystemExit as e:
+        code = e.code
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code in (0, None)
+    assert err == ["single_muscle: ended by FMU 'flexor.motor' (DCMotor) fmi2DoStep at t=0.3 s: the motor is tired"], err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "ended_by_fmu" and s["steps"] == 100 and s["sim_time_s"] == pytest.approx(0.3)
+    assert s["ended_by"] == {"fmu": "flexor.motor", "model": "DCMotor", "time_s": 0.3, "message": err[0].split("ended by ")[1]}
+    assert max(read_rrd(out / "run.rrd")["signals/T/flexor"]["times"]) == pytest.approx(0.3)
+    assert (out / "fmu.log").read_text() == "t=0.300000 s flexor.motor [logEvents] Warning: the motor is tired\n"
+    assert not LOG.handlers[1:]  # the run's handler is gone again
+    logging.getLogger("cosim.fmu").warning("after the run", extra={"fmu_instance": "x", "fmu_category": "", "fmu_status": "OK", "fmu_time": 0})
+    assert "after the run" not in (out / "fmu.log").read_text()
