@@ -58,13 +58,22 @@ def test_its_variables_come_from_its_own_model_description(motor_fmu):
     assert set(ours) - set(mine) == {"h_int"}  # it always steps exactly
 
 
+def cosim_cli(*args) -> subprocess.CompletedProcess:
+    """The CLI in a process of its own: a pythonfmu binary is never loaded into the test process
+    (it may crash its host at exit: a known pythonfmu problem with Python hosts, PythonFMU#213)."""
+    return subprocess.run([sys.executable, "-m", "cosim", *map(str, args)], capture_output=True, text=True, timeout=300)
+
+
 def test_single_muscle_with_the_foreign_motor_matches_the_builtin(motor_fmu, scenario_file, tmp_path):
     """Same equations, both stepped exactly: the arm's path agrees to 1e-9 rad and 1e-9 N (rounding
     in two matrix exponentials, carried through 1800 steps of the closed loop)."""
+    import json
+
     ours = run(load_scenario(scenario_file("single_muscle", name="ours.yaml")), tmp_path / "ours", progress=False)
-    theirs = run(load_scenario(scenario_file("single_muscle", name="theirs.yaml",
-                                             muscles__chain={"motor": str(motor_fmu), **CHAIN})),
-                 tmp_path / "theirs", progress=False)
+    sc = scenario_file("single_muscle", name="theirs.yaml", muscles__chain={"motor": str(motor_fmu), **CHAIN})
+    r = cosim_cli("run", sc, "--out", tmp_path / "theirs", "--no-progress")
+    assert r.returncode == 0, r.stderr
+    theirs = json.loads((tmp_path / "theirs" / "summary.json").read_text())
     assert theirs["status"] == ours["status"] == "completed" and theirs["steps"] == ours["steps"] == 1800
     for k in ("q_min", "q_max", "q_final"):
         assert np.allclose(theirs["joints"][k], ours["joints"][k], rtol=0, atol=1e-9), k
@@ -143,16 +152,8 @@ def test_undeclared_dependencies_feed_through_and_the_loop_is_named(scenario_fil
 
 
 def _check_cli(monkeypatch, capsys, *args) -> tuple[int, str, str]:
-    from cosim.cli import main
-
-    monkeypatch.setattr("sys.argv", ["cosim", "fmus", "check", *map(str, args)])
-    code = 0
-    try:
-        main()
-    except SystemExit as e:
-        code = e.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
+    r = cosim_cli("fmus", "check", *args)
+    return r.returncode, r.stdout, r.stderr
 
 
 def test_fmus_check_says_where_an_fmu_fits(motor_fmu, monkeypatch, capsys, tmp_path):
@@ -160,8 +161,9 @@ def test_fmus_check_says_where_an_fmu_fits(motor_fmu, monkeypatch, capsys, tmp_p
 
     import fmus
 
-    code, out, _ = _check_cli(monkeypatch, capsys, motor_fmu, "--json", tmp_path / "r.json")
-    assert code == 0 and "validation (fmpy): no problems" in out
+    code, out, err = _check_cli(monkeypatch, capsys, motor_fmu, "--json", tmp_path / "r.json")
+    assert code == 0, err
+    assert "validation (fmpy): no problems" in out
     assert "motor: fits, in place of DCMotor (inputs V, tau_load; outputs omega, theta)" in out
     assert "gearbox: does not fit in place of Gearbox: missing input omega_m" in out
     assert "  tau_load     input      continuous   Real  N.m" in out
