@@ -23,7 +23,7 @@ from typing import Callable
 import numpy as np
 
 from cosim.errors import InputError
-from learner.action import Action
+from learner.action import Action, vector_bounds
 from learner.config import LearnerConfig
 from learner.loop import Learner, TrialResult
 from learner.mirror import Mirror
@@ -183,11 +183,7 @@ class LearningSetup:
     # --- the flat action vector and the reward ---------------------------------------------------
     def action_bounds(self, n_motors: int | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(low, high) of every entry of the flat action vector (learner.action's layout)."""
-        c, n, k = self.cfg, n_motors or len(self.names), self.cfg.n_waypoints
-        e = c.open_interval_eps
-        lo = np.concatenate([np.full(n, -1 + e), [c.duration_min_s, c.gain_min], np.full(k, -1 + e), np.full(k, e)])
-        hi = np.concatenate([np.full(n, 1 - e), [c.duration_max_s, c.gain_max], np.full(k, 1 - e), np.full(k, 1 - e)])
-        return np.tile(lo, c.n_stages), np.tile(hi, c.n_stages)
+        return vector_bounds(self.cfg, n_motors or len(self.names))
 
     def score(self, result: TrialResult, mean_zonal: float | None = None) -> tuple[Reward, str]:
         """The reward and the outcome of a trial (failed: nothing, "none"), as the learner scores it."""

@@ -110,6 +110,14 @@ def stage_vector_size(n_motors: int, n_waypoints: int) -> int:
     return n_motors + 2 + 2 * n_waypoints
 
 
+def vector_bounds(cfg: LearnerConfig, n_motors: int) -> tuple[np.ndarray, np.ndarray]:
+    """(low, high) of every entry of the flat action vector, as the legalising clips them."""
+    k, e = cfg.n_waypoints, cfg.open_interval_eps
+    lo = np.concatenate([np.full(n_motors, -1 + e), [cfg.duration_min_s, cfg.gain_min], np.full(k, -1 + e), np.full(k, e)])
+    hi = np.concatenate([np.full(n_motors, 1 - e), [cfg.duration_max_s, cfg.gain_max], np.full(k, 1 - e), np.full(k, 1 - e)])
+    return np.tile(lo, cfg.n_stages), np.tile(hi, cfg.n_stages)
+
+
 @dataclass(frozen=True, eq=False)
 class Action:
     """A reaching movement: stages played one after the other (paper: reach, then slow/hold)."""

@@ -69,6 +69,15 @@ class LearnerConfig(BaseModel):
 
     # --- exploration --------------------------------------------------------------------------
     mutation_k: float = Field(0.05, ge=0, lt=1, description="Mutation scale k: each parameter x (1 + k n), n ~ N(0,1) clipped to [-1,1] (paper: k ~ 0.05).")
+    mutation: Literal["relative", "additive"] = Field(
+        "relative",
+        description=(
+            "Form of the creep (paper: 'Gaussian-based, s.d. 5 %', read as relative, x (1 + k n)). "
+            "'additive': x + k n (hi - lo) / 2, a step of k on the unit scale of each parameter's range: "
+            "a zero weight can grow and a weight can change sign (relative creep keeps every sign and "
+            "never grows a zero), the exploration random seeds would need. Measured: see bench/README.md."
+        ),
+    )
 
     # --- reward -------------------------------------------------------------------------------
     v_fast: float = Field(0.5, gt=0, description="Hand speed above which a strike counts as uniformly fast (paper: 0.5 m/s).")

@@ -1,5 +1,8 @@
 """Exploratory parameter creep (paper eq 12): every parameter x (1 + k n), n ~ N(0, 1) clipped to [-1, 1].
 
+`mutation: additive` (an option, not the paper's reading) moves each parameter by k n times half its
+legal range instead: a weight can then grow from zero or change sign, which relative creep never does.
+
 Multiplicative creep keeps signs (a weight never flips from winding to unwinding by mutation) and
 scales with each parameter's own size, so T, g, w and v all move by at most k of their value.
 The Generator is passed in so that a run is reproducible and resumable from its saved state.
@@ -9,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .action import Action
+from .action import Action, vector_bounds
 from .config import LearnerConfig
 
 
@@ -19,7 +22,13 @@ def mutation_factors(n: int, k: float, rng: np.random.Generator) -> np.ndarray:
 
 
 def mutate(action: Action, rng: np.random.Generator, cfg: LearnerConfig, k: float | None = None) -> Action:
-    """The action with each parameter scaled by its own factor, then brought back into range."""
+    """The action with each parameter scaled by its own factor (`mutation: relative`), or moved by
+    k times its half-range (`additive`), then brought back into range."""
     vec = action.to_vector()
-    vec = vec * mutation_factors(vec.size, cfg.mutation_k if k is None else k, rng)
+    k = cfg.mutation_k if k is None else k
+    if cfg.mutation == "additive":
+        lo, hi = vector_bounds(cfg, action.n_motors)
+        vec = vec + k * (hi - lo) / 2 * np.clip(rng.standard_normal(vec.size), -1.0, 1.0)
+    else:
+        vec = vec * mutation_factors(vec.size, k, rng)
     return Action.from_vector(vec, action.n_motors, action.n_stages, action.n_waypoints, cfg)

@@ -86,3 +86,16 @@ def test_mutation_keeps_values_legal():
             assert np.all((s.times > 0) & (s.times < 1)) and np.all(np.diff(s.times) >= 0)
             assert CFG.duration_min_s <= s.duration <= CFG.duration_max_s
             assert CFG.gain_min <= s.gain <= CFG.gain_max
+
+
+def test_additive_mutation_grows_zero_weights_and_flips_signs_relative_never_does():
+    st = Stage.make([0.0, 0.02], 1.0, 1.0, [0.5, 0.5, 0.5, 0.5], [0.2, 0.4, 0.6, 0.8], CFG)
+    a = Action((st, st))
+    add = CFG.model_copy(update={"mutation": "additive"})
+    rel_w = np.array([mutate(a, np.random.default_rng(s), CFG).stages[0].weights for s in range(200)])
+    add_w = np.array([mutate(a, np.random.default_rng(s), add).stages[0].weights for s in range(200)])
+    assert np.all(rel_w[:, 0] == 0.0) and np.all(rel_w[:, 1] > 0)  # x (1 + k n): zero stays, sign stays
+    assert np.all(np.abs(add_w[:, 0]) <= 0.05 + 1e-12) and np.abs(add_w[:, 0]).max() > 0.04  # a step of k on (-1, 1)
+    assert (add_w[:, 1] < 0).any()  # 0.02 - up to 0.05
+    d = np.array([mutate(a, np.random.default_rng(s), add).stages[0].duration for s in range(200)]) - 1.0
+    assert np.abs(d).max() <= 0.05 * (CFG.duration_max_s - CFG.duration_min_s) / 2 + 1e-12
