@@ -75,7 +75,10 @@ class LearnerConfig(BaseModel):
             "Form of the creep (paper: 'Gaussian-based, s.d. 5 %', read as relative, x (1 + k n)). "
             "'additive': x + k n (hi - lo) / 2, a step of k on the unit scale of each parameter's range: "
             "a zero weight can grow and a weight can change sign (relative creep keeps every sign and "
-            "never grows a zero), the exploration random seeds would need. Measured: see bench/README.md."
+            "never grows a zero). Measured (planar arm, 300 presentations, 4 seeds, bench/learning_study.py): "
+            "stage 1 -> 6 strike+touch 52 -> 68 % relative, 50 -> 64 % additive (touch 4 % -> 1 %); from "
+            "random seeds 0 % in every stage with either: the random co-activations never bring the hand "
+            "within the zonal radius, so no trial earns anything to select on, whatever the creep."
         ),
     )
 
