@@ -5,8 +5,8 @@
     dtheta/dt   = omega
 
 Inputs held over a communication step; the model is linear, so a step is exact,
-x(h) = exp(A h) x(0) + int_0^h exp(A s) ds B u, read off the matrix exponential of [A B; 0 0] h
-(scipy), as the C motor does. The same variable names, units and defaults as DCMotor, so it drops
+x(h) = exp(A h) x(0) + int_0^h exp(A s) ds B u, read off the matrix exponential of [A B; 0 0] h,
+computed as the C motor computes it (scaling and squaring of a Taylor series; numpy only). The same variable names, units and defaults as DCMotor, so it drops
 into the default chain. Build it with
 
     pythonfmu build -f examples/pythonfmu_motor/DCMotorPy.py -d examples/pythonfmu_motor
@@ -14,12 +14,27 @@ into the default chain. Build it with
 
 import numpy as np
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
-from scipy.linalg import expm
 
 PARAMETERS = {"R": (0.8, "Ohm"), "L": (1.2e-4, "H"), "k_t": (0.014, "N.m/A"), "k_e": (0.014, "V.s/rad"),
               "J": (4.0e-7, "kg.m2"), "b": (1.0e-6, "N.m.s/rad"),
               "i_start": (0.0, "A"), "omega_start": (0.0, "rad/s"), "theta_start": (0.0, "rad")}
 STATES = {"i": "A", "omega": "rad/s", "theta": "rad", "tau_em": "N.m"}  # outputs that feed nothing through
+
+
+def expm(X: np.ndarray) -> np.ndarray:
+    """exp(X): Taylor to degree 18 of X / 2^s with |X / 2^s| <= 1/2 (row-sum norm), squared s times."""
+    s = 0
+    norm = np.abs(X).sum(axis=1).max()
+    while norm > 0.5 and s < 60:
+        norm, s = norm / 2, s + 1
+    Y = X / 2.0**s
+    E = term = np.eye(len(X))
+    for n in range(1, 19):
+        term = term @ Y / n
+        E = E + term
+    for _ in range(s):
+        E = E @ E
+    return E
 
 
 class DCMotorPy(Fmi2Slave):

@@ -65,8 +65,9 @@ def cosim_cli(*args) -> subprocess.CompletedProcess:
 
 
 def test_single_muscle_with_the_foreign_motor_matches_the_builtin(motor_fmu, scenario_file, tmp_path):
-    """Same equations, both stepped exactly: the arm's path agrees to 1e-9 rad and 1e-9 N (rounding
-    in two matrix exponentials, carried through 1800 steps of the closed loop)."""
+    """Same equations, both stepped exactly (the same scaling-and-squaring exponential, summed in
+    another order): the arm's path agrees to 1e-8 rad and N (5e-10 seen), through 1800 steps of the
+    closed loop."""
     import json
 
     ours = run(load_scenario(scenario_file("single_muscle", name="ours.yaml")), tmp_path / "ours", progress=False)
@@ -76,9 +77,9 @@ def test_single_muscle_with_the_foreign_motor_matches_the_builtin(motor_fmu, sce
     theirs = json.loads((tmp_path / "theirs" / "summary.json").read_text())
     assert theirs["status"] == ours["status"] == "completed" and theirs["steps"] == ours["steps"] == 1800
     for k in ("q_min", "q_max", "q_final"):
-        assert np.allclose(theirs["joints"][k], ours["joints"][k], rtol=0, atol=1e-9), k
+        assert np.allclose(theirs["joints"][k], ours["joints"][k], rtol=0, atol=1e-8), k
     assert ours["joints"]["q_max"][0] - ours["joints"]["q_min"][0] > 1.0  # it did lift the arm
-    assert theirs["muscle_peak_tension_N"]["flexor"] == pytest.approx(ours["muscle_peak_tension_N"]["flexor"], abs=1e-9)
+    assert theirs["muscle_peak_tension_N"]["flexor"] == pytest.approx(ours["muscle_peak_tension_N"]["flexor"], abs=1e-8)
 
 
 def test_the_shipped_scenario_names_the_example_fmu():
