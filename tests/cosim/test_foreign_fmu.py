@@ -1,6 +1,6 @@
-"""A chain element that is an FMU file of another tool: the DC motor written with pythonfmu
-(examples/pythonfmu_motor, built here from the registry package), checked at load against its own
-modelDescription.xml and run in place of the built-in DCMotor."""
+"""A chain element that is an FMU file of another tool: the DC motor written with pythonfmu (FMI 2.0)
+and pythonfmu3 (FMI 3.0) (examples/pythonfmu_motor, built here from the registry packages), checked
+at load against its own modelDescription.xml and run in place of the built-in DCMotor."""
 
 from __future__ import annotations
 
@@ -16,13 +16,15 @@ from cosim.master import run
 from cosim.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
-SOURCE = ROOT / "examples" / "pythonfmu_motor" / "DCMotorPy.py"
+EXAMPLE = ROOT / "examples" / "pythonfmu_motor"
+SOURCE, SOURCE3, MODEL = EXAMPLE / "DCMotorPy.py", EXAMPLE / "DCMotorPy3.py", EXAMPLE / "dcmotor_model.py"
 CHAIN = {"gearbox": "Gearbox", "cable": "ElasticCable"}
 
 
-def build(source: Path, out: Path) -> Path:
+def build(source: Path, out: Path, tool: str = "pythonfmu") -> Path:
+    """The FMU of a motor script and the model file beside it (pythonfmu imports the script)."""
     out.mkdir(parents=True, exist_ok=True)
-    r = subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", str(source), "-d", str(out)],
+    r = subprocess.run([sys.executable, "-m", tool, "build", "-f", str(source), "-d", str(out), str(source.parent / MODEL.name)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stdout + r.stderr
     return out / (source.stem + ".fmu")
@@ -33,24 +35,32 @@ def motor_fmu(tmp_path_factory) -> Path:
     return build(SOURCE, tmp_path_factory.mktemp("pythonfmu"))
 
 
+@pytest.fixture(scope="module")
+def motor3_fmu(tmp_path_factory) -> Path:
+    return build(SOURCE3, tmp_path_factory.mktemp("pythonfmu3"), "pythonfmu3")
+
+
 def variant(tmp_path, source_text: str, name: str) -> Path:
     """A variant of the pythonfmu motor (its source edited), built into tmp_path."""
     src = tmp_path / f"{name}.py"
     src.write_text(source_text.replace("class DCMotorPy(", f"class {name}("))
+    (tmp_path / MODEL.name).write_text(MODEL.read_text())
     return build(src, tmp_path)
 
 
-def test_the_pythonfmu_motor_is_a_valid_fmu(motor_fmu):
+def test_the_pythonfmu_motors_are_valid_fmus(motor_fmu, motor3_fmu):
     from fmpy.validation import validate_fmu
 
-    assert validate_fmu(str(motor_fmu)) == []
+    assert validate_fmu(str(motor_fmu)) == [] and validate_fmu(str(motor3_fmu)) == []
 
 
-def test_its_variables_come_from_its_own_model_description(motor_fmu):
+@pytest.mark.parametrize("which", ["motor_fmu", "motor3_fmu"])
+def test_its_variables_come_from_its_own_model_description(which, request):
     from fmus import describe
     from fmus.foreign import describe_file
 
-    mine, ours = describe_file(motor_fmu), describe("DCMotor")
+    mine, ours = describe_file(request.getfixturevalue(which)), describe("DCMotor")
+    mine.pop("time", None)  # FMI 3.0's independent variable
     for name, d in mine.items():  # the same names, causalities, units and defaults as DCMotor's
         assert (d["causality"], d["unit"], d["start"]) == (ours[name]["causality"], ours[name]["unit"], ours[name]["start"])
         if d["causality"] == "output":
@@ -64,14 +74,16 @@ def cosim_cli(*args) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "cosim", *map(str, args)], capture_output=True, text=True, timeout=300)
 
 
-def test_single_muscle_with_the_foreign_motor_matches_the_builtin(motor_fmu, scenario_file, tmp_path):
+@pytest.mark.parametrize("which", ["motor_fmu", "motor3_fmu"])
+def test_single_muscle_with_the_foreign_motor_matches_the_builtin(which, request, scenario_file, tmp_path):
     """Same equations, both stepped exactly (the same scaling-and-squaring exponential, summed in
     another order): the arm's path agrees to 1e-8 rad and N (5e-10 seen), through 1800 steps of the
     closed loop."""
     import json
 
     ours = run(load_scenario(scenario_file("single_muscle", name="ours.yaml")), tmp_path / "ours", progress=False)
-    sc = scenario_file("single_muscle", name="theirs.yaml", muscles__chain={"motor": str(motor_fmu), **CHAIN})
+    fmu = request.getfixturevalue(which)
+    sc = scenario_file("single_muscle", name="theirs.yaml", muscles__chain={"motor": str(fmu), **CHAIN})
     r = cosim_cli("run", sc, "--out", tmp_path / "theirs", "--no-progress")
     assert r.returncode == 0, r.stderr
     theirs = json.loads((tmp_path / "theirs" / "summary.json").read_text())
@@ -85,7 +97,8 @@ def test_single_muscle_with_the_foreign_motor_matches_the_builtin(motor_fmu, sce
 def test_the_shipped_scenario_names_the_example_fmu():
     sc = ROOT / "scenarios" / "single_muscle_foreign_motor.yaml"
     text = sc.read_text()
-    assert "examples/pythonfmu_motor/DCMotorPy.fmu" in text and "pythonfmu build -f examples/pythonfmu_motor/DCMotorPy.py" in text
+    assert "examples/pythonfmu_motor/DCMotorPy.fmu" in text
+    assert "pythonfmu build -f examples/pythonfmu_motor/DCMotorPy.py -d examples/pythonfmu_motor examples/pythonfmu_motor/dcmotor_model.py" in text
 
 
 def test_a_builtin_fmu_given_as_a_file_runs_bit_for_bit_like_its_name(scenario_file, tmp_path):
@@ -132,11 +145,11 @@ def test_a_variable_of_another_type_is_refused_by_name(motor_fmu, scenario_file,
     text = SOURCE.read_text().replace(
         "from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real",
         "from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real").replace(
-        '        self._key = None\n',
-        '        self._key = None\n        self.mode = 0\n'
+        '        Motor.__init__(self)\n',
+        '        Motor.__init__(self)\n        self.mode = 0\n'
         '        self.register_variable(Integer("mode", causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed))\n')
-    text = text.replace('sv.find("Real").set("unit", units[sv.get("name")])',
-                        'sv.find("Real") is not None and sv.find("Real").set("unit", units[sv.get("name")])')
+    text = text.replace('sv.find("Real").set("unit", UNITS[sv.get("name")])',
+                        'sv.find("Real") is not None and sv.find("Real").set("unit", UNITS[sv.get("name")])')
     fmu = variant(tmp_path, text, "TypedMotor")
     _refused(scenario_file, "muscles.parameters.motor.mode: expected a scalar Real/Float64 parameter of TypedMotor.fmu, "
              "got 'mode' of type Integer", muscles__chain={"motor": str(fmu), **CHAIN},
@@ -146,7 +159,7 @@ def test_a_variable_of_another_type_is_refused_by_name(motor_fmu, scenario_file,
 def test_undeclared_dependencies_feed_through_and_the_loop_is_named(scenario_file, tmp_path):
     """pythonfmu's own description declares no output dependencies: by the standard each output may
     then feed every input through, and the motor-gearbox loop is refused with the way out."""
-    text = SOURCE.read_text().replace('            u.set("dependencies", index["V"] if name == "P_elec" else "")\n', "")
+    text = SOURCE.read_text().replace('            u.set("dependencies", "" if name in STATES else index["V"])\n', "")
     fmu = variant(tmp_path, text, "VagueMotor")
     msg = _refused(scenario_file, "expected no algebraic loop", muscles__chain={"motor": str(fmu), **CHAIN})
     assert "VagueMotor.fmu declares no output dependencies" in msg
