@@ -116,9 +116,10 @@ def run_fmpy(sc, M: int, steps: int, host: FmuHost) -> tuple[float, np.ndarray]:
         def lst(a):
             return [int(x) for x in a]
 
-        visits = [(e, lst(iv), lst(ir), lst(ov), lst(orow)) for e, (iv, ir), (ov, orow) in host._visits]
-        state = [(e, lst(host._state_writes[e][0]), lst(host._state_writes[e][1]),
-                  lst(host._state_reads[e][0]), lst(host._state_reads[e][1])) for e in insts]
+        # every muscle's chain is the same here: the first column's value references serve all
+        visits = [(e, lst(iv[0]), lst(ir), lst(ov[0]), lst(orow)) for e, (iv, ir), (ov, orow) in host._visits]
+        state = [(e, lst(host._state_writes[e][0][0]), lst(host._state_writes[e][1]),
+                  lst(host._state_reads[e][0][0]), lst(host._state_reads[e][1])) for e in insts]
         vals = np.zeros((len(host.slots), M))
         vals[host.slot[("body", "length")]] = L0
         for e, _, _, ov, orow in state:

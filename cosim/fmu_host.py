@@ -45,8 +45,7 @@ class FmuHost(Participant):
     # setup ---------------------------------------------------------------------------------------
     def _params(self, muscle: str, element: str, L0: float) -> dict[str, float]:
         spec = self.sc.muscles
-        model = self.wiring.elements[element]
-        declared = self.wiring.variables[model]
+        declared = self.wiring.variables[self.wiring.model(element, muscle)]
         params = dict(spec.parameters.get(element, {}))
         params.update(spec.overrides.get(muscle, {}).get(element, {}))
         if "L_rest" in declared and "L_rest" not in params:
@@ -71,11 +70,12 @@ class FmuHost(Participant):
                     s.reset()
         else:
             self.close()
-            paths = {e: Path(model) if is_fmu_file(model) else fmus.fmu_path(model, version=version)
-                     for e, model in self.wiring.elements.items()}  # an FMU file is the version it is
+            def path(model):  # an FMU file is the version it is
+                return Path(model) if is_fmu_file(model) else fmus.fmu_path(model, version=version)
+
             for e in self.wiring.elements:
-                self.instances[e] = [fmus.Slave(paths[e], f"{m}.{e}", p, start_time=self.t0, stop_time=self.stop)
-                                     for m, p in zip(self.muscles, params[e])]
+                self.instances[e] = [fmus.Slave(path(self.wiring.model(e, m)), f"{m}.{e}", p, start_time=self.t0,
+                                                stop_time=self.stop) for m, p in zip(self.muscles, params[e])]
             self._compile()
             self._made_with = (version, params)
         self.values[:] = 0.0
@@ -84,21 +84,25 @@ class FmuHost(Participant):
         for e, insts in self.instances.items():  # outputs at t = 0 (states and their start values)
             vr, rows = self._state_reads[e]
             for k, s in enumerate(insts):
-                self.values[rows, k] = s.get_real(vr)
+                self.values[rows, k] = s.get_real(vr[k])
         self._evaluate()
         self.n = 0
         return {"slots": [f"{e}.{v}" for e, v in self.slots], "instances": sum(len(i) for i in self.instances.values())}
 
     def _compile(self) -> None:
-        """Value references and slot rows for every visit, so a step is only array moves and calls."""
+        """Value references (per column: a muscle's element may be another FMU) and slot rows for
+        every visit, so a step is only array moves and calls."""
         w, slot = self.wiring, self.slot
-        any_inst = {e: insts[0] for e, insts in self.instances.items()}
+
+        def vrs(e, names):  # one array per distinct FMU, the same object for its columns (Slave caches it)
+            made: dict[Path, np.ndarray] = {}
+            return [made.setdefault(s.fmu_path, s.vrs(list(names))) for s in self.instances[e]]
 
         def reads(e, names):
-            return any_inst[e].vrs(list(names)), np.array([slot[(e, v)] for v in names], dtype=np.intp)
+            return vrs(e, names), np.array([slot[(e, v)] for v in names], dtype=np.intp)
 
         def writes(e, names):
-            return any_inst[e].vrs(list(names)), np.array([slot[w.source[(e, v)]] for v in names], dtype=np.intp)
+            return vrs(e, names), np.array([slot[w.source[(e, v)]] for v in names], dtype=np.intp)
 
         self._visits = [(v.element, writes(v.element, v.inputs), reads(v.element, v.outputs)) for v in w.plan]
         self._state_writes = {e: writes(e, ins) for e, ins in w.state_inputs.items()}
@@ -122,9 +126,9 @@ class FmuHost(Participant):
         vals = self.values
         for e, (in_vr, in_rows), (out_vr, out_rows) in self._visits:
             for k, s in enumerate(self.instances[e]):
-                if len(in_vr):
-                    s.set_real(in_vr, vals[in_rows, k])
-                vals[out_rows, k] = s.get_real(out_vr)
+                if len(in_rows):
+                    s.set_real(in_vr[k], vals[in_rows, k])
+                vals[out_rows, k] = s.get_real(out_vr[k])
 
     def step(self, n: int, inputs: np.ndarray, flags: int = 0) -> np.ndarray:
         """inputs: voltages, lengths, speeds (3 x M). Returns tensions (M) then every slot (S x M)."""
@@ -143,14 +147,14 @@ class FmuHost(Participant):
             in_vr, in_rows = self._state_writes[e]
             out_vr, out_rows = self._state_reads[e]
             for k, s in enumerate(insts):
-                s.set_real(in_vr, vals[in_rows, k])
+                s.set_real(in_vr[k], vals[in_rows, k])
                 try:
                     s.do_step(t, self.h)
                 except fmus.FMUTerminated as end:  # FMI 3.0: the step is complete; finish it, as batch.c does
                     if s.fmi_version == 2:
                         raise
                     ended = ended or end
-                vals[out_rows, k] = s.get_real(out_vr)
+                vals[out_rows, k] = s.get_real(out_vr[k])
         self._evaluate()
         self.n = n + 1
         if ended is not None:

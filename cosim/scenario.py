@@ -117,6 +117,8 @@ class MuscleSpec(Strict):
     connections: list[str] = Field(default_factory=lambda: list(DEFAULT_CONNECTIONS))
     parameters: dict[str, Params] = Field(default_factory=dict)
     overrides: dict[str, dict[str, Params]] = Field(default_factory=dict)
+    # per muscle, another model (built-in or FMU file) for some elements; same inputs and outputs
+    chain_overrides: dict[str, dict[str, str]] = Field(default_factory=dict)
     rest_length: Literal["auto"] | Positive = "auto"
     pretension_N: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
 
@@ -255,9 +257,10 @@ def load_scenario(path: Path, physics: bool = True) -> Scenario:
     for name in sc.drive.waveforms:
         if name not in muscles:
             raise InputError(path, f"drive.waveforms.{name}", f"expected a muscle of model '{model.name}' ({', '.join(muscles)})")
-    for name in sc.muscles.overrides:
-        if name not in muscles:
-            raise InputError(path, f"muscles.overrides.{name}", f"expected a muscle of model '{model.name}' ({', '.join(muscles)})")
+    for field_ in ("overrides", "chain_overrides"):
+        for name in getattr(sc.muscles, field_):
+            if name not in muscles:
+                raise InputError(path, f"muscles.{field_}.{name}", f"expected a muscle of model '{model.name}' ({', '.join(muscles)})")
     for name in sc.body.pretension_N:
         if name not in muscles:
             raise InputError(path, f"body.pretension_N.{name}", f"expected a muscle of model '{model.name}' ({', '.join(muscles)})")
@@ -288,6 +291,6 @@ def _pretension_overrides(sc: Scenario, model, wiring, path: Path) -> Scenario:
         params = overrides.setdefault(name, {}).setdefault(e, {})
         if "L_rest" in params:
             raise InputError(path, f"muscles.overrides.{name}.{e}.L_rest", "expected either L_rest or body.pretension_N, not both")
-        k = params.get("k", sc.muscles.parameters.get(e, {}).get("k", wiring.variables[wiring.elements[e]]["k"]["start"]))
+        k = params.get("k", sc.muscles.parameters.get(e, {}).get("k", wiring.variables[wiring.model(e, name)]["k"]["start"]))
         params["L_rest"] = float(L0[name] - T / k)
     return sc.model_copy(update={"muscles": sc.muscles.model_copy(update={"overrides": overrides})})

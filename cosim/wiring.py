@@ -32,6 +32,11 @@ class Wiring:
     state_inputs: dict[str, tuple[str, ...]]  # per element, inputs set just before doStep
     to_master: dict[str, tuple[str, str]]  # body input -> (element, output)
     variables: dict[str, dict] = field(default_factory=dict)  # model -> fmus.describe(model) or describe_file
+    per_muscle: dict[str, dict[str, str]] = field(default_factory=dict)  # element -> muscle -> its own model
+
+    def model(self, element: str, muscle: str) -> str:
+        """The model of `element` in `muscle`'s chain: its own (muscles.chain_overrides), else the chain's."""
+        return self.per_muscle.get(element, {}).get(muscle, self.elements[element])
 
     def slots(self) -> list[tuple[str, str]]:
         """Every value the chain carries per muscle: master sources, then each element's outputs."""
@@ -69,7 +74,21 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
         if e in MASTER:
             raise InputError(path, f"{where}.{e}", f"'{e}' is reserved for the master; expected another element name")
         chain[e], variables[chain[e]] = element_model(path, f"{where}.{e}", model)
-    label = {m: (Path(m).name if is_fmu_file(m) else m) for m in chain.values()}
+    per_muscle: dict[str, dict[str, str]] = {}
+    for m, per in spec.chain_overrides.items():
+        for e, model in per.items():
+            f = f"muscles.chain_overrides.{m}.{e}"
+            if e not in chain:
+                raise InputError(path, f, f"expected an element of the chain ({', '.join(chain)})")
+            key, v = element_model(path, f, model)
+            base = variables[chain[e]]
+            face = lambda d: {(n, x["causality"]) for n, x in d.items() if x["causality"] in ("input", "output")}  # noqa: E731
+            if face(v) != face(base):
+                want = ", ".join(f"{x['causality']} {n}" for n, x in base.items() if x["causality"] in ("input", "output"))
+                raise InputError(path, f, f"expected a model with the inputs and outputs of {Path(chain[e]).name} ({want})")
+            variables.setdefault(key, v)
+            per_muscle.setdefault(e, {})[m] = key
+    label = {m: (Path(m).name if is_fmu_file(m) else m) for m in [*chain.values(), *(k for d in per_muscle.values() for k in d.values())]}
 
     def var(e: str, v: str, causality: str, field_: str) -> str | None:
         """Check one end of a connection; its unit (None: undeclared)."""
@@ -80,15 +99,20 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
             return MASTER_UNITS[(e, v)]
         if e not in chain:
             raise InputError(path, field_, f"expected an element of the chain ({', '.join(list(chain) + list(MASTER))}), got '{e}'")
-        m = label[chain[e]]
-        info = variables[chain[e]].get(v)
-        if info is None or info["causality"] != causality:
-            have = [n for n, d in variables[chain[e]].items() if d["causality"] == causality]
-            raise InputError(path, field_, f"expected an {causality} of {m} ({', '.join(have)}), got '{v}'")
-        if info.get("type", "Real") not in REAL_TYPES or info.get("shape"):
-            raise InputError(path, field_, f"expected a scalar Real/Float64 {causality} of {m}, got '{v}' of type "
-                             f"{info['type']}{list(info['shape']) if info.get('shape') else ''}")
-        return info.get("unit")
+        units = set()
+        for model in {chain[e], *per_muscle.get(e, {}).values()}:
+            m, info = label[model], variables[model].get(v)
+            if info is None or info["causality"] != causality:
+                have = [n for n, d in variables[model].items() if d["causality"] == causality]
+                raise InputError(path, field_, f"expected an {causality} of {m} ({', '.join(have)}), got '{v}'")
+            if info.get("type", "Real") not in REAL_TYPES or info.get("shape"):
+                raise InputError(path, field_, f"expected a scalar Real/Float64 {causality} of {m}, got '{v}' of type "
+                                 f"{info['type']}{list(info['shape']) if info.get('shape') else ''}")
+            units.add(info.get("unit"))
+        declared = sorted(u for u in units if u)
+        if len(declared) > 1:
+            raise InputError(path, field_, f"expected one unit for {e}.{v} in every muscle's model, got {', '.join(declared)}")
+        return declared[0] if declared else None
 
     source: dict[tuple[str, str], tuple[str, str]] = {}
     to_master: dict[str, tuple[str, str]] = {}
@@ -113,15 +137,23 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
         if v not in to_master:
             raise InputError(path, "muscles.connections", f"expected a connection into body.{v}")
     for k, e in enumerate(spec.parameters):
-        _check_params(path, f"muscles.parameters.{e}", e, spec.parameters[e], chain, variables, label)
+        for model in {chain.get(e), *per_muscle.get(e, {}).values()}:
+            _check_params(path, f"muscles.parameters.{e}", e, spec.parameters[e], {**chain, e: model} if model else chain,
+                          variables, label)
     for m, per in spec.overrides.items():
         for e, params in per.items():
-            _check_params(path, f"muscles.overrides.{m}.{e}", e, params, chain, variables, label)
+            own = per_muscle.get(e, {}).get(m)
+            _check_params(path, f"muscles.overrides.{m}.{e}", e, params, {**chain, e: own} if own else chain, variables, label)
 
-    plan = _plan(chain, variables, source, path, label)
+    # the plan over every muscle's models: an output feeds an input through if it does in any of them
+    merged = {e: {v: {**d, "depends_on": sorted({i for mm in {model, *per_muscle.get(e, {}).values()}
+                                                 for i in variables[mm][v].get("depends_on", [])})}
+                      if d["causality"] == "output" else d for v, d in variables[model].items()}
+              for e, model in chain.items()}
+    plan = _plan({e: e for e in chain}, merged, source, path, {e: label[chain[e]] for e in chain})
     state_inputs = {e: tuple(v for v, d in variables[model].items() if d["causality"] == "input")
                     for e, model in chain.items()}
-    return Wiring(chain, source, plan, state_inputs, to_master, variables)
+    return Wiring(chain, source, plan, state_inputs, to_master, variables, per_muscle)
 
 
 def _check_params(path, field_, e, params, chain, variables, label):

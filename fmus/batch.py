@@ -36,7 +36,7 @@ class _Plan(Structure):
     _fields_ = [("n_cols", c_int32), ("n_elem", c_int32), ("n_visits", c_int32), ("pad", c_int32),
                 ("comp", c_void_p), ("f_set", c_void_p), ("f_get", c_void_p), ("f_step", c_void_p),
                 ("version", c_void_p), ("v_elem", c_void_p), ("v_in", c_void_p), ("v_out", c_void_p),
-                ("s_in", c_void_p), ("s_out", c_void_p), ("vr", c_void_p), ("row", c_void_p)]
+                ("s_in", c_void_p), ("s_out", c_void_p), ("vr", c_void_p), ("row", c_void_p), ("vr_base", c_void_p)]
 
 
 class _Error(Structure):
@@ -81,7 +81,9 @@ class BatchStepper:
     """One C call per communication step over ``instances[e][k]`` (elements x columns).
 
     ``visits``: ``[(e, (in_vr, in_rows), (out_vr, out_rows)), ...]`` in evaluation order;
-    ``state_writes[e]`` / ``state_reads[e]``: ``(vr, rows)`` set before / read after doStep.
+    ``state_writes[e]`` / ``state_reads[e]``: ``(vr, rows)`` set before / read after doStep. A
+    ``vr`` is one array for every column, or a list of one per column (a muscle's element may be
+    another FMU, with other value references).
     The instances must stay open while the stepper is used.
     """
 
@@ -93,27 +95,34 @@ class BatchStepper:
         n_elem = len(instances)
         if any(len(insts) != n_cols for insts in instances):
             raise ValueError("every element needs one instance per column")
-        vr_pool: list[int] = []
         row_pool: list[int] = []
+        blocks: list[tuple[int, list, int]] = []  # (element, value references per column, offset)
 
-        def ref(r: Ref) -> tuple[int, int]:
+        def ref(e: int, r: Ref) -> tuple[int, int]:
             vr, rows = r
-            if len(vr) != len(rows):
+            per = list(vr) if isinstance(vr, (list, tuple)) else [vr] * n_cols  # one array per column, or shared
+            if len(per) != n_cols or any(len(v) != len(rows) for v in per):
                 raise ValueError("value references and slot rows differ in length")
-            if len(vr) > limit:
+            if len(rows) > limit:
                 raise ValueError(f"more than {limit} variables in one call")
-            off = len(vr_pool)
-            vr_pool.extend(int(v) for v in vr)
+            off = len(row_pool)
             row_pool.extend(int(x) for x in rows)
-            return off, len(vr)
+            blocks.append((e, per, off))
+            return off, len(rows)
 
         v_elem = np.array([e for e, _, _ in visits], dtype=np.int32)
-        v_in = np.array([ref(i) for _, i, _ in visits], dtype=np.int32).reshape(-1, 2)
-        v_out = np.array([ref(o) for _, _, o in visits], dtype=np.int32).reshape(-1, 2)
-        s_in = np.array([ref(r) for r in state_writes], dtype=np.int32).reshape(-1, 2)
-        s_out = np.array([ref(r) for r in state_reads], dtype=np.int32).reshape(-1, 2)
+        v_in = np.array([ref(e, i) for e, i, _ in visits], dtype=np.int32).reshape(-1, 2)
+        v_out = np.array([ref(e, o) for e, _, o in visits], dtype=np.int32).reshape(-1, 2)
+        s_in = np.array([ref(e, r) for e, r in enumerate(state_writes)], dtype=np.int32).reshape(-1, 2)
+        s_out = np.array([ref(e, r) for e, r in enumerate(state_reads)], dtype=np.int32).reshape(-1, 2)
         if len(s_in) != n_elem or len(s_out) != n_elem:
             raise ValueError("one state write and one state read per element")
+        T = max(1, len(row_pool))  # each instance's block of value references, laid out as row_pool
+        vr_pool = np.zeros(n_elem * n_cols * T, dtype=np.uint32)
+        for e, per, off in blocks:
+            for k, v in enumerate(per):
+                i = e * n_cols + k
+                vr_pool[i * T + off: i * T + off + len(v)] = v
         self._rows_max = max(row_pool, default=-1)
         self._arrays = dict(
             comp=np.array([s._inst for s in self.flat], dtype=np.uintp),
@@ -124,7 +133,8 @@ class BatchStepper:
             v_elem=np.ascontiguousarray(v_elem), v_in=np.ascontiguousarray(v_in),
             v_out=np.ascontiguousarray(v_out), s_in=np.ascontiguousarray(s_in),
             s_out=np.ascontiguousarray(s_out),
-            vr=np.array(vr_pool or [0], dtype=np.uint32), row=np.array(row_pool or [0], dtype=np.int32))
+            vr=vr_pool, row=np.array(row_pool or [0], dtype=np.int32),
+            vr_base=np.arange(len(self.flat), dtype=np.int32) * T)
         self._plan = _Plan(n_cols, n_elem, len(visits), 0,
                            **{k: a.ctypes.data for k, a in self._arrays.items()})
         self._plan_ref = byref(self._plan)

@@ -32,7 +32,7 @@
 #endif
 
 #define BATCH_MAX_VARS 256
-#define BATCH_ABI 2
+#define BATCH_ABI 3
 #define BATCH_ENDED 16 /* not an FMI status: an FMI 3 instance set terminateSimulation (the step is complete) */
 
 enum { BATCH_SET = 0, BATCH_GET = 1, BATCH_STEP = 2 };
@@ -59,8 +59,9 @@ typedef struct {
     int32_t *v_out;   /* [n_visits][2] outputs to get */
     int32_t *s_in;    /* [n_elem][2] state inputs set before doStep */
     int32_t *s_out;   /* [n_elem][2] outputs read after doStep */
-    uint32_t *vr;     /* value-reference pool */
-    int32_t *row;     /* slot-row pool, parallel to vr */
+    uint32_t *vr;     /* value-reference pool: instance i's block starts at vr_base[i] */
+    int32_t *row;     /* slot-row pool, shared by every instance (offsets as in each vr block) */
+    int32_t *vr_base; /* [n_inst] a muscle's element may be another FMU, with other value references */
 } batch_plan;
 
 typedef struct {
@@ -105,13 +106,13 @@ static int put(const batch_plan *p, int i, int k, const int32_t *ref, double *va
     const int32_t off = ref[0], n = ref[1], M = p->n_cols;
     double buf[BATCH_MAX_VARS];
     for (int j = 0; j < n; j++) buf[j] = values[(size_t)p->row[off + j] * M + k];
-    return set_real(p, i, p->vr + off, (size_t)n, buf);
+    return set_real(p, i, p->vr + p->vr_base[i] + off, (size_t)n, buf);
 }
 
 static int take(const batch_plan *p, int i, int k, const int32_t *ref, double *values) {
     const int32_t off = ref[0], n = ref[1], M = p->n_cols;
     double buf[BATCH_MAX_VARS];
-    int st = get_real(p, i, p->vr + off, (size_t)n, buf);
+    int st = get_real(p, i, p->vr + p->vr_base[i] + off, (size_t)n, buf);
     if (st > 1) return st;
     for (int j = 0; j < n; j++) values[(size_t)p->row[off + j] * M + k] = buf[j];
     return st;

@@ -101,3 +101,46 @@ def test_batch_library_is_cached_and_values_are_checked(scenario_file):
             host._batch.step(np.asfortranarray(host.values.copy()), 0.0, host.h)
     finally:
         host.close()
+
+
+def _with_chain_overrides(sc, chain_overrides):
+    return sc.model_copy(update={"muscles": sc.muscles.model_copy(update={"chain_overrides": chain_overrides})})
+
+
+def test_a_muscle_may_have_its_own_fmus(scenario_file):
+    """muscles.chain_overrides: m3's motor and extensor's cable are FMU files (the FMI 3.0 builds of the
+    same models, so other value references and another binary); every other muscle keeps the chain's.
+    The compiled and Python paths stay bit-identical, and equal the run without the overrides."""
+    import fmus
+
+    own = {"m3": {"motor": str(fmus.fmu_path("DCMotor", version=3))},
+           "extensor": {"cable": str(fmus.fmu_path("ElasticCable", version=3))}}
+    base = _scenario(scenario_file, {"m3": {"motor": {"R": 1.5}}})
+    sc = _with_chain_overrides(base, own)
+    a, b, ref = _host(sc, True), _host(sc, False), _host(base, True)
+    try:
+        paths = [s.fmu_path for s in a.instances["motor"]]
+        assert paths[3] == fmus.fmu_path("DCMotor", version=3) and set(paths[:3] + paths[4:]) == {fmus.fmu_path("DCMotor", version=2)}
+        assert a.instances["cable"][1].fmi_version == 3 and a.instances["motor"][3].get("R") == 1.5  # its parameter override too
+        M = len(MUSCLES)
+        for n in range(300):
+            u = _inputs(n, M, sc.step)
+            ya, yb, yr = a.step(n, u), b.step(n, u), ref.step(n, u)
+            assert ya.tobytes() == yb.tobytes() == yr.tobytes(), f"step {n}"
+        assert np.ptp(a.values[a._to_body]) > 0
+    finally:
+        for h in (a, b, ref):
+            h.close()
+
+
+def test_a_muscles_own_model_must_have_the_elements_inputs_and_outputs(scenario_file):
+    from cosim.errors import InputError
+    from cosim.wiring import check_wiring
+
+    sc = _scenario(scenario_file, {})
+    with pytest.raises(InputError, match=r"muscles.chain_overrides.m2.motor: expected a model with the inputs and outputs of DCMotor \(input V, input tau_load, output i"):
+        check_wiring(_with_chain_overrides(sc, {"m2": {"motor": "Gearbox"}}), "s.yaml")
+    with pytest.raises(InputError, match=r"muscles.chain_overrides.m2.brake: expected an element of the chain"):
+        check_wiring(_with_chain_overrides(sc, {"m2": {"brake": "Gearbox"}}), "s.yaml")
+    with pytest.raises(InputError, match=r"muscles.chain_overrides.flexorr: expected a muscle of model 'forearm'"):
+        load_scenario(scenario_file(muscles__chain_overrides={"flexorr": {"motor": "DCMotor"}}))
