@@ -20,7 +20,7 @@ import numpy as np
 import fmus
 from fmus.foreign import is_fmu_file
 from cosim.participant import Participant
-from cosim.wiring import check_wiring
+from cosim.wiring import carried, check_wiring
 
 
 class FmuHost(Participant):
@@ -106,7 +106,8 @@ class FmuHost(Participant):
 
         self._visits = [(v.element, writes(v.element, v.inputs), reads(v.element, v.outputs)) for v in w.plan]
         self._state_writes = {e: writes(e, ins) for e, ins in w.state_inputs.items()}
-        outs = {e: [v for v, d in w.variables[m].items() if d["causality"] == "output"] for e, m in w.elements.items()}
+        outs = {e: [v for v, d in w.variables[m].items() if d["causality"] == "output" and carried(d)]
+                for e, m in w.elements.items()}
         self._state_reads = {e: reads(e, names) for e, names in outs.items()}
         self._to_body = np.array([slot[w.to_master[v]] for v in ("tension",)], dtype=np.intp)
         self._batch = None

@@ -42,8 +42,13 @@ class Wiring:
         """Every value the chain carries per muscle: master sources, then each element's outputs."""
         out = [("drive", "voltage"), ("body", "length"), ("body", "speed")]
         for e, model in self.elements.items():
-            out += [(e, v) for v, d in self.variables[model].items() if d["causality"] == "output"]
+            out += [(e, v) for v, d in self.variables[model].items() if d["causality"] == "output" and carried(d)]
         return out
+
+
+def carried(d: dict) -> bool:
+    """A variable the chain can carry: one float64 per muscle and step (a scalar Real/Float64)."""
+    return d.get("type", "Real") in REAL_TYPES and not d.get("shape")
 
 
 def element_model(path: Path | str, field_: str, model: str) -> tuple[str, dict]:
@@ -131,7 +136,7 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
             source[(be, bv)] = (ae, av)
     for e, model in chain.items():
         for v, d in variables[model].items():
-            if d["causality"] == "input" and (e, v) not in source:
+            if d["causality"] == "input" and carried(d) and (e, v) not in source:  # others keep their start
                 raise InputError(path, "muscles.connections", f"expected a connection into {e}.{v} ({label[model]} input)")
     for v in MASTER_INPUTS["body"]:
         if v not in to_master:
@@ -151,7 +156,7 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
                       if d["causality"] == "output" else d for v, d in variables[model].items()}
               for e, model in chain.items()}
     plan = _plan({e: e for e in chain}, merged, source, path, {e: label[chain[e]] for e in chain})
-    state_inputs = {e: tuple(v for v, d in variables[model].items() if d["causality"] == "input")
+    state_inputs = {e: tuple(v for v, d in variables[model].items() if d["causality"] == "input" and carried(d))
                     for e, model in chain.items()}
     return Wiring(chain, source, plan, state_inputs, to_master, variables, per_muscle)
 
@@ -177,7 +182,7 @@ def _plan(chain, variables, source, path, label) -> list[Visit]:
     deps: dict[tuple[str, str], list[tuple[str, str]]] = {}
     for e, model in chain.items():
         for v, d in variables[model].items():
-            if d["causality"] == "output" and d.get("depends_on"):
+            if d["causality"] == "output" and carried(d) and d.get("depends_on"):
                 nodes.append((e, v))
     node_set = set(nodes)
     for n in nodes:

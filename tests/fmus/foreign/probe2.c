@@ -24,6 +24,9 @@ typedef struct {
 } fmi2CallbackFunctions;
 
 #define EXPORT __attribute__((visibility("default")))
+#ifndef PROBE_MODE
+#define PROBE_MODE 0 /* the start of `mode`: probes.py builds an ending probe (1) for the runs' tests */
+#endif
 enum { VR_X = 1, VR_Y, VR_K, VR_G, VR_Z, VR_COUNT, VR_ON, VR_LABEL, VR_MODE, VR_TEND };
 
 typedef struct {
@@ -45,7 +48,7 @@ static void say(Probe *p, fmi2Status st, const char *category, const char *fmt, 
 
 static void defaults(Probe *p) {
     p->x = 1.0; p->y = 0.0; p->k = 2.0; p->g = 0.5; p->t = 0.0; p->t_end = 1.0; p->count = 0; p->on = 1;
-    p->mode = 0; p->initialized = 0; p->stop_defined = 0; p->terminated = 0; p->last_ok = 0.0;
+    p->mode = PROBE_MODE; p->initialized = 0; p->stop_defined = 0; p->terminated = 0; p->last_ok = 0.0;
     strcpy(p->label, "probe");
 }
 

@@ -16,6 +16,9 @@ typedef enum { fmi3OK, fmi3Warning, fmi3Discard, fmi3Error, fmi3Fatal } fmi3Stat
 typedef void (*fmi3LogMessageCallback)(void *env, fmi3Status status, const char *category, const char *message);
 
 #define EXPORT __attribute__((visibility("default")))
+#ifndef PROBE_MODE
+#define PROBE_MODE 0 /* the start of `mode`: probes.py builds an ending probe (1) for the runs' tests */
+#endif
 enum { VR_TIME, VR_X, VR_Y, VR_K, VR_G, VR_Z, VR_COUNT, VR_ON, VR_LABEL, VR_MODE, VR_TEND,
        VR_F32, VR_I8, VR_U8, VR_I16, VR_U16, VR_I32, VR_U32, VR_I64, VR_U64, VR_BLOB, VR_N, VR_A, VR_B, VR_SUMB };
 
@@ -38,7 +41,7 @@ static void say(Probe *p, fmi3Status st, const char *category, const char *msg) 
 
 static void defaults(Probe *p) {
     p->x = 1.0; p->y = 0.0; p->k = 2.0; p->g = 0.5; p->t = 0.0; p->t_end = 1.0; p->count = 0; p->on = true;
-    p->mode = 0; p->initialized = p->configuring = p->stop_defined = false;
+    p->mode = PROBE_MODE; p->initialized = p->configuring = p->stop_defined = false;
     strcpy(p->label, "probe");
     p->f32 = 0; p->i8 = 0; p->u8 = 0; p->i16 = 0; p->u16 = 0; p->i32 = 0; p->u32 = 0; p->i64 = 0; p->u64 = 0;
     p->blob_size = 0;

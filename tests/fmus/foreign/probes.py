@@ -76,11 +76,21 @@ FMI3 = """<?xml version="1.0" encoding="UTF-8"?>
 SCALAR_TYPES3 = {n: t for t, n, _ in _SCALARS3}
 
 
-def build_probe(version: int, out_dir: Path) -> Path:
-    """The probe FMU of FMI `version` (2 or 3) as out_dir/Probe<version>.fmu."""
-    lib = build_library(HERE / f"probe{version}.c", f"test-probe{version}")
-    out = Path(out_dir) / f"Probe{version}.fmu"
+def build_probe(version: int, out_dir: Path, mode: int = 0) -> Path:
+    """The probe FMU of FMI `version` (2 or 3) as out_dir/Probe<version>.fmu; `mode` its start
+    (1: it ends the simulation at t_end, so a chain that holds it ends its run)."""
+    source = HERE / f"probe{version}.c"
+    if mode:
+        source = Path(out_dir) / f"probe{version}_mode{mode}.c"
+        source.write_text(f"#define PROBE_MODE {mode}\n" + (HERE / f"probe{version}.c").read_text())
+    lib = build_library(source, f"test-probe{version}")
+    out = Path(out_dir) / f"Probe{version}{'_ends' if mode else ''}.fmu"
+    md = FMI2 if version == 2 else FMI3
+    md = md.replace('name="mode" valueReference="9" causality="parameter" variability="fixed"><Integer start="0"/>',
+                    f'name="mode" valueReference="9" causality="parameter" variability="fixed"><Integer start="{mode}"/>')
+    md = md.replace('<Int32 name="mode" valueReference="9" causality="parameter" variability="fixed" start="0"/>',
+                    f'<Int32 name="mode" valueReference="9" causality="parameter" variability="fixed" start="{mode}"/>')
     with zipfile.ZipFile(out, "w") as z:
-        z.writestr("modelDescription.xml", FMI2 if version == 2 else FMI3)
+        z.writestr("modelDescription.xml", md)
         z.write(lib, f"binaries/{platform_dir(version)}/probe{version}{lib.suffix}")
     return out
