@@ -110,7 +110,7 @@ def host(role, scenario, connect, key, timeout) -> None:
         from body.model import load_model
         from cosim.fmu_host import FmuHost
 
-        p = FmuHost(sc, [m.name for m in load_model(sc.body.model).muscles])
+        p = FmuHost(sc, [m.name for m in load_model(sc.body.model).muscles], forward_log=True)
     try:
         session = open_session(connect=connect)
     except BaseException:

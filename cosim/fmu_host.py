@@ -13,6 +13,7 @@ reference.
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 import numpy as np
@@ -23,10 +24,37 @@ from cosim.participant import Participant
 from cosim.wiring import carried, check_wiring
 
 
+class _LogLines(logging.Handler):
+    """Collects the FMUs' log (fmus.slave.LOG) as fmu.log lines, for a host in its own process."""
+
+    def __init__(self):
+        from fmus.slave import LOG, LOG_FORMAT
+
+        super().__init__(logging.DEBUG)
+        self.setFormatter(logging.Formatter(LOG_FORMAT))
+        self.lines: list[str] = []
+        LOG.addHandler(self)
+        LOG.setLevel(logging.DEBUG)
+
+    def emit(self, record) -> None:
+        self.lines.append(self.format(record))
+
+    def take(self) -> list[str]:
+        out, self.lines = self.lines, []
+        return out
+
+    def close(self) -> None:
+        from fmus.slave import LOG
+
+        LOG.removeHandler(self)
+        super().close()
+
+
 class FmuHost(Participant):
     name = "fmu"
 
-    def __init__(self, scenario, muscles: list[str], compiled: bool = True, duration_s: float | None = None):
+    def __init__(self, scenario, muscles: list[str], compiled: bool = True, duration_s: float | None = None,
+                 forward_log: bool = False):
         self.sc = scenario
         self.compiled = bool(compiled)
         self._batch = None
@@ -37,6 +65,7 @@ class FmuHost(Participant):
         self.values = np.zeros((len(self.slots), len(self.muscles)))
         self.instances: dict[str, list] = {}
         self._made_with = None  # (FMI version, parameters) the instances were made with
+        self._log = _LogLines() if forward_log else None  # in its own process: its FMUs' log goes back with finish
         self.h = scenario.step
         self.t0 = float(scenario.start_time)  # the FMUs' clock: t = t0 + n h
         self.stop = self.t0 + (scenario.duration if duration_s is None else duration_s)
@@ -69,7 +98,8 @@ class FmuHost(Participant):
                 for s in insts:
                     s.reset()
         else:
-            self.close()
+            self._free()
+
             def path(model):  # an FMU file is the version it is
                 return Path(model) if is_fmu_file(model) else fmus.fmu_path(model, version=version)
 
@@ -162,7 +192,16 @@ class FmuHost(Participant):
             raise ended
         return np.concatenate([vals[self._to_body].ravel(), vals.ravel()])
 
+    def finish(self) -> dict:
+        """The FMUs' log lines since the last finish, when this host forwards them (fmu.log's format)."""
+        return {} if self._log is None else {"log": self._log.take()}
+
     def close(self) -> None:
+        if self._log is not None:
+            self._log.close()
+        self._free()
+
+    def _free(self) -> None:
         self._batch = None
         for insts in self.instances.values():
             for s in insts:

@@ -187,6 +187,10 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
                 if n % 50 == 0:
                     bar.update(min(50, N - n))
             summary["metrics"] = body.finish()
+            forwarded = fmu.finish().get("log", [])  # an FMU host in its own process sends its FMUs' log
+            if forwarded:
+                with open(out_dir / "fmu.log", "a", encoding="utf-8") as f:
+                    f.writelines(line + "\n" for line in forwarded)
             summary["status"] = "completed" if ended is None else "ended_by_fmu"
             if ended is not None:
                 summary["ended_by"] = {"fmu": ended.instance, "model": ended.model, "time_s": ended.time,
@@ -227,10 +231,10 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
 def fmu_log(path: Path):
     """The FMUs' own log messages of this process (fmus.slave.LOG) into the run's `fmu.log`, one line
     each: the instance's time, instance, category and status; the file appears only if one logs."""
-    from fmus.slave import LOG
+    from fmus.slave import LOG, LOG_FORMAT
 
     h = logging.FileHandler(path, delay=True, encoding="utf-8")
-    h.setFormatter(logging.Formatter("t=%(fmu_time).6f s %(fmu_instance)s [%(fmu_category)s] %(fmu_status)s: %(message)s"))
+    h.setFormatter(logging.Formatter(LOG_FORMAT))
     LOG.addHandler(h)
     LOG.setLevel(logging.DEBUG)
     try:

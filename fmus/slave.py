@@ -224,6 +224,7 @@ _LEVELS = {0: logging.INFO, 1: logging.WARNING, 2: logging.WARNING, 3: logging.E
            5: logging.INFO}
 LOG = logging.getLogger("cosim.fmu")  # every instance's own log: instance, category, status, message
 LOG.addHandler(logging.NullHandler())
+LOG_FORMAT = "t=%(fmu_time).6f s %(fmu_instance)s [%(fmu_category)s] %(fmu_status)s: %(message)s"  # a run's fmu.log
 
 
 def _bind(lib: ctypes.CDLL, name: str, restype, argtypes):

@@ -167,7 +167,9 @@ class LearnerConfig(BaseModel):
             "strike reward at the hand's speed there (favours slow arrivals, i.e. touches). In the "
             "toy arm 'reward' keeps the stored targets spread over the zone (mean distance from the "
             "centre 0.13-0.14 m vs 0.05 m for 'linger' after 600 presentations) but does not make "
-            "the reward rise; see learner.loop."
+            "the reward rise; see learner.loop. Torso (600 presentations, 4 seeds, bench/learning_study.py): "
+            "'reward' gives stage 1 -> 6 strike+touch 73 -> 86 +- 3 % and stage-6 touch 15 +- 5 %, "
+            "against 72 -> 87 +- 3 % and 20 +- 5 % with 'linger': it does not raise touch."
         ),
     )
 

@@ -1,6 +1,7 @@
 """A run whose chain holds an FMU that ends the simulation (the probe of tests/fmus/foreign, built
 to end at t_end): the run ends cleanly there, in one process and with the FMUs split off over
-zenoh, and the FMU's own log reaches the run's fmu.log. The probe also shows that a foreign FMU's
+zenoh, and the FMU's own log reaches the run's fmu.log (from a host in its own process, with its
+finish). The probe also shows that a foreign FMU's
 inputs of other types (its Boolean `on`) keep their start values: only Real inputs are wired."""
 
 from __future__ import annotations
@@ -56,3 +57,6 @@ def test_it_ends_the_same_with_the_fmus_in_their_own_process(ending, scenario_fi
     assert "flexor.probe" in lines[0] and "t=0.3" in lines[0]
     s = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert s["status"] == "ended_by_fmu" and s["steps"] == 100 and "ends the simulation" in s["ended_by"]["message"]
+    log = (tmp_path / "o" / "fmu.log").read_text().splitlines()  # sent back by the FMU host with its finish
+    assert "flexor.probe [logStatusWarning] Warning: initialized at t=0 with label 'probe'" in log[0]
+    assert any("flexor.probe [logStatusDiscard] Discard: the probe ends the simulation at t=0.3" in line for line in log)
