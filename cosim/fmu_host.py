@@ -117,7 +117,8 @@ class FmuHost(Participant):
                 self.values[rows, k] = s.get_real(vr[k])
         self._evaluate()
         self.n = 0
-        return {"slots": [f"{e}.{v}" for e, v in self.slots], "instances": sum(len(i) for i in self.instances.values())}
+        return {"slots": [f"{e}.{v}" for e, v in self.slots], "instances": sum(len(i) for i in self.instances.values()),
+                "stepper": self.stepper}
 
     def _compile(self) -> None:
         """Value references (per column: a muscle's element may be another FMU) and slot rows for
@@ -141,15 +142,21 @@ class FmuHost(Participant):
         self._state_reads = {e: reads(e, names) for e, names in outs.items()}
         self._to_body = np.array([slot[w.to_master[v]] for v in ("tension",)], dtype=np.intp)
         self._batch = None
+        self.stepper = "python"
         if self.compiled:
             from fmus.batch import BatchStepper
 
             order = list(self.instances)
-            self._batch = BatchStepper(
-                [self.instances[e] for e in order],
-                [(order.index(e), ins, outs) for e, ins, outs in self._visits],
-                [self._state_writes[e] for e in order], [self._state_reads[e] for e in order],
-                len(self.muscles))
+            try:
+                self._batch = BatchStepper(
+                    [self.instances[e] for e in order],
+                    [(order.index(e), ins, outs) for e, ins, outs in self._visits],
+                    [self._state_writes[e] for e in order], [self._state_reads[e] for e in order],
+                    len(self.muscles))
+            except ValueError as e:  # e.g. an FMU with more variables in one call than batch.c takes
+                self.stepper = f"python: the compiled stepper cannot take this chain ({e})"
+                return
+            self.stepper = "compiled"
             self._values_addr = self._batch._check_values(self.values)
 
     # stepping -----------------------------------------------------------------------------------

@@ -143,6 +143,9 @@ def run(scenario, out_dir: Path, *, processes: list[str] | None = None, external
             slots = fmu_info["slots"]
             S = len(slots)
             summary["fmu_instances"] = fmu_info["instances"]
+            summary["fmu_stepper"] = fmu_info.get("stepper", "compiled")  # or "python: why not"
+            if summary["fmu_stepper"] != "compiled" and log is not None:
+                log(f"fmu host steps in {summary['fmu_stepper']}")
             if scenario.logging.rrd if rrd is None else rrd:
                 from cosim.rrdlog import RrdLogger
 

@@ -144,3 +144,24 @@ def test_a_muscles_own_model_must_have_the_elements_inputs_and_outputs(scenario_
         check_wiring(_with_chain_overrides(sc, {"m2": {"brake": "Gearbox"}}), "s.yaml")
     with pytest.raises(InputError, match=r"muscles.chain_overrides.flexorr: expected a muscle of model 'forearm'"):
         load_scenario(scenario_file(muscles__chain_overrides={"flexorr": {"motor": "DCMotor"}}))
+
+
+def test_a_chain_the_compiled_stepper_cannot_take_falls_back_and_says_why(scenario_file, monkeypatch):
+    """More variables in one call than batch.c takes (BATCH_MAX_VARS): the host steps in Python,
+    with the same results, and says so (summary.json's fmu_stepper)."""
+    from fmus import batch
+
+    sc = _scenario(scenario_file, {})
+    ref = _host(sc, True)
+    monkeypatch.setattr(batch.BatchStepper, "__init__", lambda self, *a: (_ for _ in ()).throw(
+        ValueError("more than 256 variables in one call")))
+    slow = _host(sc, True)
+    try:
+        assert ref.stepper == "compiled" and slow._batch is None
+        assert slow.stepper == "python: the compiled stepper cannot take this chain (more than 256 variables in one call)"
+        for n in range(50):
+            u = _inputs(n, len(MUSCLES), sc.step)
+            assert slow.step(n, u).tobytes() == ref.step(n, u).tobytes()
+    finally:
+        ref.close()
+        slow.close()
