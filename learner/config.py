@@ -124,7 +124,8 @@ class LearnerConfig(BaseModel):
             "below): stage 1 -> 6 strike+touch 72 -> 87 %, touch 20 +- 5 % at stage 6, against "
             "76 -> 84 % and touch 10 +- 1 % at k = 4; the planar arm prefers k = 4 (stage 6 68 % "
             "against 62 % at k = 2) and its scenario sets it. Torso, the zone-wide kernel with the "
-            "other defaults: 64 -> 62 %, touch 8 +- 4 %."
+            "other defaults: 64 -> 62 %, touch 8 +- 4 %; k = 1 (the nearest SAR alone): 48 -> 78 +- 4 %, "
+            "touch 20 +- 3 %: no more touches, and a weaker start."
         ),
     )
     replacement: Literal["lowest_q", "neighbourhood"] = Field(
