@@ -19,7 +19,7 @@ import numpy as np
 
 import fmus
 from cosim.errors import InputError
-from fmus.foreign import REAL_TYPES, describe_file, fmi_version
+from fmus.foreign import describe_file, fmi_version, real_scalar, type_label
 
 STEP_S = 0.003  # the step tried when the FMU's DefaultExperiment gives none: the platform's own
 
@@ -47,8 +47,8 @@ def fit(variables: dict, element: str, model: str, needs: dict[str, set[str]]) -
             d = variables.get(v)
             if d is None or d["causality"] != causality:
                 missing.append(f"{causality} {v}")
-            elif d["type"] not in REAL_TYPES or d["shape"]:
-                wrong.append(f"{v} is {d['type']}{list(d['shape']) if d['shape'] else ''}, not a scalar Real/Float64")
+            elif not real_scalar(d):
+                wrong.append(f"{v} is {type_label(d)}, not a scalar Real/Float64")
             elif d["unit"] and ours[v]["unit"] and d["unit"] != ours[v]["unit"]:
                 wrong.append(f"{v} is in {d['unit']}, {model}'s in {ours[v]['unit']}")
     extra = [n for n, d in variables.items() if d["causality"] == "input" and n not in needs["input"]]
@@ -74,7 +74,7 @@ def check(path) -> dict:
     h = STEP_S
     if md.defaultExperiment is not None and md.defaultExperiment.stepSize:
         h = float(md.defaultExperiment.stepSize)
-    outputs = [n for n, d in variables.items() if d["causality"] == "output" and d["type"] in REAL_TYPES and not d["shape"]]
+    outputs = [n for n, d in variables.items() if d["causality"] == "output" and real_scalar(d)]
     try:
         with fmus.Slave(path, "check") as s:
             vr = s.vrs(outputs)
@@ -101,8 +101,8 @@ def report(r: dict) -> str:
     lines.append("variables:")
     rows = [("name", "causality", "variability", "type", "unit", "start")]
     for n, d in r["variables"].items():
-        t = d["type"] + (str(list(d["shape"])) if d["shape"] else "")
-        rows.append((n, d["causality"], d["variability"] or "", t, d["unit"] or "", "" if d["start"] is None else str(d["start"])))
+        rows.append((n, d["causality"], d["variability"] or "", type_label(d), d["unit"] or "",
+                     "" if d["start"] is None else str(d["start"])))
     widths = [max(len(row[k]) for row in rows) for k in range(6)]
     lines += ["  " + "  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip() for row in rows]
     outs = ", ".join(f"{n} {v['t0']:.6g} -> {v['t1']:.6g}" for n, v in r["outputs"].items())

@@ -19,9 +19,9 @@ from pathlib import Path
 import numpy as np
 
 import fmus
-from fmus.foreign import is_fmu_file
+from fmus.foreign import is_fmu_file, real_scalar
 from cosim.participant import Participant
-from cosim.wiring import carried, check_wiring
+from cosim.wiring import check_wiring
 
 
 class _LogLines(logging.Handler):
@@ -137,7 +137,7 @@ class FmuHost(Participant):
 
         self._visits = [(v.element, writes(v.element, v.inputs), reads(v.element, v.outputs)) for v in w.plan]
         self._state_writes = {e: writes(e, ins) for e, ins in w.state_inputs.items()}
-        outs = {e: [v for v, d in w.variables[m].items() if d["causality"] == "output" and carried(d)]
+        outs = {e: [v for v, d in w.variables[m].items() if d["causality"] == "output" and real_scalar(d)]
                 for e, m in w.elements.items()}
         self._state_reads = {e: reads(e, names) for e, names in outs.items()}
         self._to_body = np.array([slot[w.to_master[v]] for v in ("tension",)], dtype=np.intp)

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import fmus
 from cosim.errors import InputError
-from fmus.foreign import REAL_TYPES, describe_file, is_fmu_file
+from fmus.foreign import describe_file, is_fmu_file, real_scalar, type_label
 
 MASTER = ("drive", "body")
 
@@ -42,13 +42,8 @@ class Wiring:
         """Every value the chain carries per muscle: master sources, then each element's outputs."""
         out = [("drive", "voltage"), ("body", "length"), ("body", "speed")]
         for e, model in self.elements.items():
-            out += [(e, v) for v, d in self.variables[model].items() if d["causality"] == "output" and carried(d)]
+            out += [(e, v) for v, d in self.variables[model].items() if d["causality"] == "output" and real_scalar(d)]
         return out
-
-
-def carried(d: dict) -> bool:
-    """A variable the chain can carry: one float64 per muscle and step (a scalar Real/Float64)."""
-    return d.get("type", "Real") in REAL_TYPES and not d.get("shape")
 
 
 def element_model(path: Path | str, field_: str, model: str) -> tuple[str, dict]:
@@ -110,9 +105,9 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
             if info is None or info["causality"] != causality:
                 have = [n for n, d in variables[model].items() if d["causality"] == causality]
                 raise InputError(path, field_, f"expected an {causality} of {m} ({', '.join(have)}), got '{v}'")
-            if info.get("type", "Real") not in REAL_TYPES or info.get("shape"):
+            if not real_scalar(info):
                 raise InputError(path, field_, f"expected a scalar Real/Float64 {causality} of {m}, got '{v}' of type "
-                                 f"{info['type']}{list(info['shape']) if info.get('shape') else ''}")
+                                 f"{type_label(info)}")
             units.add(info.get("unit"))
         declared = sorted(u for u in units if u)
         if len(declared) > 1:
@@ -136,7 +131,7 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
             source[(be, bv)] = (ae, av)
     for e, model in chain.items():
         for v, d in variables[model].items():
-            if d["causality"] == "input" and carried(d) and (e, v) not in source:  # others keep their start
+            if d["causality"] == "input" and real_scalar(d) and (e, v) not in source:  # others keep their start
                 raise InputError(path, "muscles.connections", f"expected a connection into {e}.{v} ({label[model]} input)")
     for v in MASTER_INPUTS["body"]:
         if v not in to_master:
@@ -156,7 +151,7 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
                       if d["causality"] == "output" else d for v, d in variables[model].items()}
               for e, model in chain.items()}
     plan = _plan({e: e for e in chain}, merged, source, path, {e: label[chain[e]] for e in chain})
-    state_inputs = {e: tuple(v for v, d in variables[model].items() if d["causality"] == "input" and carried(d))
+    state_inputs = {e: tuple(v for v, d in variables[model].items() if d["causality"] == "input" and real_scalar(d))
                     for e, model in chain.items()}
     return Wiring(chain, source, plan, state_inputs, to_master, variables, per_muscle)
 
@@ -165,14 +160,12 @@ def _check_params(path, field_, e, params, chain, variables, label):
     if e not in chain:
         raise InputError(path, field_, f"expected an element of the chain ({', '.join(chain)})")
     have = variables[chain[e]]
-    declared = {n for n, d in have.items() if d["causality"] == "parameter" and d.get("type", "Real") in REAL_TYPES
-                and not d.get("shape")}
+    declared = {n for n, d in have.items() if d["causality"] == "parameter" and real_scalar(d)}
     for p in params:
         if p not in declared:
             m = label[chain[e]]
             if p in have and have[p]["causality"] == "parameter":
-                shape = list(have[p]["shape"]) if have[p].get("shape") else ""
-                raise InputError(path, f"{field_}.{p}", f"expected a scalar Real/Float64 parameter of {m}, got '{p}' of type {have[p]['type']}{shape}")
+                raise InputError(path, f"{field_}.{p}", f"expected a scalar Real/Float64 parameter of {m}, got '{p}' of type {type_label(have[p])}")
             raise InputError(path, f"{field_}.{p}", f"expected a parameter of {m} ({', '.join(sorted(declared))})")
 
 
@@ -182,7 +175,7 @@ def _plan(chain, variables, source, path, label) -> list[Visit]:
     deps: dict[tuple[str, str], list[tuple[str, str]]] = {}
     for e, model in chain.items():
         for v, d in variables[model].items():
-            if d["causality"] == "output" and carried(d) and d.get("depends_on"):
+            if d["causality"] == "output" and real_scalar(d) and d.get("depends_on"):
                 nodes.append((e, v))
     node_set = set(nodes)
     for n in nodes:

@@ -26,6 +26,23 @@ def is_fmu_file(model: str) -> bool:
     return str(model).lower().endswith(".fmu")
 
 
+def real_scalar(d: dict) -> bool:
+    """A variable that moves as one float64 (a scalar Real/Float64): what set_real/get_real and the
+    muscle chain carry."""
+    return d.get("type", "Real") in REAL_TYPES and not d.get("shape")
+
+
+def type_label(d: dict) -> str:
+    """A variable's type as a message names it: 'Float64', or 'Float64[3]' for an array."""
+    return d["type"] + (str(list(d["shape"])) if d.get("shape") else "")
+
+
+def extents(dims: list, values) -> tuple[int, ...]:
+    """An array's shape from its `dims` entry ([fixed size, or None and the structural parameter's
+    value reference]) and the structural parameters' values (value reference -> value)."""
+    return tuple(int(size) if size is not None else int(values[vr]) for size, vr in dims)
+
+
 def describe_file(path: str | os.PathLike) -> dict[str, dict[str, Any]]:
     """The variables of the FMU at `path` (module docstring); FMUError if it is not a usable
     co-simulation FMU."""
@@ -38,12 +55,13 @@ def describe_file(path: str | os.PathLike) -> dict[str, dict[str, Any]]:
     for u in md.outputs:
         d = u.dependencies
         deps[u.variable.name] = None if d is None else [x.name for x in d if x.causality == "input"]
+    starts = {int(v.valueReference): v.start for v in md.modelVariables}
     out: dict[str, dict[str, Any]] = {}
     for v in md.modelVariables:
-        shape = tuple(_extent(d, md) for d in (getattr(v, "dimensions", None) or []))
+        dims = [_dim(d, starts) for d in (getattr(v, "dimensions", None) or [])]
         e = {"vr": int(v.valueReference), "causality": v.causality, "variability": v.variability,
              "unit": _unit(v), "start": _start(v), "description": v.description or "", "type": v.type,
-             "shape": shape}
+             "shape": extents(dims, starts), "dims": dims}
         if v.causality == "output":
             d = deps.get(v.name)
             e["depends_on"] = list(inputs) if d is None else d
@@ -76,12 +94,12 @@ def _start(v):
     return s
 
 
-def _extent(d, md) -> int:
-    """One array dimension: its fixed size, or the start value of the structural parameter that sets it."""
+def _dim(d, starts: dict) -> list:
+    """One array dimension as [fixed size, None] or [None, value reference of the structural
+    parameter that sets it] (which must declare a start)."""
     if getattr(d, "start", None) not in (None, ""):
-        return int(d.start)
+        return [int(d.start), None]
     ref = getattr(d, "valueReference", None)
-    for v in md.modelVariables:
-        if ref is not None and int(v.valueReference) == int(ref):
-            return int(v.start)
-    raise FMUError(f"array dimension of an FMU variable refers to value reference {ref}, which declares no start")
+    if ref is None or starts.get(int(ref)) in (None, ""):
+        raise FMUError(f"array dimension of an FMU variable refers to value reference {ref}, which declares no start")
+    return [None, int(ref)]

@@ -257,7 +257,7 @@ class Slave:
     def __init__(self, fmu_path: str | os.PathLike, instance_name: str,
                  params: Mapping[str, float] | None = None, start_time: float = 0.0,
                  stop_time: float | None = None):
-        from .foreign import describe_file
+        from .foreign import describe_file, real_scalar
 
         self.fmu_path = Path(fmu_path)
         self._name = str(instance_name)
@@ -280,12 +280,12 @@ class Slave:
         self._info = describe_file(self.fmu_path)
         self._vars: dict[str, tuple[int, str, str | None]] = {}
         for name, d in self._info.items():
-            if d["type"] in ("Real", "Float64") and not d["shape"]:
+            if real_scalar(d):
                 self._vars[name] = (d["vr"], d["causality"], d["unit"])
-        self._fixed_vrs = np.array(sorted(d["vr"] for d in self._info.values() if d["type"] in ("Real", "Float64")
+        self._fixed_vrs = np.array(sorted(d["vr"] for d in self._info.values() if real_scalar(d)
                                           and d["causality"] in _SETTABLE[1:] and d["variability"] == "fixed"),
                                    dtype=np.uint32)
-        self._structural = {d["vr"]: d["start"] for d in self._info.values() if d["causality"] == "structuralParameter"}
+        self._structural = self._structural_starts()
         self._typed: dict[tuple[str, bool], object] = {}
         # preallocated transfer buffers, large enough for every variable once
         self._nbuf = len(self._vars) + 1
@@ -527,7 +527,8 @@ class Slave:
         return arr.ctypes.data, arr.size, fixed
 
     def _refuse_fixed(self, vrs) -> None:
-        names = [n for n, (vr, _, _) in self._vars.items() if vr in set(np.asarray(vrs).tolist()) and vr in self._fixed_vrs]
+        asked = set(np.asarray(vrs).tolist()) & set(self._fixed_vrs.tolist())
+        names = [n for n, (vr, _, _) in self._vars.items() if vr in asked]
         raise FMUError(f"parameter {', '.join(names)} is fixed: it can only be set before initialization",
                        instance=self._name, model=self.model_name, function=self._fn("SetReal" if self.fmi_version == 2 else "SetFloat64"),
                        time=self._time)
@@ -589,17 +590,13 @@ class Slave:
     def shape(self, name: str) -> tuple[int, ...]:
         """A variable's shape now: () for a scalar; an array's extents, from fixed sizes and the
         structural parameters' current values."""
-        d = self.info(name)
-        if not d["shape"]:
-            return ()
-        out = []
-        for dim in self._md_variable(name).dimensions:
-            ref = getattr(dim, "valueReference", None)
-            out.append(int(dim.start) if dim.start not in (None, "") else int(self._structural[int(ref)]))
-        return tuple(out)
+        from .foreign import extents
 
-    def _md_variable(self, name: str):
-        return next(v for v in self._md.modelVariables if v.name == name)
+        return extents(self.info(name)["dims"], self._structural)
+
+    def _structural_starts(self) -> dict[int, object]:
+        """Value reference -> value of every structural parameter, as the modelDescription starts them."""
+        return {d["vr"]: d["start"] for d in self._info.values() if d["causality"] == "structuralParameter"}
 
     def _typed_fn(self, suffix: str, get: bool):
         key = (suffix, get)
@@ -737,7 +734,7 @@ class Slave:
         self._check(self._f_reset(self._inst), self._fn("Reset"))
         self._time = self.start_time
         self._initialized = False
-        self._structural = {d["vr"]: d["start"] for d in self._info.values() if d["causality"] == "structuralParameter"}
+        self._structural = self._structural_starts()
         self._apply_params()
         self._initialize()
         if self.fmi_version == 3:
