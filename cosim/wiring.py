@@ -90,6 +90,10 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
             per_muscle.setdefault(e, {})[m] = key
     label = {m: (Path(m).name if is_fmu_file(m) else m) for m in [*chain.values(), *(k for d in per_muscle.values() for k in d.values())]}
 
+    def models(e: str) -> list[str]:
+        """Every model element `e` has: the chain's, then the muscles' own (each once, in order)."""
+        return list(dict.fromkeys([chain[e], *per_muscle.get(e, {}).values()]))
+
     def var(e: str, v: str, causality: str, field_: str) -> str | None:
         """Check one end of a connection; its unit (None: undeclared)."""
         if e in MASTER:
@@ -100,7 +104,7 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
         if e not in chain:
             raise InputError(path, field_, f"expected an element of the chain ({', '.join(list(chain) + list(MASTER))}), got '{e}'")
         units = set()
-        for model in {chain[e], *per_muscle.get(e, {}).values()}:
+        for model in models(e):
             m, info = label[model], variables[model].get(v)
             if info is None or info["causality"] != causality:
                 have = [n for n, d in variables[model].items() if d["causality"] == causality]
@@ -136,18 +140,22 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
     for v in MASTER_INPUTS["body"]:
         if v not in to_master:
             raise InputError(path, "muscles.connections", f"expected a connection into body.{v}")
-    for k, e in enumerate(spec.parameters):
-        for model in {chain.get(e), *per_muscle.get(e, {}).values()}:
-            _check_params(path, f"muscles.parameters.{e}", e, spec.parameters[e], {**chain, e: model} if model else chain,
-                          variables, label)
+
+    def check_params(field_: str, e: str, params: dict, muscle: str | None = None) -> None:
+        """Against every model of the element, or the one of `muscle`'s chain."""
+        if e not in chain:
+            raise InputError(path, field_, f"expected an element of the chain ({', '.join(chain)})")
+        for model in models(e) if muscle is None else [per_muscle.get(e, {}).get(muscle, chain[e])]:
+            _check_params(path, field_, params, variables[model], label[model])
+
+    for e, params in spec.parameters.items():
+        check_params(f"muscles.parameters.{e}", e, params)
     for m, per in spec.overrides.items():
         for e, params in per.items():
-            own = per_muscle.get(e, {}).get(m)
-            _check_params(path, f"muscles.overrides.{m}.{e}", e, params, {**chain, e: own} if own else chain, variables, label)
+            check_params(f"muscles.overrides.{m}.{e}", e, params, m)
 
     # the plan over every muscle's models: an output feeds an input through if it does in any of them
-    merged = {e: {v: {**d, "depends_on": sorted({i for mm in {model, *per_muscle.get(e, {}).values()}
-                                                 for i in variables[mm][v].get("depends_on", [])})}
+    merged = {e: {v: {**d, "depends_on": sorted({i for mm in models(e) for i in variables[mm][v].get("depends_on", [])})}
                       if d["causality"] == "output" else d for v, d in variables[model].items()}
               for e, model in chain.items()}
     plan = _plan({e: e for e in chain}, merged, source, path, {e: label[chain[e]] for e in chain})
@@ -156,14 +164,11 @@ def check_wiring(scenario, path: Path | str) -> Wiring:
     return Wiring(chain, source, plan, state_inputs, to_master, variables, per_muscle)
 
 
-def _check_params(path, field_, e, params, chain, variables, label):
-    if e not in chain:
-        raise InputError(path, field_, f"expected an element of the chain ({', '.join(chain)})")
-    have = variables[chain[e]]
+def _check_params(path, field_, params, have: dict, m: str) -> None:
+    """Every name in `params` a scalar Real parameter of model `m` (its variables `have`)."""
     declared = {n for n, d in have.items() if d["causality"] == "parameter" and real_scalar(d)}
     for p in params:
         if p not in declared:
-            m = label[chain[e]]
             if p in have and have[p]["causality"] == "parameter":
                 raise InputError(path, f"{field_}.{p}", f"expected a scalar Real/Float64 parameter of {m}, got '{p}' of type {type_label(have[p])}")
             raise InputError(path, f"{field_}.{p}", f"expected a parameter of {m} ({', '.join(sorted(declared))})")
