@@ -7,8 +7,8 @@ Peer mode, scouting off, explicit endpoints: the master listens, hosts connect. 
 A reply is O + body, or E + UTF-8 error text. Everything but steps is a zenoh query on the
 participant's key, answered on the host's main thread. Steps, the hot path, are published on
 `<key>/step` and answered on `<key>/out` (O + int64 step + float64 values, E + int64 step +
-text, or X + int64 step + text when an FMU ended the simulation: a clean end), by the host on zenoh's callback thread: a put/subscribe round trip costs about 2/3 of a
-query's here. A silent host is caught by a watchdog thread that ends the master's wait with a
+text, or X + int64 step + text when an FMU ended the simulation: a clean end), by the host on
+zenoh's callback thread: a put/subscribe round trip costs about 2/3 of a query's here. A silent host is caught by a watchdog thread that ends the master's wait with a
 timeout mark (T + int64 step).
 Every reply says what it answers: a step's reply its step number, a query's reply the request
 number the query carried as its attachment (int64, echoed as the reply's attachment). A reply
@@ -290,8 +290,9 @@ def serve(participant: Participant, session: zenoh.Session, run_key: str, timeou
             try:
                 res = b"O" + _STEP.pack(n) + _step(participant, msg)[1]
             except Exception as e:  # reported to the master (for step n), which stops the run with it
-                ended = type(e).__name__ == "FMUTerminated"  # an FMU ended the simulation: a clean end
-                res = (b"X" if ended else b"E") + _STEP.pack(n) + str(e).encode("utf-8", "replace")
+                from fmus import FMUTerminated  # an FMU ended the simulation: a clean end
+
+                res = (b"X" if isinstance(e, FMUTerminated) else b"E") + _STEP.pack(n) + str(e).encode("utf-8", "replace")
             out.put(res)
 
     def on_query(q) -> None:

@@ -3,9 +3,10 @@
 The action's motor voltages come from the learner's own signal code (learner.signal), sampled at
 the physics step; the hand-target distance and the nearest hand's position are read at every
 control tick (100 ms: at the first 3 ms step that reaches k · 100 ms, on the integer time base);
-the trial ends at trial_max_s or at the first tick after a hand touches the target. A fault (an FMU error status, NaN in the physics) fails the trial with its reason;
-the runner is rebuilt so the next trial starts clean. The same loop, a tick at a time, serves a
-caller that picks each tick's voltages itself (`start` / `advance`: the gymnasium environments).
+the trial ends at trial_max_s or at the first tick after a hand touches the target. A fault (an
+FMU error status, NaN in the physics) fails the trial with its reason; the runner is rebuilt so
+the next trial starts clean. The same loop, a tick at a time, serves a caller that picks each
+tick's voltages itself (`start` / `advance`: the gymnasium environments).
 """
 
 from __future__ import annotations
