@@ -8,8 +8,9 @@ A reply is O + body, or E + UTF-8 error text. Everything but steps is a zenoh qu
 participant's key, answered on the host's main thread. Steps, the hot path, are published on
 `<key>/step` and answered on `<key>/out` (O + int64 step + float64 values, E + int64 step +
 text, or X + int64 step + text when an FMU ended the simulation: a clean end), by the host on
-zenoh's callback thread: a put/subscribe round trip costs about 2/3 of a query's here. A silent host is caught by a watchdog thread that ends the master's wait with a
-timeout mark (T + int64 step).
+zenoh's callback thread: a put/subscribe round trip costs about 2/3 of a query's here. A silent
+host is caught by a watchdog thread that ends the master's wait with a timeout mark (T + int64
+step).
 Every reply says what it answers: a step's reply its step number, a query's reply the request
 number the query carried as its attachment (int64, echoed as the reply's attachment). A reply
 that answers anything else (a step or request that already timed out) is dropped and counted
