@@ -69,7 +69,7 @@ def run_cma(body: str, seed: int, budget: int) -> list[str]:
     import cosim.envs  # noqa: F401  (registers the environments)
 
     env = gym.make(BODIES[body][2], scenario=_scenario(body, seed)).unwrapped
-    seeds = env.setup.seeds() or env.setup.learner().pending_seeds
+    seeds = env.setup.played_seeds()
     lo, hi = env.setup.action_bounds(len(env.runner.muscles))
     out: list[str] = []
     env.reset(seed=seed)

@@ -163,9 +163,7 @@ def ceiling(scenario, n_targets: int, budget: int = 200, seed: int | None = None
     if seed is not None:
         scenario = scenario.model_copy(update={"seed": int(seed)})
     setup = LearningSetup.from_scenario(scenario)
-    seeds = setup.seeds()
-    if seeds is None:
-        seeds = setup.learner().pending_seeds
+    seeds = setup.played_seeds()
     t0 = time.perf_counter()
     rng, rows = setup.target_rng(), []
     trials = _Trials(setup, workers)

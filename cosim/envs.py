@@ -62,7 +62,7 @@ def _setup(scenario) -> LearningSetup:
     return LearningSetup.from_scenario(scenario)
 
 
-class _Trials(gym.Env):
+class _TrialEnv(gym.Env):
     """What both environments share: the scenario, the trial runner, the target and its draw."""
 
     metadata = {"render_modes": []}
@@ -84,7 +84,7 @@ class _Trials(gym.Env):
         self.runner.close()
 
 
-class ReachEnv(_Trials):
+class ReachEnv(_TrialEnv):
     """One step, one control tick: the motor voltages in, the body's state out (module docstring)."""
 
     def __init__(self, scenario=PLANAR):
@@ -135,7 +135,7 @@ class ReachEnv(_Trials):
         return self._obs(), float(reward), terminated, truncated, info
 
 
-class ReachActionEnv(_Trials):
+class ReachActionEnv(_TrialEnv):
     """One step, one whole trial of the paper's two-stage action (module docstring)."""
 
     def __init__(self, scenario=PLANAR):

@@ -128,6 +128,11 @@ class LearningSetup:
             seeds = [replace(s, action=self.mirror.to_canonical_seed(s.action)) for s in seeds]
         return seeds
 
+    def played_seeds(self) -> list[SeedAction]:
+        """The seed actions a run plays first: the scenario's, or the learner's own random ones."""
+        seeds = self.seeds()
+        return seeds if seeds is not None else self.learner().pending_seeds
+
     def learner(self):
         """A fresh learner: the paper's over every muscle, or over the synergies of phase 2."""
         spec = self.scenario.learning
