@@ -13,7 +13,27 @@ from cosim.errors import InputError, RunError, Terminated
 
 def _fail(msg: str, code: int) -> None:
     click.echo(f"cosim: error: {msg}", err=True)
-    sys.exit(code)
+    _exit(code)
+
+
+def _exit(code: int) -> None:
+    """sys.exit, except after an FMU that runs an interpreter of its own (needsExecutionTool: a
+    pythonfmu one) was loaded in this process: its library's teardown after Python's own can
+    corrupt the heap (PythonFMU#213; seen here as 'corrupted double-linked list' at exit, about
+    one run in 20 to 100). Then Python's exit handlers run, the streams are flushed, and the
+    process ends without finalizing the interpreter."""
+    slave = sys.modules.get("fmus.slave")
+    if slave is None or not slave.execution_tool_loaded():
+        sys.exit(code)
+    import atexit
+    import logging
+    import os
+
+    atexit._run_exitfuncs()
+    logging.shutdown()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 def _scenario(path: str, seed: int | None, physics: bool = True):
@@ -301,10 +321,11 @@ def main() -> None:
     signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         cli.main(standalone_mode=False)
+        _exit(0)
     except InputError as e:
         _fail(str(e), 2)
     except click.exceptions.Exit as e:
-        sys.exit(e.exit_code)
+        _exit(e.exit_code)
     except click.ClickException as e:
         _fail(e.format_message(), 2)
     except click.exceptions.Abort:  # click turns Ctrl-C (and our Terminated) into Abort

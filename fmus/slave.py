@@ -104,6 +104,12 @@ def _rebuild_terminated(message, instance, model, function, time, status, path):
 _lock = threading.Lock()
 _extracted: dict[tuple[str, int, int], tuple[Path, object]] = {}
 _libraries: dict[str, ctypes.CDLL] = {}
+_tool_libraries: set[str] = set()  # loaded binaries of FMUs that need an execution tool (pythonfmu's: Python)
+
+
+def execution_tool_loaded() -> bool:
+    """An FMU that runs an interpreter of its own (needsExecutionTool) was loaded in this process."""
+    return bool(_tool_libraries)
 _tmp_root: list[Path] = []
 
 
@@ -181,6 +187,8 @@ def _load_library(fmu: Path, root: Path, md) -> ctypes.CDLL:
     key = str(lib)
     with _lock:
         if key not in _libraries:
+            if getattr(md.coSimulation, "needsExecutionTool", False):
+                _tool_libraries.add(key)
             try:
                 _libraries[key] = ctypes.CDLL(key)
             except OSError as e:

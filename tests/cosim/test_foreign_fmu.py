@@ -236,3 +236,21 @@ def test_a_run_an_fmu_ends_stops_cleanly_with_one_line(scenario_file, tmp_path, 
     assert not LOG.handlers[1:]  # the run's handler is gone again
     logging.getLogger("cosim.fmu").warning("after the run", extra={"fmu_instance": "x", "fmu_category": "", "fmu_status": "OK", "fmu_time": 0})
     assert "after the run" not in (out / "fmu.log").read_text()
+
+
+def test_a_process_that_loaded_a_pythonfmu_fmu_still_ends_as_python_would(motor_fmu, tmp_path):
+    """After an FMU that needs an execution tool (pythonfmu's) is loaded, the CLI ends without
+    finalizing the interpreter (its teardown may corrupt the heap, PythonFMU#213), yet Python's exit
+    handlers still run: the FMU's extraction folder is removed and the output is complete."""
+    import os
+
+    env = {**os.environ, "TMPDIR": str(tmp_path)}
+    r = subprocess.run([sys.executable, "-m", "cosim", "fmus", "check", str(motor_fmu)], capture_output=True, text=True,
+                       timeout=120, env=env)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.rstrip().endswith("would be left unconnected") and "motor: fits" in r.stdout
+    assert not list(tmp_path.glob("cosim-fmus-*"))  # slave.py's atexit cleanup ran
+    r = subprocess.run([sys.executable, "-c", "import os, sys, fmus.slave as s, fmus; fmus.Slave(%r, 'm').close(); "
+                        "print(s.execution_tool_loaded()); sys.stdout.flush(); os._exit(0)" % str(motor_fmu)],
+                       capture_output=True, text=True, timeout=120, env=env)
+    assert r.stdout.strip().endswith("True"), r.stdout + r.stderr
