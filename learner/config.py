@@ -141,6 +141,15 @@ class LearnerConfig(BaseModel):
             "with 'lowest_q', 87 +- 3 % with 'neighbourhood'."
         ),
     )
+    keep_seeds: bool = Field(
+        False,
+        description=(
+            "Designed seeds and their variations are never pruned: only learned SARs compete "
+            "for places (paper: every SAR is pruned by lowest Q, which it states). The seeds "
+            "were designed to span the zone and use every muscle; kept, they stay available to "
+            "blends and to the synergy analysis of the store."
+        ),
+    )
     replacement_neighbours: int = Field(3, ge=1, description="Size of the group a new SAR competes with under replacement 'neighbourhood'.")
     new_sar_weight: float = Field(
         0.2,
@@ -157,7 +166,18 @@ class LearnerConfig(BaseModel):
         ),
     )
     zone_planar: bool = Field(False, description="The placement zone is the disc of the sphere in the x-z plane (a planar body), not the ball: set by the scenario.")
-    reappraisal_target: Literal["linger", "closest", "reward"] = Field(
+    reappraisal_region: Literal["zone", "anywhere"] = Field(
+        "zone",
+        description=(
+            "Where reappraisal may move a target (paper: 'the target it actually serves best', "
+            "no region given). 'zone': only to hand positions inside the placement sphere (a "
+            "bottle is only ever placed there). 'anywhere': to wherever the hand went, as goal "
+            "babbling relabels every movement by its outcome, so actions that miss the zone are "
+            "still stored as what they are, reaches to where they went, and the SARs nearest the "
+            "zone become the frontier the blend and the creep push on."
+        ),
+    )
+    reappraisal_target: Literal["linger", "closest", "reward", "touch"] = Field(
         "linger",
         description=(
             "How reappraisal picks the target a trialled action serves best (paper: 'the target it "
@@ -167,7 +187,11 @@ class LearnerConfig(BaseModel):
             "position where a bottle would have paid the most, zonal up to that tick plus the "
             "strike reward at the hand's speed there (favours slow arrivals, i.e. touches). In the "
             "toy arm 'reward' keeps the stored targets spread over the zone (mean distance from the "
-            "centre 0.13-0.14 m vs 0.05 m for 'linger' after 600 presentations) but does not make "
+            "centre 0.13-0.14 m vs 0.05 m for 'linger' after 600 presentations). 'touch': as 'reward', but "
+            "the bottle stands where the hand would have met it, one contact gap (the mean "
+            "hand-to-target centre distance at the contacts seen so far) beyond the tick position "
+            "along the approach, where the hand had not come that near before; 'linger' until a "
+            "contact has been seen but does not make "
             "the reward rise; see learner.loop. Torso (600 presentations, 4 seeds, bench/learning_study.py): "
             "'reward' gives stage 1 -> 6 strike+touch 73 -> 86 +- 3 % and stage-6 touch 15 +- 5 %, "
             "against 72 -> 87 +- 3 % and 20 +- 5 % with 'linger': it does not raise touch."

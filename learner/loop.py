@@ -71,7 +71,7 @@ from .config import LearnerConfig
 from .diagnostics import effective_contributors, store_diagnostics
 from .mutation import mutate
 from .policy import blend, weights
-from .reward import OUTCOMES, Reward, ZonalMean, score_trial
+from .reward import OUTCOMES, Reward, RunningMean, ZonalMean, score_trial, strike_reward
 from .seeds import SeedAction, build_seed_actions, random_templates
 from .store import SARStore
 
@@ -157,14 +157,20 @@ def best_target(
     target: np.ndarray,
     result: TrialResult,
     cfg: LearnerConfig,
+    contact_gap: float | None = None,
 ) -> np.ndarray:
-    """The target the trialled action serves best, estimated from its trial (module docstring)."""
+    """The target the trialled action serves best, estimated from its trial (module docstring).
+    `contact_gap`: the hand-to-target centre distance at which contacts happen (mode "touch")."""
     target = np.asarray(target, dtype=float).reshape(3)
     if result.contact_speed is not None or result.hand_positions is None:
         return target.copy()
     h = result.hand_positions[np.all(np.isfinite(result.hand_positions), axis=1)]
+    if cfg.reappraisal_target == "touch" and contact_gap:
+        found = _touch_best_target(h, cfg, contact_gap)
+        if found is not None:
+            return found
     cand = h
-    if cfg.target_zone_center_m is not None:
+    if cfg.target_zone_center_m is not None and cfg.reappraisal_region == "zone":
         c = np.asarray(cfg.target_zone_center_m, dtype=float)
         cand = cand[np.linalg.norm(cand - c, axis=1) <= cfg.target_zone_diameter_m / 2.0]
     if cand.shape[0] == 0:
@@ -185,11 +191,9 @@ def _reward_best_target(target: np.ndarray, h: np.ndarray, cfg: LearnerConfig) -
     there (finite difference over one tick): R(c) = sum_{t<=k} max(0, 1 - |h_t - c|/r) + R_s(v_k).
     """
     n = h.shape[0]
-    speed = np.zeros(n)
-    if n > 1:
-        speed[1:] = np.linalg.norm(np.diff(h, axis=0), axis=1) / cfg.control_tick_s
+    speed = _tick_speeds(h, cfg.control_tick_s)
     inside = np.ones(n, bool)
-    if cfg.target_zone_center_m is not None:
+    if cfg.target_zone_center_m is not None and cfg.reappraisal_region == "zone":
         c = np.asarray(cfg.target_zone_center_m, dtype=float)
         inside = np.linalg.norm(h - c, axis=1) <= cfg.target_zone_diameter_m / 2.0
     if not inside.any():
@@ -200,6 +204,52 @@ def _reward_best_target(target: np.ndarray, h: np.ndarray, cfg: LearnerConfig) -
     strike = np.where(speed <= cfg.v_fast, cfg.kappa * (2.0 - speed / cfg.v_fast), cfg.kappa)
     score = np.where(inside, zon + strike, -np.inf)
     return h[int(np.argmax(score))].copy()
+
+
+def _tick_speeds(h: np.ndarray, tick_s: float) -> np.ndarray:
+    """The hand's speed at each tick position, by the difference from the tick before (0 at the first)."""
+    speed = np.zeros(h.shape[0])
+    if h.shape[0] > 1:
+        speed[1:] = np.linalg.norm(np.diff(h, axis=0), axis=1) / tick_s
+    return speed
+
+
+def _touch_best_target(h: np.ndarray, cfg: LearnerConfig, gap: float, lookback: int = 3) -> np.ndarray | None:
+    """Where a bottle would have been met at each tick, and the one that would have paid the most
+    (mode "touch"); None when no tick qualifies.
+
+    Contact happens with the hand's centre `gap` short of the bottle's, so a bottle met at tick k
+    stands `gap` beyond h_k along the approach (h_k - h_{k-lookback}); it qualifies if the hand
+    came no nearer to it before k (or it would have been met earlier) and, under region "zone",
+    if it lies in the placement sphere. Its pay: the zonal reward up to k plus R_s at the speed
+    at k, as in mode "reward".
+    """
+    n = h.shape[0]
+    if n < 2:
+        return None
+    speed = _tick_speeds(h, cfg.control_tick_s)
+    best, best_score = None, -np.inf
+    for k in range(1, n):
+        u = h[k] - h[max(0, k - lookback)]
+        norm = float(np.linalg.norm(u))
+        if norm < 1e-6:
+            continue
+        b = h[k] + gap * u / norm
+        if _outside_zone(b, cfg):
+            continue
+        d = np.linalg.norm(h[: k + 1] - b, axis=1)
+        if k and d[:k].min() < gap:
+            continue
+        score = np.clip(1.0 - d / cfg.zonal_radius_m, 0.0, None).sum() + strike_reward(speed[k], cfg.kappa, cfg.v_fast)
+        if score > best_score:
+            best, best_score = b, score
+    return best
+
+
+def _outside_zone(p: np.ndarray, cfg: LearnerConfig) -> bool:
+    if cfg.target_zone_center_m is None or cfg.reappraisal_region != "zone":
+        return False
+    return float(np.linalg.norm(p - np.asarray(cfg.target_zone_center_m, dtype=float))) > cfg.target_zone_diameter_m / 2.0
 
 
 def _empty_stage_stats() -> dict[str, Any]:
@@ -241,6 +291,7 @@ class Learner:
         self.presentations = 0  # learning presentations completed
         self.seed_trials = 0  # seed presentations completed
         self.zonal = ZonalMean()
+        self.gap = RunningMean()  # hand-to-target centre distance at the contacts seen (mode "touch")
         self.stats: dict[str, dict[str, Any]] = {}
         self.failures: list[dict[str, Any]] = []
         self.history: list[tuple[str, float]] = []  # (outcome, reward) of each learning presentation's first trial
@@ -303,6 +354,7 @@ class Learner:
         st = self._stage_stats()
         reward, outcome = score_trial(result, self.cfg, self.zonal.mean)
         self.zonal.add(outcome, reward.zonal)
+        self._note_contact(result)
         for sar_id, omega in contributions:
             sar = self.store.get(sar_id)
             if sar is not None:
@@ -327,6 +379,7 @@ class Learner:
         st = self._stage_stats()
         sar_id = None
         reward, outcome = score_trial(result, self.cfg, self.zonal.mean)
+        self._note_contact(result)
         if result.failed:
             st["failed"] += 1
             self._log_failure("reappraisal", target, result.failure_reason)
@@ -335,7 +388,8 @@ class Learner:
             meta = {"name": self.pending_seeds[0].name} if self.seeding else {}
             compete = self.cfg.replacement_neighbours if self.cfg.replacement == "neighbourhood" else None
             sar, _ = self.store.add(target, action, reward.total, origin=origin, created=self._index(), meta=meta,
-                                    weight=self.cfg.new_sar_weight, compete_with=compete)
+                                    weight=self.cfg.new_sar_weight, compete_with=compete,
+                                    protected=("designed", "variation") if self.cfg.keep_seeds else ())
             self.last["new_q"] = float(sar.q)
             self.last["new_kept"] = sar.id in self.store
             if sar.id in self.store:
@@ -345,6 +399,10 @@ class Learner:
         rec = TrialRecord("reappraisal", self.phase, self._index(), tuple(float(x) for x in target), reward, outcome, result.failed, result.failure_reason, sar_id)
         self._finish_presentation()
         return rec
+
+    def _note_contact(self, result: TrialResult) -> None:
+        if not result.failed and result.contact_speed is not None and result.distances.size:
+            self.gap.push(result.distances[-1])
 
     # --- presentations in flight (a window of them, each planned ahead of its record) ---------
     def plan(self, target: Any, ahead: int = 0) -> Plan:
@@ -365,7 +423,7 @@ class Learner:
 
     def follow(self, plan: Plan, result: TrialResult) -> tuple[np.ndarray, Action] | None:
         """The reappraisal trial once the first trial's result is in (None after a failure)."""
-        return None if result.failed else (best_target(plan.target, result, self.cfg), plan.mutated)
+        return None if result.failed else (best_target(plan.target, result, self.cfg, self.gap.mean), plan.mutated)
 
     def conclude(self, plan: Plan, first: TrialResult, second: TrialResult | None) -> list[TrialRecord]:
         """Record a planned presentation's trials (presentations must be concluded in plan order)."""
@@ -411,6 +469,7 @@ class Learner:
             "presentations": self.presentations,
             "seed_trials": self.seed_trials,
             "zonal": self.zonal.to_dict(),
+            "gap": self.gap.to_dict(),
             "stats": json.loads(json.dumps(self.stats)),
             "failures": json.loads(json.dumps(self.failures)),
             "history": [[o, r] for o, r in self.history],
@@ -433,6 +492,7 @@ class Learner:
         self.presentations = int(state["presentations"])
         self.seed_trials = int(state["seed_trials"])
         self.zonal = ZonalMean.from_dict(state["zonal"])
+        self.gap = RunningMean.from_dict(state.get("gap", {"total": 0.0, "count": 0}))
         self.stats = json.loads(json.dumps(state["stats"]))
         self.failures = list(state["failures"])
         self.history = [(str(o), float(r)) for o, r in state.get("history", [])]

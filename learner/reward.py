@@ -85,8 +85,8 @@ def score_trial(result: Any, cfg: LearnerConfig, mean_zonal: float | None) -> tu
 
 
 @dataclass
-class ZonalMean:
-    """Running mean of the zonal reward of zonal-only (rewarded, no contact) trials."""
+class RunningMean:
+    """A running mean kept as its sum and count (JSON state), None before the first value."""
 
     total: float = 0.0
     count: int = 0
@@ -95,15 +95,22 @@ class ZonalMean:
     def mean(self) -> float | None:
         return self.total / self.count if self.count else None
 
-    def add(self, outcome: str, zonal: float) -> None:
-        """Count a trial already classified against this mean, if it was zonal-only."""
-        if outcome in ("low_zonal", "high_zonal"):
-            self.total += zonal
-            self.count += 1
+    def push(self, x: float) -> None:
+        self.total += float(x)
+        self.count += 1
 
     def to_dict(self) -> dict[str, Any]:
         return {"total": self.total, "count": self.count}
 
     @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> "ZonalMean":
+    def from_dict(cls, d: dict[str, Any]):
         return cls(total=float(d["total"]), count=int(d["count"]))
+
+
+class ZonalMean(RunningMean):
+    """Running mean of the zonal reward of zonal-only (rewarded, no contact) trials."""
+
+    def add(self, outcome: str, zonal: float) -> None:
+        """Count a trial already classified against this mean, if it was zonal-only."""
+        if outcome in ("low_zonal", "high_zonal"):
+            self.push(zonal)

@@ -128,10 +128,12 @@ class SARStore:
         meta: dict[str, Any] | None = None,
         weight: float = 1.0,
         compete_with: int | None = None,
+        protected: tuple[str, ...] = (),
     ) -> tuple[SAR, list[SAR]]:
         """Store a new SAR (Q = its reward, counted with `weight`), prune, and return it with the
         pruned SARs. `compete_with` = m: in a full store the new SAR competes only with its m
-        nearest stored SARs in target space (LearnerConfig.replacement 'neighbourhood').
+        nearest stored SARs in target space (LearnerConfig.replacement 'neighbourhood'), those
+        of an origin in `protected` excepted (LearnerConfig.keep_seeds).
 
         The new SAR itself is pruned if its Q is the lowest; check `new.id in store`.
         """
@@ -150,20 +152,24 @@ class SARStore:
         )
         group = None
         if compete_with is not None and len(self._sars) >= self.capacity:
-            others = list(self._sars.values())
-            d = np.linalg.norm(np.array([o.target for o in others]) - sar.target, axis=1)
+            others = [o for o in self._sars.values() if o.origin not in protected]
+            d = np.linalg.norm(np.array([o.target for o in others]).reshape(-1, 3) - sar.target, axis=1)
             group = [others[i] for i in np.argsort(d, kind="stable")[:compete_with]] + [sar]
         self.next_id += 1
         self._sars[sar.id] = sar
-        return sar, self.prune(group)
+        return sar, self.prune(group, protected)
 
-    def prune(self, group: list[SAR] | None = None) -> list[SAR]:
+    def prune(self, group: list[SAR] | None = None, protected: tuple[str, ...] = ()) -> list[SAR]:
         """Drop the lowest-Q SARs until at most `capacity` remain; ties drop the oldest first.
-        Only SARs of `group` may go, when one is given."""
+        Only SARs of `group` may go, when one is given, and none of an origin in `protected`
+        but the newest (a protected SAR is only ever kept or refused on arrival)."""
         excess = len(self._sars) - self.capacity
         if excess <= 0:
             return []
-        ranked = sorted(self._sars.values() if group is None else group, key=lambda s: (s.q, s.id))
+        pool = self._sars.values() if group is None else group
+        newest = max(self._sars)
+        pool = [s for s in pool if s.origin not in protected or s.id == newest]
+        ranked = sorted(pool, key=lambda s: (s.q, s.id))
         dropped = ranked[:excess]
         for s in dropped:
             del self._sars[s.id]

@@ -57,6 +57,29 @@ def test_best_target_prefers_lingering_and_keeps_contact():
     np.testing.assert_array_equal(best_target(target, TrialResult(np.ones(4), hand_positions=far), cfg), target)
 
 
+def test_best_target_touch_places_the_bottle_a_contact_gap_ahead():
+    cfg = toy_config(reappraisal_target="touch")
+    slowing = CENTER + np.array([[-0.14, 0, 0], [-0.07, 0, 0], [0.0, 0, 0], [0.015, 0, 0], [0.02, 0, 0]])
+    r = TrialResult(distances=np.ones(5), hand_positions=slowing)
+    # met at the slowest tick, one gap beyond the hand along its approach; a closer earlier pass rules a tick out
+    np.testing.assert_allclose(best_target(CENTER, r, cfg, contact_gap=0.02), CENTER + [0.04, 0, 0], atol=1e-12)
+    # without a gap seen yet it is "linger"
+    np.testing.assert_allclose(best_target(CENTER, r, cfg), best_target(CENTER, r, toy_config()))
+    back = CENTER + np.array([[0.05, 0, 0], [0.0, 0, 0], [-0.03, 0, 0], [0.03, 0, 0], [0.032, 0, 0]])  # goes out and back
+    got = best_target(CENTER, TrialResult(np.ones(5), hand_positions=back), cfg, contact_gap=0.02)
+    assert np.min(np.linalg.norm(back[:-1] - got, axis=1)) >= 0.02 - 1e-12  # no earlier tick would have met it
+
+
+def test_learner_learns_the_contact_gap_and_keeps_it():
+    lrn = Learner(toy_config(reappraisal_target="touch"), N_MOTORS, seed=0)
+    assert lrn.gap.mean is None
+    for d in (0.08, 0.12):
+        lrn._note_contact(TrialResult(distances=[0.3, d], contact_speed=0.05))
+    lrn._note_contact(TrialResult(distances=[0.3, 0.2]))  # no contact: not counted
+    assert lrn.gap.mean == pytest.approx(0.10)
+    assert Learner.from_state(json.loads(json.dumps(lrn.state_dict()))).gap.mean == pytest.approx(0.10)
+
+
 def test_seeding_then_learning_protocol():
     L = Learner(CFG, N_MOTORS, seed=0)
     arm, rng = ToyArm(CFG), np.random.default_rng(1)

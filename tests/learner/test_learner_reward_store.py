@@ -100,3 +100,20 @@ def test_store_save_load_round_trip(tmp_path):
     for a, b in zip(store, back):
         assert a.q == b.q and a.action == b.action and np.array_equal(a.target, b.target)
     assert back.next_id == store.next_id
+
+
+@pytest.mark.parametrize("compete_with", [None, 1])
+def test_protected_seeds_are_never_pruned(compete_with):
+    store = SARStore(3)
+    seeds = [store.add(np.full(3, 0.1 * i), _action(0.1), 1.0, origin="designed")[0] for i in range(2)]
+    for i in range(20):  # learned SARs of higher Q, placed right on the seeds
+        store.add(np.full(3, 0.1 * (i % 2)), _action(0.2), 10.0 + i, compete_with=compete_with, protected=("designed",))
+        assert all(s.id in store for s in seeds) and len(store) == 3
+    late, dropped = store.add(np.zeros(3), _action(0.3), 0.5, origin="designed", protected=("designed",))
+    assert late.id not in store and dropped == [late]  # a seed arriving at a full store of better ones is refused
+    unprotected = SARStore(3)
+    for i in range(2):
+        unprotected.add(np.full(3, 0.1 * i), _action(0.1), 1.0, origin="designed")
+    for i in range(3):
+        unprotected.add(np.full(3, 0.1 * (i % 2)), _action(0.2), 10.0 + i, compete_with=compete_with)
+    assert all(s.origin == "learned" for s in unprotected)
