@@ -82,6 +82,22 @@ class LearnerConfig(BaseModel):
         ),
     )
 
+    mutate_first: bool = Field(
+        False,
+        description=(
+            "Mutate the blend before its first trial, so both trials play the one action that is "
+            "stored (paper: the blend is trialled, then mutated, and the mutant re-trialled at the "
+            "target the blend's trial revealed, which it states). The physics is deterministic, so "
+            "the reappraised target is then where the stored action itself went, not where its "
+            "parent went: the 5 % creep moves the hand by centimetres over a reach, as much as a "
+            "touch's margin. The first trial then measures the mutant, not the blend. Measured with "
+            "reappraisal_target 'touch' (torso, 600 presentations, 4 seeds): stage 1 -> 6 strike+touch "
+            "67 -> 80.5 +- 5.2 %, touch 14.8 +- 3.7 %, reappraisal touches 12 % (11-18 % without it), "
+            "against 72 -> 87.8 +- 1.3 % and 18.0 +- 3.2 % for the defaults: worse, the first trial pays "
+            "for the exploration and the relabel gains nothing."
+        ),
+    )
+
     # --- reward -------------------------------------------------------------------------------
     v_fast: float = Field(0.5, gt=0, description="Hand speed above which a strike counts as uniformly fast (paper: 0.5 m/s).")
     kappa: float = Field(
@@ -174,7 +190,11 @@ class LearnerConfig(BaseModel):
             "bottle is only ever placed there). 'anywhere': to wherever the hand went, as goal "
             "babbling relabels every movement by its outcome, so actions that miss the zone are "
             "still stored as what they are, reaches to where they went, and the SARs nearest the "
-            "zone become the frontier the blend and the creep push on."
+            "zone become the frontier the blend and the creep push on. Measured (planar arm from "
+            "random seeds, 300 presentations, 4 seeds, bench/learning_study.py): 0 % strike+touch in "
+            "every stage, as with 'zone'; the store follows the hand away from the zone (stored "
+            "targets' mean distance from its centre 3.7-5.6 times a uniform sample's): nothing pulls "
+            "the frontier inwards, since every relabelled SAR is worth its own high reward where it is."
         ),
     )
     reappraisal_target: Literal["linger", "closest", "reward", "touch"] = Field(
@@ -191,7 +211,12 @@ class LearnerConfig(BaseModel):
             "the bottle stands where the hand would have met it, one contact gap (the mean "
             "hand-to-target centre distance at the contacts seen so far) beyond the tick position "
             "along the approach, where the hand had not come that near before; 'linger' until a "
-            "contact has been seen but does not make "
+            "contact has been seen. Torso (600 presentations, 4 seeds): 'touch' 70 -> 87.5 +- 0.5 %, "
+            "touch 18.8 +- 4.3 %, against 72 -> 87.8 +- 1.3 % and 18.0 +- 3.2 % with 'linger' (same run): "
+            "no gain. The same seed action re-played at its relabelled target (35 seed trials without "
+            "contact) touched 1 of 16 times under 'linger' and 1 of 27-29 under 'touch' (gap 0.09-0.105 m, "
+            "the measured mean): the hand rarely comes to rest where a bottle could stand, it strikes "
+            "on the way or stops short but does not make "
             "the reward rise; see learner.loop. Torso (600 presentations, 4 seeds, bench/learning_study.py): "
             "'reward' gives stage 1 -> 6 strike+touch 73 -> 86 +- 3 % and stage-6 touch 15 +- 5 %, "
             "against 72 -> 87 +- 3 % and 20 +- 5 % with 'linger': it does not raise touch."

@@ -415,7 +415,8 @@ class Learner:
             action = self.pending_seeds[ahead].action
             return Plan(target, action, [], action)
         action, contributions = self._blend(target)
-        return Plan(target, action, contributions, mutate(action, self.rng, self.cfg))
+        mutated = mutate(action, self.rng, self.cfg)
+        return Plan(target, mutated if self.cfg.mutate_first else action, contributions, mutated)
 
     def first_trial(self, plan: Plan) -> tuple[np.ndarray, Action]:
         """The (target, action) the physics plays first."""

@@ -114,6 +114,21 @@ def test_seeding_then_learning_protocol():
     assert sum(st["proposal"].values()) == 1 and sum(st["reappraisal"].values()) == 1
 
 
+@pytest.mark.parametrize("first", [False, True])
+def test_mutate_first_plays_the_stored_mutant_in_both_trials(first):
+    L = Learner(toy_config(mutate_first=first), N_MOTORS, seed=0)
+    arm, rng = ToyArm(L.cfg), np.random.default_rng(1)
+    for _ in range(30):
+        L.run_presentation(sample_target(rng), arm)
+    t = sample_target(rng)
+    blend = L.propose(t)[0]
+    plan = L.plan(t)
+    assert plan.mutated != blend
+    assert L.first_trial(plan)[1] == (plan.mutated if first else blend)
+    rec2 = L.conclude(plan, r1 := arm(*L.first_trial(plan)), arm(*L.follow(plan, r1)))[1]
+    assert L.store.get(rec2.sar_id).action == plan.mutated
+
+
 def test_failed_trials_earn_nothing_and_are_logged():
     L = Learner(CFG, N_MOTORS, seed=0)
     arm, rng = ToyArm(CFG), np.random.default_rng(2)
