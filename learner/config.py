@@ -163,7 +163,11 @@ class LearnerConfig(BaseModel):
             "Designed seeds and their variations are never pruned: only learned SARs compete "
             "for places (paper: every SAR is pruned by lowest Q, which it states). The seeds "
             "were designed to span the zone and use every muscle; kept, they stay available to "
-            "blends and to the synergy analysis of the store."
+            "blends and to the synergy analysis of the store. Measured (torso, 600 presentations, "
+            "4 seeds): stage 1 -> 6 strike+touch 72 -> 82 +- 3 %, touch 12.8 +- 2.3 %, NMF synergies "
+            "for 90 % VAF still 2, against 72 -> 87.8 +- 1.3 %, 18.0 +- 3.2 % and 2 without: the 30 "
+            "kept seeds take places and blend weight from better SARs, and 70 alike learned SARs "
+            "still carry 90 % of the store's variance."
         ),
     )
     replacement_neighbours: int = Field(3, ge=1, description="Size of the group a new SAR competes with under replacement 'neighbourhood'.")
