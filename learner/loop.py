@@ -49,7 +49,9 @@ seeds (toy arm: 22 -> 44 % strike+touch over 300 presentations, where the paper'
 at 28-29 %). Tried and not kept: a new SAR's initial Q from its contributors' Q or from the first
 trial's reward; a sharper zone-wide kernel psi(p^16 Q); counting only SARs of value Q > 0 as the
 local kernel's neighbours (it widens the kernel to the few rewarded SARs and the store collapses
-again: toy arm from random seeds 26 -> 30 %).
+again: toy arm from random seeds 26 -> 30 %). Options measured and left off (their fields give
+the figures): relabelling to anywhere the hand went (goal babbling), placing the bottle a contact
+gap beyond the hand, mutating before the first trial, never pruning the seeds.
 
 The state is plain JSON data (`state_dict` / `from_state`), including the Generator's state, so a
 learner killed between presentations resumes bit-exactly from its last saved state.
