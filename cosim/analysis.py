@@ -149,17 +149,24 @@ def read_trials(run_dir: str | Path) -> list[dict[str, Any]]:
 # --- synergies ----------------------------------------------------------------------------------
 def run_synergies(run_dir: str | Path, method: str = "nmf", out_dir: str | Path | None = None, seed: int = 0,
                   k: int | None = None, n_iter: int = 200, criterion: str | None = None,
-                  k_max_curve: int | None = None) -> dict[str, Any]:
+                  k_max_curve: int | None = None, seeds: list | None = None) -> dict[str, Any]:
     """Synergies of a run's final store (learner.synergies: the basis, and k by every criterion);
-    writes synergies.json, two PNGs and synergies.rrd to out_dir (default: the run's)."""
-    from learner.synergies import analyse_store
+    writes synergies.json, two PNGs and synergies.rrd to out_dir (default: the run's). `seeds`
+    (SeedActions): their co-activations are factored with the store's, so the basis also holds
+    where the run started (cosim experiment --basis store+seeds)."""
+    from learner.synergies import analyse_patterns, coactivation_patterns
 
     path, store, muscles = load_store(run_dir)
     out = Path(out_dir) if out_dir is not None else Path(run_dir)
     out.mkdir(parents=True, exist_ok=True)
     try:
-        a = analyse_store(store, method, muscles, seed=seed, k=k, n_iter=n_iter, criterion=criterion,
-                          k_max_curve=k_max_curve)
+        X, index = coactivation_patterns(store)
+        if seeds:
+            rows = [(np.asarray(st.weights, dtype=float), {"seed": s.name, "stage": i})
+                    for s in seeds for i, st in enumerate(s.action.stages)]
+            X, index = np.vstack([X] + [r for r, _ in rows]), index + [ix for _, ix in rows]
+        a = analyse_patterns(X, method, muscles, index=index, seed=seed, k=k, n_iter=n_iter, criterion=criterion,
+                             k_max_curve=k_max_curve)
     except ValueError as e:
         raise InputError(path, "sars", f"co-activation patterns that can be factored ({e})") from None
     d = a.to_dict()

@@ -251,9 +251,12 @@ def synergies(run_dir, method, criterion, out, k, seed) -> None:
               help="What picks each phase-1 run's k for phase 2 (default: Kaiser's count, the paper's reading: a "
               "larger basis than cosim synergies' default, vaf, and phase 2 plays better over it; torso, 4 runs: "
               "stage-6 strike+touch 87 ± 6 % against 80 ± 9 %).")
+@click.option("--basis", type=click.Choice(["store", "store+seeds"]), default="store", show_default=True,
+              help="What each phase-1 run's synergies are factored from: its final store (the paper), or the store "
+              "and the seeds the run started from (the basis then also expresses phase 2's seeds).")
 @click.option("--no-progress", is_flag=True, help="No progress bar.")
 def experiment(scenario, out, runs, seed, workers, resume, presentations, phase2_presentations, listen, key,
-               criterion, no_progress) -> None:
+               criterion, basis, no_progress) -> None:
     """The paper's protocol: RUNS phase-1 runs of a learning SCENARIO on seeds S.., the synergies of each, RUNS
     phase-2 runs over them; figure 8 of each phase (mean ± s.d.), learning curves, experiment.json, report.md."""
     from cosim.experiment import CRITERION, run_experiment
@@ -263,7 +266,7 @@ def experiment(scenario, out, runs, seed, workers, resume, presentations, phase2
         raise InputError(scenario, "learning", "expected a learning block in a scenario for an experiment")
     r = run_experiment(_scenario(scenario, None, physics=False), Path(out), runs, seed=seed, workers=workers,
                        resume=resume, presentations=presentations, phase2_presentations=phase2_presentations,
-                       criterion=criterion or CRITERION, listen=listen, run_key=key, progress=not no_progress, log=lambda m: click.echo(m, err=True))
+                       criterion=criterion or CRITERION, basis=basis, listen=listen, run_key=key, progress=not no_progress, log=lambda m: click.echo(m, err=True))
     f1, f2 = r["phase1"]["figure8"][-1]["strike_touch"], r["phase2"]["figure8"][-1]["strike_touch"]
     click.echo(f"{sc.name}: {runs} + {runs} runs; last stage strike+touch phase 1 {f1['mean']:.0%} ± {f1['sd']:.0%}, "
                f"phase 2 {f2['mean']:.0%} ± {f2['sd']:.0%} -> {Path(out) / 'report.md'}")

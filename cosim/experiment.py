@@ -32,8 +32,12 @@ their silence timeout does not end them.
 `resume`: runs whose summary.json says `completed` are skipped, an unfinished run continues from
 its checkpoint (LearningRun(resume=True)); a run's result does not depend on which workers
 serve it, so a killed and resumed experiment ends where an uninterrupted one ends. The options
-that make the result (runs, seeds, presentations, synergy criterion, batch) must be those of the experiment being
-resumed (experiment.json's `plan`).
+that make the result (runs, seeds, presentations, synergy criterion and basis, batch) must be those of the
+experiment being resumed (experiment.json's `plan`).
+
+`basis`: "store" factors each phase-1 run's final store, as the paper did; "store+seeds" adds the
+co-activations of the seeds the run started from, so the basis can also express where phase 2
+starts (its seeds are those seeds, encoded in the basis), not only where phase 1 ended.
 """
 
 from __future__ import annotations
@@ -55,6 +59,8 @@ from common.files import atomic_write_json, atomic_write_text
 
 FORMAT, VERSION = "cosim-experiment", 1
 CRITERION = "kaiser"  # what picks phase 2's k by default (module docstring)
+BASES = ("store", "store+seeds")  # what phase 1's synergies are factored from (module docstring)
+BASIS = "store"
 PHASES = ("phase1", "phase2")
 STAGES = 6
 
@@ -62,7 +68,7 @@ STAGES = 6
 # --- the plan -----------------------------------------------------------------------------------
 def make_plan(scenario, runs: int, seed: int | None = None, presentations: int | None = None,
               phase2_presentations: int | None = None, workers: int | None = None, method: str = "nmf",
-              criterion: str = CRITERION) -> dict:
+              criterion: str = CRITERION, basis: str = BASIS) -> dict:
     """What the experiment is (what a resume must agree with) and how it is served."""
     spec = scenario.learning
     s0 = int(scenario.seed if seed is None else seed)
@@ -71,7 +77,7 @@ def make_plan(scenario, runs: int, seed: int | None = None, presentations: int |
     return {"scenario": scenario.name, "scenario_file": Path(scenario.source).name if scenario.source else None,
             "runs": int(runs), "seeds": [s0 + i for i in range(runs)], "presentations": p1,
             "phase2_presentations": int(phase2_presentations or p1), "synergy_method": method,
-            "synergy_criterion": criterion,
+            "synergy_criterion": criterion, "synergy_basis": basis,
             "batch": spec.batch or (1 if n_workers == 1 else 2 * n_workers), "workers": n_workers}
 
 
@@ -99,8 +105,8 @@ def _check_plan(out: Path, plan: dict) -> None:
 
     old = _read_json(path).get("plan", {})
     for key in ("scenario", "runs", "seeds", "presentations", "phase2_presentations", "synergy_method",
-                "synergy_criterion", "batch"):
-        if old.get(key) != plan[key]:
+                "synergy_criterion", "synergy_basis", "batch"):
+        if old.get(key, BASIS if key == "synergy_basis" else None) != plan[key]:
             raise InputError(path, f"plan.{key}", f"{old.get(key)!r} to resume with the same options (given "
                              f"{plan[key]!r}); start anew without --resume or in another folder")
 
@@ -167,7 +173,7 @@ class WorkerPool:
 def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | None = None,
                    workers: int | None = None, resume: bool = False, presentations: int | None = None,
                    phase2_presentations: int | None = None, method: str = "nmf", criterion: str = CRITERION,
-                   listen: str | None = None,
+                   basis: str = BASIS, listen: str | None = None,
                    run_key: str | None = None, progress: bool = True,
                    log: Callable[[str], None] = print) -> dict:
     """The whole protocol (module docstring); returns experiment.json's content."""
@@ -178,7 +184,9 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
         raise InputError(scenario.source, "learning", "expected a learning block in a scenario for an experiment")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    plan = make_plan(scenario, runs, seed, presentations, phase2_presentations, workers, method, criterion)
+    if basis not in BASES:
+        raise ValueError(f"basis must be one of {BASES}, got {basis!r}")
+    plan = make_plan(scenario, runs, seed, presentations, phase2_presentations, workers, method, criterion, basis)
     if resume:
         _check_plan(out, plan)
     atomic_write_json(out / "experiment.json", {"format": FORMAT, "version": VERSION, "status": "running", "plan": plan},
@@ -200,18 +208,23 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
         log(f"experiment: {label} ({sc.learning.presentations} presentations) -> {run_dir}")
         LearningRun(sc, run_dir, served_pool, resume=resume, progress=progress, workers=plan["workers"]).run()
 
-    def analyse(run_dir: Path) -> None:
+    def analyse(run_dir: Path, sc) -> None:
         if resume and (run_dir / "synergies.json").is_file() and (run_dir / "synergies.rrd").is_file():
             return  # written last: the analysis is whole (and seeded: the same again)
+        seeds = None
+        if basis == "store+seeds":
+            from cosim.learning_setup import LearningSetup
+
+            seeds = LearningSetup.from_scenario(sc).played_seeds()
         with served.kept_alive() if served is not None else contextlib.nullcontext():
-            r = run_synergies(run_dir, method, criterion=criterion)
+            r = run_synergies(run_dir, method, criterion=criterion, seeds=seeds)
         log(f"experiment: {run_dir.name}: {synergies_line(r)}")
 
     try:
         for i, s in enumerate(plan["seeds"]):
-            d1 = out / "phase1" / run_name(s)
-            play(phase_scenario(scenario, s, plan["presentations"]), d1, f"phase 1, run {i + 1}/{runs}, seed {s}")
-            analyse(d1)
+            d1, sc1 = out / "phase1" / run_name(s), phase_scenario(scenario, s, plan["presentations"])
+            play(sc1, d1, f"phase 1, run {i + 1}/{runs}, seed {s}")
+            analyse(d1, sc1)
         for i, s in enumerate(plan["seeds"]):
             syn = out / "phase1" / run_name(s) / "synergies.json"
             play(phase_scenario(scenario, s, plan["phase2_presentations"], syn), out / "phase2" / run_name(s),

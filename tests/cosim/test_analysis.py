@@ -81,6 +81,28 @@ def test_run_synergies_writes_its_files(tmp_path, method):
     assert d["reconstruction"]["vaf"] > 0.95 and len(d["nmf_curve"]["value"]) == 8
 
 
+def test_run_synergies_with_seeds_also_expresses_them(tmp_path):
+    S, store = synergy_store(k=3)
+    from learner.seeds import SeedAction
+
+    r = np.random.default_rng(5)
+    other = [np.isin(np.arange(36), r.choice(36, 5, replace=False)) * 0.7 for _ in range(3)]  # muscles the store barely uses
+    seeds = [SeedAction(Action(tuple(Stage.make(w, 1.0, 1.0, [0.5] * 4, [0.1, 0.3, 0.6, 0.9]) for _ in range(2))),
+                        "designed", f"s{i}") for i, w in enumerate(other)]
+    run = make_run(tmp_path / "run", lambda i: 0.5, n=10, store=store)
+    k = 3
+    plain = run_synergies(run, "nmf", tmp_path / "plain", n_iter=20, k=k + 3)
+    both = run_synergies(run, "nmf", tmp_path / "both", n_iter=20, k=k + 3, seeds=seeds)
+    assert both["n_patterns"] == plain["n_patterns"] + 2 * len(seeds)
+    from learner.synergies import SynergyBasis
+
+    def seed_vaf(out):
+        d = json.loads((out / "synergies.json").read_text())
+        return SynergyBasis(d["synergies"]).vaf(np.array(other))
+
+    assert seed_vaf(tmp_path / "both") > 0.95 > seed_vaf(tmp_path / "plain")
+
+
 def test_store_fallback_and_bad_inputs(tmp_path):
     _, store = synergy_store(n_sars=20)
     d = tmp_path / "fallback"

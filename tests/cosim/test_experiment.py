@@ -99,6 +99,13 @@ def test_resume_with_another_synergy_criterion_is_refused(experiment, tmp_path):
     assert code == 2 and "plan.synergy_criterion" in stderr, stderr
 
 
+def test_resume_with_another_synergy_basis_is_refused(experiment, tmp_path):
+    out = tmp_path / "exp"
+    shutil.copytree(experiment[0], out)
+    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--basis", "store+seeds")
+    assert code == 2 and "plan.synergy_basis" in stderr, stderr
+
+
 def _trials(path):
     keep = ("presentation", "kind", "outcome", "reward", "target", "action")
     return [{k: r.get(k) for k in keep} for r in map(json.loads, path.read_text().splitlines())]
