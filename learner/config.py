@@ -78,7 +78,10 @@ class LearnerConfig(BaseModel):
             "never grows a zero). Measured (planar arm, 300 presentations, 4 seeds, bench/learning_study.py): "
             "stage 1 -> 6 strike+touch 52 -> 68 % relative, 50 -> 64 % additive (touch 4 % -> 1 %); from "
             "random seeds 0 % in every stage with either: the random co-activations never bring the hand "
-            "within the zonal radius, so no trial earns anything to select on, whatever the creep."
+            "within the zonal radius, so no trial earns anything to select on, whatever the creep. "
+            "Torso from random seeds (600 presentations, seeds 0-3): 'additive' 1 +- 1 -> 12 +- 7 % "
+            "(relative: 1 -> 5 % at 400); with reappraisal_region 'anywhere' 10 -> 46.5 +- 20 %: "
+            "random seeds leave most muscles at zero, and only an additive step can switch them on."
         ),
     )
 
@@ -198,7 +201,12 @@ class LearnerConfig(BaseModel):
             "random seeds, 300 presentations, 4 seeds, bench/learning_study.py): 0 % strike+touch in "
             "every stage, as with 'zone'; the store follows the hand away from the zone (stored "
             "targets' mean distance from its centre 3.7-5.6 times a uniform sample's): nothing pulls "
-            "the frontier inwards, since every relabelled SAR is worth its own high reward where it is."
+            "the frontier inwards, since every relabelled SAR is worth its own high reward where it is. "
+            "Torso from random seeds (600 presentations, seeds 0-3): with 'zone', 1 +- 1 -> 5 +- 3 % "
+            "(400 presentations); 'anywhere' alone 10 +- 10 -> 19 +- 19 % (two seeds rise 15-21 points, "
+            "two stay at 0); 'anywhere' with mutation 'additive' 10 +- 8 -> 46.5 +- 20 % (+2, +33, +63, "
+            "+47 points: the learner learns from random seeds). The store then also holds the targets "
+            "outside the zone that served as stepping stones (coverage 1.9-2.6)."
         ),
     )
     reappraisal_target: Literal["linger", "closest", "reward", "touch"] = Field(

@@ -57,6 +57,15 @@ def test_best_target_prefers_lingering_and_keeps_contact():
     np.testing.assert_array_equal(best_target(target, TrialResult(np.ones(4), hand_positions=far), cfg), target)
 
 
+def test_reappraisal_anywhere_relabels_outside_the_zone():
+    outside = CENTER + np.array([[0.0, 0.4, 0.0]] * 4)  # the hand never enters the placement sphere
+    r = TrialResult(distances=np.ones(4), hand_positions=outside)
+    np.testing.assert_array_equal(best_target(CENTER, r, toy_config()), CENTER)  # "zone": nothing to move to
+    for mode in ("linger", "reward", "touch"):
+        got = best_target(CENTER, r, toy_config(reappraisal_region="anywhere", reappraisal_target=mode), contact_gap=0.05)
+        assert np.linalg.norm(got - outside[0]) <= 0.05 + 1e-12, mode  # where it went (touch: one gap beyond)
+
+
 def test_best_target_touch_places_the_bottle_a_contact_gap_ahead():
     cfg = toy_config(reappraisal_target="touch")
     slowing = CENTER + np.array([[-0.14, 0, 0], [-0.07, 0, 0], [0.0, 0, 0], [0.015, 0, 0], [0.02, 0, 0]])
