@@ -166,9 +166,10 @@ class LearningSpec(Strict):
     # presentations under way at once (each planned from the store as it was `batch` records
     # earlier; 1: the paper's sequential loop); default: 1 on one worker, else twice the workers
     batch: Annotated[int, Field(ge=1, le=64)] | None = None
-    # `paper`: the strict reading of what the paper states where the defaults depart from it
-    # (learner.config.PRESETS); fields given under `config` still win
-    preset: Literal["paper"] | None = None
+    # `paper`: the strict reading of what the paper states where the defaults depart from it;
+    # `babbling`: for seeds that do not reach the zone (`seeds: random`); learner.config.PRESETS.
+    # Fields given under `config` still win
+    preset: Literal["paper", "babbling"] | None = None
     config: LearnerConfig = Field(default_factory=LearnerConfig)
     # designed seed co-activations (a learner.seeds.SeedTemplate list), or `random`: generic random
     # co-activations (learner.seeds.random_templates), to show that the learner learns, not only blends

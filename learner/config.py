@@ -15,8 +15,12 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 # The strict reading of what the paper states, where this project's defaults depart from it (each
 # departure is a field whose description gives its reason and measured effect): a zone-wide
 # proximity kernel and pruning by the lowest Q of the whole store. `learning.preset: paper`.
+# `learning.preset: babbling`: for seeds that never reach the zone (`learning.seeds: random`), every
+# trial is stored as a reach to wherever the hand went and the creep can switch muscles on, so the
+# store walks towards the zone (measured in the two fields' descriptions).
 PRESETS: dict[str, dict] = {
     "paper": {"proximity_neighbours": None, "replacement": "lowest_q", "new_sar_weight": 1.0},
+    "babbling": {"reappraisal_region": "anywhere", "mutation": "additive"},
 }
 
 

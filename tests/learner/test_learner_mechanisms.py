@@ -103,6 +103,15 @@ def test_the_paper_preset_restores_what_the_paper_states_and_given_fields_win():
     assert cfg.proximity_neighbours == 3
 
 
+def test_the_babbling_preset_relabels_anywhere_with_additive_creep_in_a_scenario():
+    from cosim.scenario import LearningSpec
+
+    spec = LearningSpec.model_validate({"preset": "babbling", "seeds": "random", "config": {"mutation": "relative"}})
+    assert spec.config.reappraisal_region == "anywhere" and spec.config.mutation == "relative"  # given fields win
+    assert LearningSpec.model_validate({"preset": "babbling"}).config.mutation == "additive"
+    assert set(PRESETS["babbling"]) <= set(LearnerConfig.model_fields)
+
+
 def test_diagnostics_see_a_collapsed_store_and_a_spread_one():
     rng = np.random.default_rng(3)
     spread = _full_store(rng)
