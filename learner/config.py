@@ -210,7 +210,10 @@ class LearnerConfig(BaseModel):
             "(400 presentations); 'anywhere' alone 10 +- 10 -> 19 +- 19 % (two seeds rise 15-21 points, "
             "two stay at 0); 'anywhere' with mutation 'additive' 10 +- 8 -> 46.5 +- 20 % (+2, +33, +63, "
             "+47 points: the learner learns from random seeds). The store then also holds the targets "
-            "outside the zone that served as stepping stones (coverage 1.9-2.6)."
+            "outside the zone that served as stepping stones (coverage 1.9-2.6). With the designed "
+            "seeds (both options, torso, 600 presentations, 4 seeds): 77 +- 2 -> 85 +- 4 %, touch "
+            "18.0 +- 5.6 %, coverage 1.65, against 72 -> 87.8 +- 1.3 %, 18.0 +- 3.2 %, 1.0: no gain, so "
+            "'zone' stays the default and `learning.preset: babbling` sets both for random seeds."
         ),
     )
     reappraisal_target: Literal["linger", "closest", "reward", "touch"] = Field(
