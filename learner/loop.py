@@ -171,10 +171,7 @@ def best_target(
         found = _touch_best_target(h, cfg, contact_gap)
         if found is not None:
             return found
-    cand = h
-    if cfg.target_zone_center_m is not None and cfg.reappraisal_region == "zone":
-        c = np.asarray(cfg.target_zone_center_m, dtype=float)
-        cand = cand[np.linalg.norm(cand - c, axis=1) <= cfg.target_zone_diameter_m / 2.0]
+    cand = h[_in_region(h, cfg)]
     if cand.shape[0] == 0:
         return target.copy()
     if cfg.reappraisal_target == "closest":
@@ -194,10 +191,7 @@ def _reward_best_target(target: np.ndarray, h: np.ndarray, cfg: LearnerConfig) -
     """
     n = h.shape[0]
     speed = _tick_speeds(h, cfg.control_tick_s)
-    inside = np.ones(n, bool)
-    if cfg.target_zone_center_m is not None and cfg.reappraisal_region == "zone":
-        c = np.asarray(cfg.target_zone_center_m, dtype=float)
-        inside = np.linalg.norm(h - c, axis=1) <= cfg.target_zone_diameter_m / 2.0
+    inside = _in_region(h, cfg)
     if not inside.any():
         return target.copy()
     d = np.linalg.norm(h[None, :, :] - h[:, None, :], axis=2)  # d[k, t]: hand at t to candidate h_k
@@ -237,10 +231,10 @@ def _touch_best_target(h: np.ndarray, cfg: LearnerConfig, gap: float, lookback: 
         if norm < 1e-6:
             continue
         b = h[k] + gap * u / norm
-        if _outside_zone(b, cfg):
+        if not _in_region(b[None, :], cfg)[0]:
             continue
         d = np.linalg.norm(h[: k + 1] - b, axis=1)
-        if k and d[:k].min() < gap:
+        if d[:k].min() < gap:
             continue
         score = np.clip(1.0 - d / cfg.zonal_radius_m, 0.0, None).sum() + strike_reward(speed[k], cfg.kappa, cfg.v_fast)
         if score > best_score:
@@ -248,10 +242,12 @@ def _touch_best_target(h: np.ndarray, cfg: LearnerConfig, gap: float, lookback: 
     return best
 
 
-def _outside_zone(p: np.ndarray, cfg: LearnerConfig) -> bool:
+def _in_region(p: np.ndarray, cfg: LearnerConfig) -> np.ndarray:
+    """Which points (n, 3) reappraisal may move a target to: inside the placement sphere under
+    region "zone" when its centre is known, else all."""
     if cfg.target_zone_center_m is None or cfg.reappraisal_region != "zone":
-        return False
-    return float(np.linalg.norm(p - np.asarray(cfg.target_zone_center_m, dtype=float))) > cfg.target_zone_diameter_m / 2.0
+        return np.ones(p.shape[0], bool)
+    return np.linalg.norm(p - np.asarray(cfg.target_zone_center_m, dtype=float), axis=1) <= cfg.target_zone_diameter_m / 2.0
 
 
 def _empty_stage_stats() -> dict[str, Any]:
