@@ -251,9 +251,10 @@ def synergies(run_dir, method, criterion, out, k, seed) -> None:
               help="What picks each phase-1 run's k for phase 2 (default: Kaiser's count, the paper's reading: a "
               "larger basis than cosim synergies' default, vaf, and phase 2 plays better over it; torso, 4 runs: "
               "stage-6 strike+touch 87 ± 6 % against 80 ± 9 %).")
-@click.option("--basis", type=click.Choice(["store", "store+seeds"]), default="store", show_default=True,
+@click.option("--basis", type=click.Choice(["store", "store+seeds"]), default="store+seeds", show_default=True,
               help="What each phase-1 run's synergies are factored from: its final store (the paper), or the store "
-              "and the seeds the run started from (the basis then also expresses phase 2's seeds).")
+              "and the seeds the run started from (the basis then also expresses phase 2's seeds; torso, 4 runs: "
+              "phase 2 reaches phase 1's final in <= 573 of 1000 presentations, against one run at 656 over 'store').")
 @click.option("--no-progress", is_flag=True, help="No progress bar.")
 def experiment(scenario, out, runs, seed, workers, resume, presentations, phase2_presentations, listen, key,
                criterion, basis, no_progress) -> None:

@@ -35,9 +35,12 @@ serve it, so a killed and resumed experiment ends where an uninterrupted one end
 that make the result (runs, seeds, presentations, synergy criterion and basis, batch) must be those of the
 experiment being resumed (experiment.json's `plan`).
 
-`basis`: "store" factors each phase-1 run's final store, as the paper did; "store+seeds" adds the
-co-activations of the seeds the run started from, so the basis can also express where phase 2
-starts (its seeds are those seeds, encoded in the basis), not only where phase 1 ended.
+`basis`: "store" factors each phase-1 run's final store, as the paper did; "store+seeds" (the
+default) adds the co-activations of the seeds the run started from, so the basis can also express
+where phase 2 starts (its seeds are those seeds, encoded in the basis), not only where phase 1
+ended. Torso, 4 runs from the same phase 1 (stage 6 88.0 ± 3.5 %): phase 2 ends at 89.6 ± 2.5 %
+and reaches each run's phase-1 final after 236, 573, 241, 548 of 1000 presentations over
+"store+seeds"; at 87.8 ± 3.2 % after 292, 433, 221, 656 over "store" (bench/README.md).
 """
 
 from __future__ import annotations
@@ -60,7 +63,8 @@ from common.files import atomic_write_json, atomic_write_text
 FORMAT, VERSION = "cosim-experiment", 1
 CRITERION = "kaiser"  # what picks phase 2's k by default (module docstring)
 BASES = ("store", "store+seeds")  # what phase 1's synergies are factored from (module docstring)
-BASIS = "store"
+BASIS = "store+seeds"  # torso, 4 runs: meets "faster and better" where "store" misses (module docstring)
+LEGACY_BASIS = "store"  # what a plan written before the option existed used
 PHASES = ("phase1", "phase2")
 STAGES = 6
 
@@ -106,7 +110,7 @@ def _check_plan(out: Path, plan: dict) -> None:
     old = _read_json(path).get("plan", {})
     for key in ("scenario", "runs", "seeds", "presentations", "phase2_presentations", "synergy_method",
                 "synergy_criterion", "synergy_basis", "batch"):
-        if old.get(key, BASIS if key == "synergy_basis" else None) != plan[key]:
+        if old.get(key, LEGACY_BASIS if key == "synergy_basis" else None) != plan[key]:
             raise InputError(path, f"plan.{key}", f"{old.get(key)!r} to resume with the same options (given "
                              f"{plan[key]!r}); start anew without --resume or in another folder")
 

@@ -102,8 +102,20 @@ def test_resume_with_another_synergy_criterion_is_refused(experiment, tmp_path):
 def test_resume_with_another_synergy_basis_is_refused(experiment, tmp_path):
     out = tmp_path / "exp"
     shutil.copytree(experiment[0], out)
-    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--basis", "store+seeds")
+    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--basis", "store")
     assert code == 2 and "plan.synergy_basis" in stderr, stderr
+
+
+def test_a_plan_from_before_the_basis_option_resumes_as_store(tmp_path):
+    from cosim.errors import InputError
+    from cosim.experiment import _check_plan
+
+    plan = {"scenario": "s.yaml", "runs": 1, "seeds": [0], "presentations": 5, "phase2_presentations": 5,
+            "synergy_method": "nmf", "synergy_criterion": "kaiser", "batch": 4}
+    (tmp_path / "experiment.json").write_text(json.dumps({"plan": plan}))
+    _check_plan(tmp_path, {**plan, "synergy_basis": "store"})
+    with pytest.raises(InputError, match="plan.synergy_basis"):
+        _check_plan(tmp_path, {**plan, "synergy_basis": "store+seeds"})
 
 
 def _trials(path):
