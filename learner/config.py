@@ -72,7 +72,11 @@ class LearnerConfig(BaseModel):
     )
 
     # --- exploration --------------------------------------------------------------------------
-    mutation_k: float = Field(0.05, ge=0, lt=1, description="Mutation scale k: each parameter x (1 + k n), n ~ N(0,1) clipped to [-1,1] (paper: k ~ 0.05).")
+    mutation_k: float = Field(0.05, ge=0, lt=1, description=(
+        "Mutation scale k: each parameter x (1 + k n), n ~ N(0,1) clipped to [-1,1] (paper: k ~ 0.05). "
+        "Torso, 600 presentations, 4 seeds: k = 0.1 gives stage 1 -> 6 strike+touch 69 -> 88 +- 1 %, touch "
+        "17 +- 5 %, distinct actions 20 (8 at 0.05), NMF synergies for 90 % VAF still 2: more spread "
+        "along the same patterns, no new ones."))
     mutation: Literal["relative", "additive"] = Field(
         "relative",
         description=(
@@ -113,7 +117,12 @@ class LearnerConfig(BaseModel):
         description=(
             "Strike reward scale kappa (paper gives none). A 3 s trial has 30 control ticks, each "
             "worth at most 1 zonal point, so kappa = 30 makes a fast strike worth the best possible "
-            "hover and a slow touch (2 kappa) worth twice that: contact always dominates."
+            "hover and a slow touch (2 kappa) worth twice that: contact always dominates. Half the "
+            "stage-6 contacts on the torso come at 0.1-0.2 m/s, where R_s differs from a touch's by "
+            "kappa/5 or less, so a larger kappa might press them under 0.1 m/s; measured (torso, 600 "
+            "presentations, 4 seeds): stage-6 strike+touch 86 +- 3 % and touch 20.5 +- 2.7 % at 60, "
+            "87 +- 1 % and 19.5 +- 3.8 % at 120, against 87.8 +- 1.3 % and 18.0 +- 3.2 % at 30: no "
+            "change, touch is not short of pressure but of precision (bench/store_resolution.py)."
         ),
     )
     zonal_radius_m: float = Field(0.2, gt=0, description="Radius r of the zonal reward sphere around the target (paper: 20 cm).")
