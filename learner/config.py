@@ -59,7 +59,19 @@ class LearnerConfig(BaseModel):
     open_interval_eps: float = Field(1e-6, ge=1e-9, lt=0.01, description="Margin keeping w, v_k in (-1, 1) and t_k in (0, 1) open after arithmetic.")
 
     # --- store and seeds ----------------------------------------------------------------------
-    store_max: int = Field(100, ge=1, description="Most SARs kept, pruned by lowest Q (paper: N = 100).")
+    store_max: int = Field(
+        100,
+        ge=1,
+        description=(
+            "Most SARs kept, pruned by lowest Q (paper: N = 100). A touch needs the presented target "
+            "near a stored one (bench/store_resolution.py: a final torso store touches at 28-40 % of "
+            "fresh targets within 2 cm of a stored target, 2-14 % beyond 3 cm), so a denser store "
+            "might touch more; measured (torso, 600 presentations, 4 seeds): stage 1 -> 6 strike+touch "
+            "72 -> 84 +- 9 %, touch 13.0 +- 2.1 % at 200; 72 -> 83 +- 5 %, 9.5 +- 3.0 % at 300, against "
+            "72 -> 87.8 +- 1.3 %, 18.0 +- 3.2 % at 100: worse, a larger store turns over less, so the "
+            "neighbours a blend draws on are older and less selected."
+        ),
+    )
     n_seed_designed: int = Field(10, ge=1, description="Hand-designed initial actions (paper: 10).")
     n_seed_variations: int = Field(20, ge=0, description="Variations of the designed actions by gain change and time stretching (paper: 20).")
     seed_gain_range: tuple[float, float] = Field(

@@ -58,3 +58,28 @@ def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
         assert set(data["methods"]) == {"learner", "cma"} and all(r["trials"] == 40 for r in data["runs"])
         assert all(len(v["strike_touch"]) == 10 for v in data["methods"].values())
     assert not list(SCENARIOS.glob(".*.yaml"))  # no variant file left beside the scenarios
+
+
+def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_path):
+    """The probe plays a finished run's blends at fresh targets (here: a planar learner after its
+    seeds and a few presentations) and reports terciles that cover every target."""
+    from cosim.learning_setup import LearningSetup
+    from cosim.scenario import load_scenario
+
+    scenario = SCENARIOS / "reach_learning_2d.yaml"
+    setup = LearningSetup.from_scenario(load_scenario(scenario))
+    learner, play, rng = setup.learner(), setup.player(), setup.target_rng()
+    while learner.seeding or learner.presentations < 4:
+        learner.run_presentation(setup.canonical(setup.sample_target(rng))[0], play)
+    state = learner.state_dict()
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "checkpoint.json").write_text(json.dumps({"learner": state}))
+    out = tmp_path / "res.json"
+    r = subprocess.run([sys.executable, str(ROOT / "bench" / "store_resolution.py"), str(run), "--scenario", str(scenario),
+                        "--targets", "6", "--json", str(out)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    data = json.loads(out.read_text())
+    assert sum(t["n"] for t in data["terciles"]) == 6 and len(data["rows"]) == 6
+    assert all(row["blend"] in ("none", "low_zonal", "high_zonal", "strike", "touch") for row in data["rows"])
+    assert json.loads((run / "checkpoint.json").read_text())["learner"] == json.loads(json.dumps(state))

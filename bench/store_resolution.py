@@ -1,0 +1,86 @@
+"""How a learned store's outcomes depend on how near the presented target is to a stored one.
+
+Why touch stays near 20 %: a touch needs the hand to come to rest at the bottle's surface, and a
+blend generalises from the stored targets nearest the presented one. This freezes a finished run's
+learner (its checkpoint), plays its blend (the first trial of a presentation, unmutated) and the
+nearest stored SAR's action alone at fresh targets drawn uniformly in the zone, and reports
+touch and strike+touch by tercile of the distance to the nearest stored target. Nothing is
+learned or stored, so the run is not changed.
+
+    python bench/store_resolution.py RUN_DIR --scenario scenarios/reach_learning.yaml --targets 150 --json out.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+CONTACT = ("strike", "touch")
+
+
+def probe(run_dir: Path, scenario: Path, n: int, seed: int) -> list[dict]:
+    """One row per fresh target: the nearest stored target's distance and both plays' outcomes."""
+    from cosim.learning_setup import LearningSetup
+    from cosim.scenario import load_scenario
+    from learner.loop import Learner
+
+    setup = LearningSetup.from_scenario(load_scenario(scenario))
+    ck = json.loads((run_dir / "checkpoint.json").read_text(encoding="utf-8"))
+    learner = Learner.from_state(ck["learner"])
+    play, rng = setup.player(), np.random.default_rng([seed, 99])
+    targets, actions = learner.store.targets(), learner.store.actions()
+    rows = []
+    for _ in range(n):
+        t, _ = setup.canonical(setup.sample_target(rng))
+        d = np.linalg.norm(targets - t, axis=1)
+        blend, _ = learner.propose(t)
+        _, o_blend = setup.score(play(t, blend), learner.zonal.mean)
+        _, o_nearest = setup.score(play(t, actions[int(np.argmin(d))]), learner.zonal.mean)
+        rows.append({"target": t.tolist(), "nearest_m": float(d.min()), "blend": o_blend, "nearest": o_nearest})
+    return rows
+
+
+def terciles(rows: list[dict]) -> list[dict]:
+    """Touch and strike+touch shares of both plays per tercile of the nearest stored target's distance."""
+    d = np.array([r["nearest_m"] for r in rows])
+    edges = np.quantile(d, [0, 1 / 3, 2 / 3, 1])
+    out = []
+    for i, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
+        sel = [r for r in rows if lo <= r["nearest_m"] <= hi] if i == 2 else [r for r in rows if lo <= r["nearest_m"] < hi]
+
+        def share(key: str, kinds: tuple[str, ...]) -> float:
+            return 100.0 * float(np.mean([r[key] in kinds for r in sel])) if sel else 0.0
+
+        out.append({"nearest_m": [float(lo), float(hi)], "n": len(sel),
+                    "blend_touch": share("blend", ("touch",)), "blend_strike_touch": share("blend", CONTACT),
+                    "nearest_touch": share("nearest", ("touch",)), "nearest_strike_touch": share("nearest", CONTACT)})
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run_dir", type=Path, help="A finished learning run's folder (its checkpoint.json).")
+    ap.add_argument("--scenario", type=Path, default=Path("scenarios/reach_learning.yaml"))
+    ap.add_argument("--targets", type=int, default=150)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--json", type=Path)
+    a = ap.parse_args()
+    rows = probe(a.run_dir, a.scenario, a.targets, a.seed)
+    table = terciles(rows)
+    print(f"{a.run_dir}: {a.targets} fresh targets; touch / strike+touch (%) by the nearest stored target's distance")
+    for t in table:
+        lo, hi = t["nearest_m"]
+        print(f"  {100 * lo:4.1f}-{100 * hi:4.1f} cm (n {t['n']:3d}): blend {t['blend_touch']:5.1f} / {t['blend_strike_touch']:5.1f}"
+              f"   nearest SAR alone {t['nearest_touch']:5.1f} / {t['nearest_strike_touch']:5.1f}")
+    if a.json:
+        a.json.write_text(json.dumps({"run_dir": str(a.run_dir), "targets": a.targets, "terciles": table, "rows": rows}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
