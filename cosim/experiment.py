@@ -306,6 +306,9 @@ def summarise(out: Path, plan: dict) -> dict:
         curves[phase] = cs
         res[phase] = {"runs": rows, "figure8": aggregate_stages(stage_lists), "learning_curve": curve_band(cs)}
     res["synergies"] = synergy_table(out, plan)
+    # the runs' own wall times (each summed over its resumes): the experiment's cost however often
+    # it was killed and resumed, the synergy analyses between runs excepted
+    res["runs_wall_time_s"] = float(sum(r["wall_time_s"] or 0.0 for ph in PHASES for r in res[ph]["runs"]))
     # phase 2 against phase 1, run by run: presentations to reach phase 1's final strike+touch rate
     reach = []
     for s, c1, c2 in zip(plan["seeds"], curves["phase1"], curves["phase2"]):
@@ -420,5 +423,6 @@ def report_md(res: dict) -> str:
         n2 = "never" if r["phase2_presentations_to_reach"] is None else f"{r['phase2_presentations_to_reach']} of {p['phase2_presentations']}"
         lines.append(f"| {r['run']} | {rate} | {n2} |")
     lines += ["", f"Runs: `phase1/<run>/`, `phase2/<run>/` (each an ordinary learning run); all figures in "
-              f"`experiment.json`. Wall time {res.get('wall_time_s', 0):.0f} s.", ""]
+              f"`experiment.json`. Wall time {res.get('wall_time_s', 0):.0f} s in this invocation (after a "
+              f"`--resume`: since the resume); the runs' own, over every resume: {res.get('runs_wall_time_s', 0):.0f} s.", ""]
     return "\n".join(lines)

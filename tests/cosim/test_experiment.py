@@ -67,7 +67,10 @@ def test_experiment_writes_every_promised_file(experiment):
     assert [r["run"] for r in e["synergies"]] == list(RUNS)
     assert all(set(r["k_by"]) == {"kaiser", "parallel", "vaf"} and 0 <= r["vaf"] <= 1 for r in e["synergies"])
     assert len(e["phase2_reaches_phase1"]) == 2
+    own = [json.loads((out / ph / run / "summary.json").read_text())["wall_time_s"] for ph in ("phase1", "phase2") for run in RUNS]
+    assert e["runs_wall_time_s"] == pytest.approx(sum(own)) and 0 < sum(own) <= e["wall_time_s"]
     report = (out / "report.md").read_text()
+    assert f"the runs' own, over every resume: {e['runs_wall_time_s']:.0f} s" in report
     assert "Phase 1" in report and "Phase 2" in report and "Kaiser" in report and report.count("| seed1 |") == 2
 
 
