@@ -21,7 +21,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-CONTACT = ("strike", "touch")
+from learner.reward import CONTACT  # noqa: E402 (after the path insert)
 
 
 def probe(run_dir: Path, scenario: Path, n: int, seed: int) -> list[dict]:
@@ -32,6 +32,10 @@ def probe(run_dir: Path, scenario: Path, n: int, seed: int) -> list[dict]:
 
     setup = LearningSetup.from_scenario(load_scenario(scenario))
     ck = json.loads((run_dir / "checkpoint.json").read_text(encoding="utf-8"))
+    if ck["learner"].get("kind") == "synergy":  # its stored actions are synergy activations, not muscle weights
+        print(f"store_resolution: {run_dir / 'checkpoint.json'}: learner: expected a run on the muscles (phase 1), "
+              "got one over synergies", file=sys.stderr)
+        raise SystemExit(2)
     learner = Learner.from_state(ck["learner"])
     play, rng = setup.player(), np.random.default_rng([seed, 99])
     targets, actions = learner.store.targets(), learner.store.actions()
@@ -52,7 +56,7 @@ def terciles(rows: list[dict]) -> list[dict]:
     edges = np.quantile(d, [0, 1 / 3, 2 / 3, 1])
     out = []
     for i, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
-        sel = [r for r in rows if lo <= r["nearest_m"] <= hi] if i == 2 else [r for r in rows if lo <= r["nearest_m"] < hi]
+        sel = [r for r in rows if lo <= r["nearest_m"] < hi or (i == 2 and r["nearest_m"] == hi)]
 
         def share(key: str, kinds: tuple[str, ...]) -> float:
             return 100.0 * float(np.mean([r[key] in kinds for r in sel])) if sel else 0.0

@@ -24,9 +24,7 @@ from typing import Any
 import numpy as np
 
 from cosim.errors import InputError
-
-OUTCOME_KEYS = ("none", "low_zonal", "high_zonal", "strike", "touch")
-CONTACT = ("strike", "touch")
+from learner.reward import CONTACT, OUTCOMES as OUTCOME_KEYS
 
 
 # --- reading runs -------------------------------------------------------------------------------

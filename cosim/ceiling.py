@@ -40,12 +40,12 @@ from cosim.learning_setup import LearningSetup
 from learner.action import Action
 from learner.loop import TrialResult
 from learner.mutation import mutate
+from learner.reward import CONTACT
 from common.files import atomic_write_json
 
 SIGMA0 = 0.1  # CMA-ES step size, as a fraction of each vector entry's bound range
 N_MUTANTS = 20  # mutants of each best action played to measure how wide its optimum is
 _STREAM = 14  # this tool's random streams: Generator([seed, _STREAM, target, purpose])
-_CONTACT = ("strike", "touch")
 
 _worker_play: Callable | None = None
 
@@ -138,9 +138,9 @@ def _one_target(setup: LearningSetup, trials: _Trials, seeds, index: int, world:
                  "trial": best + 1, "action": actions[best].to_dict()},
         "trials": len(rewards),
         "cma_trials": used,
-        "first_strike_touch_trial": _first(outcomes, _CONTACT),
+        "first_strike_touch_trial": _first(outcomes, CONTACT),
         "first_touch_trial": _first(outcomes, ("touch",)),
-        "mutants": {"n": len(m_out), "touch": share(("touch",)), "strike_touch": share(_CONTACT)},
+        "mutants": {"n": len(m_out), "touch": share(("touch",)), "strike_touch": share(CONTACT)},
         "rewards": rewards,
     }
 

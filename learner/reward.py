@@ -19,6 +19,7 @@ import numpy as np
 from .config import LearnerConfig
 
 OUTCOMES: tuple[str, ...] = ("none", "low_zonal", "high_zonal", "strike", "touch")
+CONTACT: tuple[str, ...] = ("strike", "touch")  # the outcomes with a contact, counted as strike+touch
 
 
 def strike_reward(speed: float | None, kappa: float, v_fast: float) -> float:

@@ -81,5 +81,7 @@ def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_pat
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     data = json.loads(out.read_text())
     assert sum(t["n"] for t in data["terciles"]) == 6 and len(data["rows"]) == 6
-    assert all(row["blend"] in ("none", "low_zonal", "high_zonal", "strike", "touch") for row in data["rows"])
+    from learner.reward import OUTCOMES
+
+    assert all(row["blend"] in OUTCOMES and row["nearest"] in OUTCOMES for row in data["rows"])
     assert json.loads((run / "checkpoint.json").read_text())["learner"] == json.loads(json.dumps(state))
