@@ -10,6 +10,14 @@ LCP, which was most of a torso step, and implicit together with the joint damper
 see there) and applied as a generalized force before DART's step; `friction="dart"` keeps DART's
 own. Limits and contacts are DART's constraint solver's.
 
+Contacts are solved by DART's Dantzig LCP alone, without its PGS fallback. The fallback's answer
+depends on state DART's constraint solver keeps from earlier solves (not in the PGS object: a fresh
+one changes nothing; not uninitialised memory: valgrind is silent), so a step where Dantzig gives up
+(rare: 1 of ~10^4 trials) came out differently after different earlier trials, and a trial's result
+depended on what the worker had run before (an experiment diverged by it). Alone,
+Dantzig runs to the end and reads nothing old (a step that still goes NaN fails its trial, as any
+fault does); a trial is then a function of its target and action only (tests/cosim/test_determinism.py).
+
 Collisions use DART's own detector (FCL in dartpy 6.20 silently turns capsules into spheres).
 Only bones marked `collide` get collision geometry; self-collision is on, with every parent/child
 pair and the model's `no_collide` pairs filtered out (overlapping bones would give NaN states).
@@ -61,6 +69,7 @@ class DartBody(Body):
         self.world.setGravity(np.array(model.gravity, dtype=float))
         solver = self.world.getConstraintSolver()
         solver.setCollisionDetector(dart.collision.DARTCollisionDetector())
+        solver.setSecondaryBoxedLcpSolver(None)  # no history-dependent PGS fallback (module docstring)
         self.skel = dart.dynamics.Skeleton(model.name)
         self.nodes: list = []
         self.joints: list = []

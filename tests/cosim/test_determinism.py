@@ -91,3 +91,32 @@ def test_a_batch_gives_the_same_run_on_one_worker_or_two(scenario_file, tmp_path
     assert len(ta) == len(tb) > 30 and {r["worker"] for r in tb} == {"worker/0", "worker/1"}
     assert [no_worker(r) for r in ta] == [no_worker(r) for r in tb]
     assert (A / "store.json").read_bytes() == (B / "store.json").read_bytes()
+
+
+def test_a_torso_trial_does_not_depend_on_the_trial_before():
+    """Two torso trials recorded from an experiment's worker (tests/data/trial_history.json): with
+    DART's PGS fallback, `trial` came out differently (contact speed 0.015546 against 0.015503 m/s)
+    when `before` had been played on the same body first, because the fallback starts from the
+    LCP vectors DART keeps from its last solve. Played fresh, after `before`, and again: the same
+    trial, bit for bit (body.dart_body)."""
+    from pathlib import Path
+
+    from cosim.trial import TrialRunner
+    from learner.action import Action
+
+    data = json.loads((Path(__file__).parents[1] / "data" / "trial_history.json").read_text())
+    sc = load_scenario(Path(__file__).parents[2] / "scenarios" / "reach_learning.yaml")
+    before, trial = data["before"], data["trial"]
+
+    def play(runner, job):
+        r = runner.run(job["target"], Action.from_dict(job["action"]))
+        assert not r["failed"], r["reason"]
+        return r["contact"], r["hand_positions"]
+
+    fresh = play(TrialRunner(sc), trial)
+    runner = TrialRunner(sc)
+    play(runner, before)
+    after = play(runner, trial)
+    assert fresh[0] is not None and fresh[0]["speed_m_s"] < 0.1  # a touch: the slow contact is the sensitive case
+    assert after == fresh
+    assert play(runner, trial) == fresh
