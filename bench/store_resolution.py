@@ -4,8 +4,10 @@ Why touch stays near 20 %: a touch needs the hand to come to rest at the bottle'
 blend generalises from the stored targets nearest the presented one. This freezes a finished run's
 learner (its checkpoint), plays its blend (the first trial of a presentation, unmutated) and the
 nearest stored SAR's action alone at fresh targets drawn uniformly in the zone, and reports
-touch and strike+touch by tercile of the distance to the nearest stored target. Nothing is
-learned or stored, so the run is not changed.
+touch and strike+touch by tercile of the distance to the nearest stored target. It also plays
+every stored SAR at its own stored target ("at home"): the share of the store that touches there
+is what a blend at a stored target can reach, the bound the nearest tercile is judged against.
+Nothing is learned or stored, so the run is not changed.
 
     python bench/store_resolution.py RUN_DIR --scenario scenarios/reach_learning.yaml --targets 150 --json out.json
 """
@@ -24,8 +26,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from learner.reward import CONTACT  # noqa: E402 (after the path insert)
 
 
-def probe(run_dir: Path, scenario: Path, n: int, seed: int) -> list[dict]:
-    """One row per fresh target: the nearest stored target's distance and both plays' outcomes."""
+def probe(run_dir: Path, scenario: Path, n: int, seed: int) -> tuple[list[dict], list[dict]]:
+    """One row per fresh target (the nearest stored target's distance and both plays' outcomes),
+    and one per stored SAR played at its own target (its outcome and contact speed)."""
     from cosim.learning_setup import LearningSetup
     from cosim.scenario import load_scenario
     from learner.loop import Learner
@@ -47,7 +50,20 @@ def probe(run_dir: Path, scenario: Path, n: int, seed: int) -> list[dict]:
         _, o_blend = setup.score(play(t, blend), learner.zonal.mean)
         _, o_nearest = setup.score(play(t, actions[int(np.argmin(d))]), learner.zonal.mean)
         rows.append({"target": t.tolist(), "nearest_m": float(d.min()), "blend": o_blend, "nearest": o_nearest})
-    return rows
+    home = []
+    for sar in learner.store:
+        r = play(np.asarray(sar.target), sar.action)
+        _, o = setup.score(r, learner.zonal.mean)
+        home.append({"id": sar.id, "outcome": o, "contact_speed_m_s": r.contact_speed})
+    return rows, home
+
+
+def at_home(home: list[dict]) -> dict:
+    """Touch and strike+touch shares (%) of the stored SARs at their own targets, and the median contact speed."""
+    speeds = [h["contact_speed_m_s"] for h in home if h["contact_speed_m_s"] is not None]
+    return {"n": len(home), "touch": 100.0 * float(np.mean([h["outcome"] == "touch" for h in home])),
+            "strike_touch": 100.0 * float(np.mean([h["outcome"] in CONTACT for h in home])),
+            "median_contact_speed_m_s": float(np.median(speeds)) if speeds else None}
 
 
 def terciles(rows: list[dict]) -> list[dict]:
@@ -75,15 +91,19 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", type=Path)
     a = ap.parse_args()
-    rows = probe(a.run_dir, a.scenario, a.targets, a.seed)
-    table = terciles(rows)
+    rows, home = probe(a.run_dir, a.scenario, a.targets, a.seed)
+    table, h = terciles(rows), at_home(home)
     print(f"{a.run_dir}: {a.targets} fresh targets; touch / strike+touch (%) by the nearest stored target's distance")
     for t in table:
         lo, hi = t["nearest_m"]
         print(f"  {100 * lo:4.1f}-{100 * hi:4.1f} cm (n {t['n']:3d}): blend {t['blend_touch']:5.1f} / {t['blend_strike_touch']:5.1f}"
               f"   nearest SAR alone {t['nearest_touch']:5.1f} / {t['nearest_strike_touch']:5.1f}")
+    v = h["median_contact_speed_m_s"]
+    print(f"  at home (the {h['n']} stored SARs at their own targets): {h['touch']:5.1f} / {h['strike_touch']:5.1f}, "
+          f"median contact speed {'-' if v is None else f'{v:.3f} m/s'}")
     if a.json:
-        a.json.write_text(json.dumps({"run_dir": str(a.run_dir), "targets": a.targets, "terciles": table, "rows": rows}, indent=1))
+        a.json.write_text(json.dumps({"run_dir": str(a.run_dir), "targets": a.targets, "terciles": table, "rows": rows,
+                                      "at_home": h, "home": home}, indent=1))
 
 
 if __name__ == "__main__":

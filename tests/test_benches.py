@@ -62,7 +62,8 @@ def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
 
 def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_path):
     """The probe plays a finished run's blends at fresh targets (here: a planar learner after its
-    seeds and a few presentations) and reports terciles that cover every target."""
+    seeds and a few presentations) and reports terciles that cover every target, and every stored
+    SAR at its own target."""
     from cosim.learning_setup import LearningSetup
     from cosim.scenario import load_scenario
 
@@ -84,4 +85,8 @@ def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_pat
     from learner.reward import OUTCOMES
 
     assert all(row["blend"] in OUTCOMES and row["nearest"] in OUTCOMES for row in data["rows"])
+    assert [h["id"] for h in data["home"]] == [s["id"] for s in state["store"]["sars"]]  # every stored SAR, at home
+    assert all(h["outcome"] in OUTCOMES for h in data["home"])
+    home = data["at_home"]
+    assert home["n"] == len(data["home"]) and 0.0 <= home["touch"] <= home["strike_touch"] <= 100.0
     assert json.loads((run / "checkpoint.json").read_text())["learner"] == json.loads(json.dumps(state))
