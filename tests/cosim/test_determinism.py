@@ -5,6 +5,7 @@ of a short learning run."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -96,11 +97,9 @@ def test_a_batch_gives_the_same_run_on_one_worker_or_two(scenario_file, tmp_path
 def test_a_torso_trial_does_not_depend_on_the_trial_before():
     """Two torso trials recorded from an experiment's worker (tests/data/trial_history.json): with
     DART's PGS fallback, `trial` came out differently (contact speed 0.015546 against 0.015503 m/s)
-    when `before` had been played on the same body first, because the fallback starts from the
-    LCP vectors DART keeps from its last solve. Played fresh, after `before`, and again: the same
-    trial, bit for bit (body.dart_body)."""
-    from pathlib import Path
-
+    when `before` had been played on the same body first: the fallback answers from state DART's
+    constraint solver keeps from earlier solves. Without it (body.dart_body), played fresh, after
+    `before`, and again: the same trial, bit for bit."""
     from cosim.trial import TrialRunner
     from learner.action import Action
 
@@ -113,10 +112,15 @@ def test_a_torso_trial_does_not_depend_on_the_trial_before():
         assert not r["failed"], r["reason"]
         return r["contact"], r["hand_positions"]
 
-    fresh = play(TrialRunner(sc), trial)
-    runner = TrialRunner(sc)
-    play(runner, before)
-    after = play(runner, trial)
+    first, runner = TrialRunner(sc), TrialRunner(sc)
+    try:
+        fresh = play(first, trial)
+        play(runner, before)
+        after = play(runner, trial)
+        again = play(runner, trial)
+    finally:
+        first.close()
+        runner.close()
     assert fresh[0] is not None and fresh[0]["speed_m_s"] < 0.1  # a touch: the slow contact is the sensitive case
     assert after == fresh
-    assert play(runner, trial) == fresh
+    assert again == fresh
