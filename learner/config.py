@@ -88,7 +88,9 @@ class LearnerConfig(BaseModel):
         "Mutation scale k: each parameter x (1 + k n), n ~ N(0,1) clipped to [-1,1] (paper: k ~ 0.05). "
         "Torso, 600 presentations, 4 seeds: k = 0.1 gives stage 1 -> 6 strike+touch 69 -> 88 +- 1 %, touch "
         "17 +- 5 %, distinct actions 20 (8 at 0.05), NMF synergies for 90 % VAF still 2: more spread "
-        "along the same patterns, no new ones."))
+        "along the same patterns, no new ones. k = 0.025 (a touch's lineage might survive a smaller "
+        "creep): 73 -> 87 +- 3 %, touch 13.8 +- 5.1 % against 88 +- 1 % and 18.0 +- 3.2 % at 0.05 in the "
+        "same study: fewer touches are found, none kept."))
     mutation: Literal["relative", "additive"] = Field(
         "relative",
         description=(
