@@ -90,7 +90,7 @@ class LearnerConfig(BaseModel):
         "17 +- 5 %, distinct actions 20 (8 at 0.05), NMF synergies for 90 % VAF still 2: more spread "
         "along the same patterns, no new ones. k = 0.025 (a touch's lineage might survive a smaller "
         "creep): 73 -> 87 +- 3 %, touch 13.8 +- 5.1 % against 88 +- 1 % and 18.0 +- 3.2 % at 0.05 in the "
-        "same study: fewer touches are found, none kept."))
+        "same study: a smaller creep finds fewer touches."))
     mutation: Literal["relative", "additive"] = Field(
         "relative",
         description=(
