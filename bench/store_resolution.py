@@ -58,11 +58,16 @@ def probe(run_dir: Path, scenario: Path, n: int, seed: int) -> tuple[list[dict],
     return rows, home
 
 
+def _pct(outcomes: list[str], kinds: tuple[str, ...]) -> float:
+    """Share (%) of `outcomes` among `kinds`; 0 for none."""
+    return 100.0 * float(np.mean([o in kinds for o in outcomes])) if outcomes else 0.0
+
+
 def at_home(home: list[dict]) -> dict:
     """Touch and strike+touch shares (%) of the stored SARs at their own targets, and the median contact speed."""
     speeds = [h["contact_speed_m_s"] for h in home if h["contact_speed_m_s"] is not None]
-    return {"n": len(home), "touch": 100.0 * float(np.mean([h["outcome"] == "touch" for h in home])),
-            "strike_touch": 100.0 * float(np.mean([h["outcome"] in CONTACT for h in home])),
+    outcomes = [h["outcome"] for h in home]
+    return {"n": len(home), "touch": _pct(outcomes, ("touch",)), "strike_touch": _pct(outcomes, CONTACT),
             "median_contact_speed_m_s": float(np.median(speeds)) if speeds else None}
 
 
@@ -73,13 +78,10 @@ def terciles(rows: list[dict]) -> list[dict]:
     out = []
     for i, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
         sel = [r for r in rows if lo <= r["nearest_m"] < hi or (i == 2 and r["nearest_m"] == hi)]
-
-        def share(key: str, kinds: tuple[str, ...]) -> float:
-            return 100.0 * float(np.mean([r[key] in kinds for r in sel])) if sel else 0.0
-
+        blend, nearest = [r["blend"] for r in sel], [r["nearest"] for r in sel]
         out.append({"nearest_m": [float(lo), float(hi)], "n": len(sel),
-                    "blend_touch": share("blend", ("touch",)), "blend_strike_touch": share("blend", CONTACT),
-                    "nearest_touch": share("nearest", ("touch",)), "nearest_strike_touch": share("nearest", CONTACT)})
+                    "blend_touch": _pct(blend, ("touch",)), "blend_strike_touch": _pct(blend, CONTACT),
+                    "nearest_touch": _pct(nearest, ("touch",)), "nearest_strike_touch": _pct(nearest, CONTACT)})
     return out
 
 

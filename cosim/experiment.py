@@ -56,8 +56,8 @@ from typing import Any, Callable
 
 import numpy as np
 
-from learner.reward import CONTACT
-from cosim.analysis import OUTCOME_KEYS, learning_curve, presentations_to_reach, read_summary, read_trials
+from learner.reward import CONTACT, OUTCOMES as OUTCOME_KEYS
+from cosim.analysis import learning_curve, presentations_to_reach, read_summary, read_trials
 from cosim.errors import InputError
 from common.files import atomic_write_json, atomic_write_text
 
