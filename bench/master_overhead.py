@@ -293,7 +293,7 @@ def main(argv=None) -> int:
         res["libcosim_step_us"] = None if t_l is None else t_l * us
         res["libcosim"] = info
     res["checks"] = checks
-    res["ours_tension_N"] = float(np.mean(v_c[host._to_body]))
+    res["ours_tension_N"] = float(np.mean(v_c[host.tension_row]))
 
     rows = [("built-in chain, compiled", res["builtin_step_us"], "", None)] if a.motor is not None else []
     rows += [("ours (compiled)", res["ours_step_us"], "", None),

@@ -4,8 +4,8 @@ and where the time of a step goes.
 Runs the same scenario side by side in one invocation (so the ratios are meaningful on a shared
 machine): all participants in one process; the FMU host in its own process over zenoh tcp
 loopback, on the master's CPU (`bus.cpus: shared`, the default) and free (`rtf_split_free`);
-then once more in one process with timers around each part of a step (FMUs, body kinematics,
-muscle paths, applying the muscle forces, the joint friction solve, DART's world.step, task
+then once more in one process with timers around each part of a step (FMUs, body kinematics
+(with the compiled paths: kinematics and paths are one C call, counted here), muscle paths, applying the muscle forces, the joint friction solve, DART's world.step, task
 trackers, the rerun log, the master's own loop).
 
 `--before` repeats all of it as the first session left it: DART's own joint friction LCP
@@ -81,7 +81,8 @@ def _instrumented(timers: _Timers):
 
     patches = [(fmu_host.FmuHost, "step", "fmus"), (dart_body.DartBody, "kinematics", "kinematics"),
                (paths.MusclePaths, "evaluate", "muscle paths"), (paths.MusclePaths, "wrench", "muscle paths"),
-               (paths.MusclePaths, "draw_points", "muscle paths"), (dart_body.DartBody, "_pull", "apply forces"),
+               (paths.MusclePaths, "draw_points", "muscle paths"), (dart_body.DartBody, "step", "apply forces"),
+               (dart_body.DartBody, "_now", "kinematics"),
                (dart_body.DartBody, "_apply_and_advance", "apply forces"),
                (dart_body.DartBody, "_advance", "joint friction"),
                (dart_body.DartBody, "observe", "task trackers"), (body_host.BodyHost, "step", "body host rest"),

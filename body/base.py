@@ -67,6 +67,11 @@ class Body(ABC):
             self._state = self.paths.evaluate(*self.kinematics())
         return self._state
 
+    def moved(self) -> None:
+        """Forget the path state computed for the last pose: after a step, a reset, or a caller
+        setting the skeleton's state by hand."""
+        self._state = None
+
     def muscle_state(self) -> tuple[np.ndarray, np.ndarray]:
         """Path lengths (m) and lengthening speeds (m/s) of every muscle, now."""
         s = self.path_state()
@@ -75,7 +80,7 @@ class Body(ABC):
     def step(self, tension: np.ndarray, h: float) -> None:
         """Pull every muscle with its tension (N) for one step."""
         self._pull(np.asarray(tension, dtype=float), self.path_state(), h)
-        self._state = None
+        self.moved()
         self.observe(h)
 
     def _pull(self, tension: np.ndarray, state: PathState, h: float) -> None:
@@ -112,6 +117,11 @@ class Body(ABC):
         """{distance, hand_pos, hand, contact}: the hand nearest the target's centre now (centres of
         mass) and the first hand-target contact so far ({time_s, hand, speed_m_s, strike} or None)."""
         return self.tracker.state()
+
+    def in_contact(self, i: int) -> bool:
+        """Whether bone i may be in contact after the last step: a cheap test before contacts()
+        (a backend without one says True, and contacts() decides)."""
+        return True
 
     def finite(self) -> bool:
         """No NaN or infinity in the state (their sum is finite exactly then; 4x cheaper than np.all)."""

@@ -43,9 +43,12 @@ def library() -> ctypes.CDLL:
             lib = ctypes.CDLL(str(library_path()))
             vp = c_void_p
             for fn, args in (("cp_fk", [vp] * 7), ("cp_evaluate", [vp] * 6), ("cp_wrench", [vp] * 5),
-                             ("cp_joint_forces", [vp] * 6), ("cp_draw", [vp] * 3), ("cp_generalized", [vp] * 8)):
+                             ("cp_joint_forces", [vp] * 6), ("cp_draw", [vp] * 3), ("cp_generalized", [vp] * 8),
+                             ):
                 getattr(lib, fn).argtypes = args
                 getattr(lib, fn).restype = None
+            lib.cp_state.argtypes = [vp, c_int] + [vp] * 4
+            lib.cp_state.restype = c_int
             lib.cp_buffer_size.argtypes = [vp]
             lib.cp_buffer_size.restype = c_int
             _lib.append(lib)
@@ -127,6 +130,7 @@ class Kernel:
         self.B = B
         self._fk, self._eval, self._wrench = self.lib.cp_fk, self.lib.cp_evaluate, self.lib.cp_wrench
         self._jf, self._draw, self._gen = self.lib.cp_joint_forces, self.lib.cp_draw, self.lib.cp_generalized
+        self._state = self.lib.cp_state
         self._scratch = np.empty((2, max(B, 1), 3))
         self._scratch_addr = _addr(self._scratch)
 
@@ -138,8 +142,7 @@ class Kernel:
         out = np.empty(18 * B)
         a = _addr(out)
         self._fk(self.ref, _addr(q), _addr(qd), a, a + 72 * B, a + 96 * B, a + 120 * B)
-        return (out[:9 * B].reshape(B, 3, 3), out[9 * B:12 * B].reshape(B, 3), out[12 * B:15 * B].reshape(B, 3),
-                out[15 * B:].reshape(B, 3))
+        return self.kinematics(out)
 
     def evaluate(self, R, p, v, w):
         """The raw output buffer and its views: x, r, u, length, speed, active, C, e1, e2, n, th1, phi, h1, h2, arc_len."""
@@ -148,7 +151,34 @@ class Kernel:
             raise ValueError(f"expected R (B,3,3) and p, v, w (B,3) with B = {self.B}")
         buf = np.empty(max(self.size, 1))
         self._eval(self.ref, _addr(R), _addr(p), _addr(v), _addr(w), _addr(buf))
-        return buf, [buf[a:b].reshape(s) for (a, b), s in zip(self._slices, self._shapes)]
+        return buf, self.views(buf)
+
+    def views(self, buf: np.ndarray) -> list[np.ndarray]:
+        """The arrays of an output buffer (evaluate's order), as views."""
+        return [buf[a:b].reshape(s) for (a, b), s in zip(self._slices, self._shapes)]
+
+    def state(self, q: np.ndarray, qd: np.ndarray):
+        """fk then evaluate in one C call, for a body's step loop: (kin, buf, finite), kin the bones'
+        R, p, v, w in one flat array (`kinematics` gives their views), buf the output buffer (whose
+        lengths and speeds `length_speed` reads without the other views), finite whether every
+        entry of q and qd is."""
+        n = self.n_dofs
+        if len(q) != n or len(qd) != n:
+            raise ValueError(f"expected q and qd of {n} DOFs")
+        kin, buf = np.empty(18 * self.B), np.empty(max(self.size, 1))
+        ok = self._state(self.ref, n, _addr(_f64(q)), _addr(_f64(qd)), _addr(kin), _addr(buf))
+        return kin, buf, bool(ok)
+
+    def kinematics(self, kin: np.ndarray):
+        """The views R (B,3,3), p, v, w (B,3) of a flat kinematics array (fk's and state's layout)."""
+        B = self.B
+        return (kin[:9 * B].reshape(B, 3, 3), kin[9 * B:12 * B].reshape(B, 3), kin[12 * B:15 * B].reshape(B, 3),
+                kin[15 * B:].reshape(B, 3))
+
+    def length_speed(self, buf: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The path lengths and lengthening speeds in an output buffer (views)."""
+        (a, b), (_, c) = self._slices[3], self._slices[4]
+        return buf[a:b], buf[b:c]
 
     def wrench(self, tension: np.ndarray, buf: np.ndarray):
         t = _f64(tension)

@@ -3,6 +3,9 @@
 With the compiled path kernel (the default, body/src/paths.c) the bones' poses and velocities
 come from forward kinematics of skel.getPositions()/getVelocities() along the joint tree, and the
 muscle forces enter as one generalized force J^T F (skel.setForces, cleared by DART every step).
+A step then makes three C calls of ours around DART's: the muscles' J^T F; the friction (mass
+matrix, free velocities, impulses); kinematics, paths and the finiteness of q, qd at the new pose
+(computed once per pose, read by muscle_state, path_state and finite).
 With `MusclePaths(compiled=False)` (the reference) poses are DART's per-bone readings and the
 forces one external force and torque per bone. The two agree to round-off (tests/body/test_cpaths.py).
 Joint Coulomb friction is solved by body.joint_friction (DART's friction constraints without its
@@ -90,6 +93,8 @@ class DartBody(Body):
         self._time_step = None
         self._shape_names: dict = {}  # for contacts()
         self._kin = None
+        self._buf = None  # the compiled path kernel's buffer at the present pose (_now)
+        self._finite = True
         self.joint_forces = True  # muscle wrenches as one J^T generalized force (compiled paths only)
         if self.paths.kernel is not None and self.paths.kernel.n_dofs != self.skel.getNumDofs():
             raise RuntimeError("the path kernel's joint tree does not match the DART skeleton")
@@ -195,21 +200,52 @@ class DartBody(Body):
             w[i] = node.getAngularVelocity()
         return R, p, v, w
 
+    def _now(self):
+        """Compiled: the bones' kinematics and the path kernel's buffer at the present pose, from
+        q and qd in one C call (fk and evaluate), computed once per pose."""
+        if self._buf is None:
+            k = self.paths.kernel
+            kin, self._buf, self._finite = k.state(self.skel.getPositions(), self.skel.getVelocities())
+            self._kin = k.kinematics(kin)
+        return self._buf
+
+    def finite(self) -> bool:
+        """No NaN or infinity in q or qd (compiled: read by the path kernel's pass over them)."""
+        if self.paths.kernel is None:
+            return super().finite()
+        self._now()
+        return self._finite
+
     def path_state(self):
         if self._state is None:
-            self._kin = self.kinematics()
-            self._state = self.paths.evaluate(*self._kin)
+            if self.paths.kernel is None:
+                self._kin = self.kinematics()
+                self._state = self.paths.evaluate(*self._kin)
+            else:
+                self._state = self.paths.from_buffer(self._now())
         return self._state
 
-    def _pull(self, tension, state, h):
+    def muscle_state(self):
         k = self.paths.kernel
-        if k is None or not self.joint_forces or state.buf is None:
-            return super()._pull(tension, state, h)
+        return super().muscle_state() if k is None else k.length_speed(self._now())
+
+    def moved(self) -> None:
+        super().moved()
+        self._buf = None
+
+    def step(self, tension, h):
+        k = self.paths.kernel
+        if k is None or not self.joint_forces:
+            return super().step(tension, h)
         # compiled: the muscles' J^T generalized force in one C call, set in one dartpy call (DART
         # clears it, like external forces, after the step)
+        buf = self._now()
         self._set_time_step(h)
-        self.skel.setForces(k.generalized_forces(tension, state.buf, self._kin[0], self._kin[1]))
-        self._advance(h)
+        tau = k.generalized_forces(np.asarray(tension, dtype=float), buf, self._kin[0], self._kin[1])
+        self.skel.setForces(tau)
+        self._advance(h, tau)
+        self.moved()
+        self.observe(h)
 
     def _set_time_step(self, h):
         if self._time_step != h:
@@ -232,19 +268,20 @@ class DartBody(Body):
                     node.addExtTorque(t, False)
         self._advance(h)
 
-    def _advance(self, h):
+    def _advance(self, h, tau=None):
         """DART's step, after the joint friction impulses (for the velocities the step would reach
-        without them) are added to the generalized forces as impulse / h."""
+        without them) are added to the generalized forces (`tau`, as set) as impulse / h."""
         jf = self.joint_friction
         if jf is not None:
             skel = self.skel
             skel.computeForwardDynamics()
-            v_free = skel.getVelocities() + h * skel.getAccelerations()
-            if self.paths.kernel is not None and self._kin is not None:
-                M = jf.mass_matrix(self._kin[0], self._kin[1], h)
+            if self.paths.kernel is not None and self._kin is not None:  # M, v*, impulses: one C call
+                tau = skel.getForces() if tau is None else tau
+                skel.setForces(jf.step_forces(self._kin[0], self._kin[1], skel.getVelocities(),
+                                              skel.getAccelerations(), tau, h))
             else:
-                M = skel.getAugMassMatrix()
-            skel.setForces(skel.getForces() + jf.impulses(M, v_free, h) / h)
+                v_free = skel.getVelocities() + h * skel.getAccelerations()
+                skel.setForces(skel.getForces() + jf.impulses(skel.getAugMassMatrix(), v_free, h) / h)
         self.world.step()
 
     def reset(self):
@@ -255,7 +292,7 @@ class DartBody(Body):
             self.bottle.setPositions(self._bottle_q0)
             self.bottle.setVelocities(np.zeros(6))
         self.world.setTime(0.0)
-        self._state = None
+        self.moved()
         if self.joint_friction is not None:
             self.joint_friction.reset()
         self.tracker.reset()
@@ -270,6 +307,11 @@ class DartBody(Body):
         if self.bottle is None:
             return None
         return self.bottle.getPositions()[3:]  # a free joint's translation: the bottle's origin, its centre
+
+    def in_contact(self, i: int) -> bool:
+        """Bone i touched anything at the last step (one dartpy call; the bottle always stands on
+        its base, so listing contacts() costs a loop over them every step a hand is near)."""
+        return self.world.getLastCollisionResult().inCollision(self.nodes[i])
 
     def contacts(self) -> list[tuple[str, str]]:
         """Pairs of body-node names in contact after the last step."""

@@ -46,6 +46,8 @@ def library() -> ctypes.CDLL:
         lib.jf_mass_matrix.restype = None
         lib.jf_solve.argtypes = [c_void_p, c_void_p, c_void_p, c_double, c_void_p]
         lib.jf_solve.restype = c_int
+        lib.jf_step.argtypes = [c_void_p] * 6 + [c_double] + [c_void_p] * 4
+        lib.jf_step.restype = c_int
         _lib.append(lib)
     return _lib[0]
 
@@ -73,6 +75,8 @@ class JointFriction:
         self.lib = library()
         self._M = np.zeros((n, n))
         self._lam = np.zeros(max(n, 1))
+        self._vs = np.zeros(max(n, 1))
+        self._M_addr, self._lam_addr, self._vs_addr = _addr(self._M), _addr(self._lam), _addr(self._vs)
 
     @property
     def fallbacks(self) -> int:
@@ -97,3 +101,15 @@ class JointFriction:
         self.lib.jf_solve(self.ref, _addr(M), _addr(v), h, _addr(self._lam))
         return self._lam[:self.n_dofs].copy()
 
+
+    def step_forces(self, R, p, v, a, tau, h: float) -> np.ndarray:
+        """The generalized forces with this step's friction, tau + impulses(mass_matrix(R, p, h), v + h a, h) / h,
+        in one C call (the same operations, so the same bits): what the body sets before DART's step."""
+        R, p, v, a, tau = _f64(R), _f64(p), _f64(v), _f64(a), _f64(tau)
+        n = self.n_dofs
+        if v.shape != (n,) or a.shape != (n,) or tau.shape != (n,):
+            raise ValueError(f"expected v, a and tau of {n} DOFs")
+        out = np.empty(max(n, 1))
+        self.lib.jf_step(self.ref, _addr(R), _addr(p), _addr(v), _addr(a), _addr(tau), h,
+                         self._M_addr, self._vs_addr, self._lam_addr, _addr(out))
+        return out[:n]

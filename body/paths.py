@@ -122,9 +122,7 @@ class MusclePaths:
     def evaluate(self, R: np.ndarray, p: np.ndarray, v: np.ndarray, w: np.ndarray) -> PathState:
         """Lengths and speeds from bone rotations R (B,3,3), origins p, origin velocities v, spins w."""
         if self.kernel is not None:
-            buf, (x, r, u, length, speed, active, C, e1, e2, n, th1, phi, h1, h2, _) = self.kernel.evaluate(R, p, v, w)
-            return PathState(x, r, u, length, speed, active > 0.5,
-                             (C, e1, e2, n, self.w_radius, th1, phi, h1, h2) if self.n_wraps else (), buf)
+            return self.from_buffer(self.kernel.evaluate(R, p, v, w)[0])
         b = self.bone
         x = np.empty((len(b), 3))
         x[self.fixed] = np.einsum("pij,pj->pi", R[b[self.fixed]], self.local) + p[b[self.fixed]]
@@ -140,6 +138,12 @@ class MusclePaths:
         m = self.n_muscles
         length = np.bincount(self.seg_muscle, seg_len, m) + np.bincount(self.w_muscle, arc_len, m)
         return PathState(x, r, u, length, np.bincount(self.seg_muscle, seg_rate, m), active, arc)
+
+    def from_buffer(self, buf: np.ndarray) -> PathState:
+        """The path state in a compiled kernel's output buffer (its arrays are views of it)."""
+        x, r, u, length, speed, active, C, e1, e2, n, th1, phi, h1, h2, _ = self.kernel.views(buf)
+        return PathState(x, r, u, length, speed, active > 0.5,
+                         (C, e1, e2, n, self.w_radius, th1, phi, h1, h2) if self.n_wraps else (), buf)
 
     def _buffer(self, s: PathState) -> np.ndarray:
         """The kernel's buffer of a state (packed from its arrays if numpy made it)."""

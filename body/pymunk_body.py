@@ -180,7 +180,7 @@ class PymunkBody(Body):
 
     def reset(self):
         self._build()
-        self._state = None
+        self.moved()
         self.tracker.reset()
 
     def observe(self, h: float) -> None:

@@ -8,8 +8,9 @@
 - `state()`: the same, now (the nearest hand, its distance and position), for the learner's ticks.
 
 Distances are to the bottle's current centre (where it stands, or wherever a strike sent it).
-Contacts are only looked up while a hand is near enough to touch: its centre of mass within its
-shape's reach plus the bottle's (bounding spheres, with a 1 cm margin for the collision detector).
+Contacts are only looked up while a hand is near enough to touch (its centre of mass within its
+shape's reach plus the bottle's: bounding spheres, with a 1 cm margin for the collision detector)
+and the body says it touches something (`Body.in_contact`).
 """
 
 from __future__ import annotations
@@ -58,7 +59,7 @@ class Tracker:
         for h in self.hands:
             d = math.dist(b.bone_com(h).tolist(), target)
             self.min_dist = min(self.min_dist, d)
-            near = near or d <= self.touch_range[h]
+            near = near or (d <= self.touch_range[h] and b.in_contact(h))
         if contacts and near and self.contact is None:
             names = {b.bone_names[h] for h in self.hands}
             for a, c in b.contacts():

@@ -140,7 +140,9 @@ class FmuHost(Participant):
         outs = {e: [v for v, d in w.variables[m].items() if d["causality"] == "output" and real_scalar(d)]
                 for e, m in w.elements.items()}
         self._state_reads = {e: reads(e, names) for e, names in outs.items()}
-        self._to_body = np.array([slot[w.to_master[v]] for v in ("tension",)], dtype=np.intp)
+        # the rows a step writes (voltage, length, speed) and the one it hands the body (tension)
+        self._rows = (slot[("drive", "voltage")], slot[("body", "length")], slot[("body", "speed")],
+                      slot[w.to_master["tension"]])
         self._batch = None
         self.stepper = "python"
         if self.compiled:
@@ -159,6 +161,11 @@ class FmuHost(Participant):
             self.stepper = "compiled"
             self._values_addr = self._batch._check_values(self.values)
 
+    @property
+    def tension_row(self) -> int:
+        """The row of `values` that holds the tensions for the body."""
+        return self._rows[3]
+
     # stepping -----------------------------------------------------------------------------------
     def _evaluate(self) -> None:
         vals = self.values
@@ -170,15 +177,22 @@ class FmuHost(Participant):
 
     def step(self, n: int, inputs: np.ndarray, flags: int = 0) -> np.ndarray:
         """inputs: voltages, lengths, speeds (3 x M). Returns tensions (M) then every slot (S x M)."""
-        M, vals = len(self.muscles), self.values
-        vals[self.slot[("drive", "voltage")]] = inputs[:M]
-        vals[self.slot[("body", "length")]] = inputs[M:2 * M]
-        vals[self.slot[("body", "speed")]] = inputs[2 * M:3 * M]
+        M = len(self.muscles)
+        T = self.tensions(n, inputs[:M], inputs[M:2 * M], inputs[2 * M:3 * M])
+        return np.concatenate([T, self.values.ravel()])
+
+    def tensions(self, n: int, volts: np.ndarray, lengths: np.ndarray, speeds: np.ndarray) -> np.ndarray:
+        """One step from t_n (the module docstring's A-C) with these inputs (M each); the tensions
+        for the body (M). `step` without its copy of every slot, for a trial's loop."""
+        vals = self.values
+        vals[self._rows[0]] = volts
+        vals[self._rows[1]] = lengths
+        vals[self._rows[2]] = speeds
         t = self.t0 + n * self.h
         if self._batch is not None:
             self._batch.step(vals, t, self.h, self._values_addr)
             self.n = n + 1
-            return np.concatenate([vals[self._to_body].ravel(), vals.ravel()])
+            return vals[self._rows[3]].copy()
         self._evaluate()
         ended = None
         for e, insts in self.instances.items():
@@ -197,7 +211,7 @@ class FmuHost(Participant):
         self.n = n + 1
         if ended is not None:
             raise ended
-        return np.concatenate([vals[self._to_body].ravel(), vals.ravel()])
+        return vals[self._rows[3]].copy()
 
     def finish(self) -> dict:
         """The FMUs' log lines since the last finish, when this host forwards them (fmu.log's format)."""

@@ -100,7 +100,7 @@ class TrialRunner:
         volts = np.broadcast_to(np.clip(volts, -1.0, 1.0) * self.supply, (end - self.n, M))
         L, v = self.L, self.v
         for i, n in enumerate(range(self.n, end)):
-            T = self.fmu.step(n, np.concatenate([volts[i], L, v]))[:M]
+            T = self.fmu.tensions(n, volts[i], L, v)
             b.step(T, h)
             if not b.finite():
                 raise RunError(f"body ({b.engine}): non-finite state at t={(n + 1) * h:.3f} s")

@@ -244,4 +244,17 @@ EXPORT int jf_solve(Tree *T, const double *M, const double *vs, double h, double
     return -1;
 }
 
+/* One step's friction as the body applies it, in one call: Mh at R, p (into M), v* = v + h a (into
+ * vs), the impulses (into lam) and the generalized forces with them, out = tau + lam / h (the same
+ * operations as the Python route, so the same bits). Returns what jf_solve returns. */
+EXPORT int jf_step(Tree *T, const double *R, const double *p, const double *v, const double *a, const double *tau,
+                   double h, double *M, double *vs, double *lam, double *out) {
+    int n = T->n_dofs;
+    jf_mass_matrix(T, R, p, h, M);
+    for (int i = 0; i < n; i++) vs[i] = v[i] + h * a[i];
+    int r = jf_solve(T, M, vs, h, lam);
+    for (int i = 0; i < n; i++) out[i] = tau[i] + lam[i] / h;
+    return r;
+}
+
 EXPORT int jf_fallbacks(const Tree *T) { return T->fallbacks; }

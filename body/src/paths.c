@@ -314,6 +314,18 @@ EXPORT void cp_draw(const Plan *P, const double *buf, double *out) {
     }
 }
 
+/* cp_fk then cp_evaluate in one call: the bones' R, p, v, w into kin (18 B: R 9 B, then p, v, w
+ * 3 B each) and the path state into buf, from the skeleton's q, qd (n each). Returns 1 if every
+ * entry of q and qd is finite, else 0 (the outputs are then meaningless). */
+EXPORT int cp_state(const Plan *P, int n, const double *q, const double *qd, double *kin, double *buf) {
+    int B = P->n_bones, finite = 1;
+    for (int i = 0; i < n; i++) finite &= isfinite(q[i]) && isfinite(qd[i]);
+    double *R = kin, *p = kin + 9 * B, *v = kin + 12 * B, *w = kin + 15 * B;
+    cp_fk(P, q, qd, R, p, v, w);
+    cp_evaluate(P, R, p, v, w, buf);
+    return finite;
+}
+
 /* cp_wrench then cp_joint_forces in one call: tau (n_dofs) from tensions; force/torque are scratch (B,3). */
 EXPORT void cp_generalized(const Plan *P, const double *tension, const double *buf, const double *R, const double *p,
                            double *force, double *torque, double *tau) {

@@ -46,7 +46,7 @@ def test_virtual_work(body):
             body.skel.setVelocities(along)
             body.skel.integratePositions(dt)
             body.skel.setVelocities(np.zeros(len(x)))
-        body._state = None
+        body.moved()
         return body.muscle_state()[0].copy()
 
     e = 1e-6
@@ -59,7 +59,7 @@ def test_virtual_work(body):
         idx = [node.getDependentGenCoordIndex(k) for k in range(node.getNumDependentGenCoords())]
         gen[idx] += Jw[:3].T @ t + Jw[3:].T @ f
     body.skel.setPositions(q0)
-    body._state = None
+    body.moved()
     np.testing.assert_allclose(gen, -J.T @ T, atol=1e-6)
 
 

@@ -48,7 +48,7 @@ def test_compiled_and_python_steps_are_bit_identical(scenario_file, fmi_version)
             assert ya.tobytes() == yb.tobytes(), f"step {n}: compiled and Python paths differ"
         assert np.all(np.isfinite(a.values)) and np.abs(a.values).max() > 0
         # tensions moved: the comparison is not between two constant tables
-        assert np.ptp(a.values[a._to_body]) > 0
+        assert np.ptp(a.values[a.tension_row]) > 0
     finally:
         a.close()
         b.close()
@@ -127,7 +127,7 @@ def test_a_muscle_may_have_its_own_fmus(scenario_file):
             u = _inputs(n, M, sc.step)
             ya, yb, yr = a.step(n, u), b.step(n, u), ref.step(n, u)
             assert ya.tobytes() == yb.tobytes() == yr.tobytes(), f"step {n}"
-        assert np.ptp(a.values[a._to_body]) > 0
+        assert np.ptp(a.values[a.tension_row]) > 0
     finally:
         for h in (a, b, ref):
             h.close()

@@ -130,17 +130,17 @@ def test_a_runner_rebuilt_after_a_failed_trial_runs_like_a_fresh_one(scenario_fi
     runner, fresh = TrialRunner(sc), TrialRunner(sc)
     action, _ = Learner(sc.learning.config, len(runner.muscles), 0, motor_names=runner.muscles).propose([0.4, 0.0, 1.0])
     target = target_zone(sc)[0]
-    step = runner.fmu.step
+    step = runner.fmu.tensions
 
-    def failing(n, inputs):
+    def failing(n, *inputs):
         if n == 200:
             raise FMUError("elbow_flexor.motor: fmi2DoStep returned fmi2Error at t=0.6 (injected)")
-        return step(n, inputs)
+        return step(n, *inputs)
 
-    runner.fmu.step = failing
+    runner.fmu.tensions = failing
     bad = runner.run(target, action)
     assert bad["failed"] and "injected" in bad["reason"] and bad["steps"] == 0
-    assert runner.fmu.step != failing  # rebuilt: a new FMU host
+    assert runner.fmu.tensions != failing  # rebuilt: a new FMU host
     wall = lambda r: {k: v for k, v in r.items() if k != "wall_s"}  # noqa: E731
     again, first = wall(runner.run(target, action)), wall(fresh.run(target, action))
     assert not first["failed"] and first["steps"] > 200

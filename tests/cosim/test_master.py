@@ -66,7 +66,7 @@ def test_static_hold_balances_gravity(scenario_file, tmp_path):
     for x in (q - eps, q + eps):
         body.skel.setPositions([x])
         body.skel.setVelocities([0.0])
-        body._state = None
+        body.moved()
         lengths.append(body.muscle_state()[0][0])
     arm = -(lengths[1] - lengths[0]) / (2 * eps)
     gravity = forearm.mass * 9.81 * forearm.com[0] * math.cos(q)
