@@ -124,3 +124,34 @@ def test_dart_run_tracks_reference():
     assert np.abs(ref.positions() - fast.positions()).max() < 1e-8
     assert np.abs(ref.muscle_state()[0] - fast.muscle_state()[0]).max() < 1e-9
     assert abs(ref.metrics()["head_drift_m"] - fast.metrics()["head_drift_m"]) < 1e-9
+
+
+def test_state_is_fk_then_evaluate_bit_for_bit_and_flags_non_finite_states():
+    """The step loop's one call (Kernel.state) gives exactly what fk and evaluate give apart, and
+    says whether q and qd were finite; a body's muscle_state and path_state read the same buffer
+    until it moves."""
+    from body.dart_body import DartBody
+
+    body = DartBody(load_model(MODELS / "torso.yaml"))
+    k, rng = body.paths.kernel, np.random.default_rng(5)
+    n = body.skel.getNumDofs()
+    for _ in range(5):
+        q, qd = body._q0 + 0.5 * rng.normal(size=n), 2.0 * rng.normal(size=n)
+        kin, buf, finite = k.state(q, qd)
+        R, p, v, w = k.fk(q, qd)
+        assert finite
+        for x, y in zip(k.kinematics(kin), (R, p, v, w)):
+            assert np.array_equal(x, y)
+        assert np.array_equal(buf, k.evaluate(R, p, v, w)[0])
+        s = body.paths.from_buffer(buf)
+        assert all(np.array_equal(x, y) for x, y in zip(k.length_speed(buf), (s.length, s.speed)))
+    qq, vv = q.copy(), qd.copy()
+    qq[7], vv[3] = np.inf, np.nan
+    assert not k.state(qq, qd)[2] and not k.state(q, vv)[2]
+    body.skel.setPositions(q)
+    body.moved()
+    assert body.finite() and np.array_equal(body.muscle_state()[0], body.path_state().length)
+    body.skel.setVelocities(vv)
+    assert body.finite()  # the state of this pose is kept until the body is told it moved
+    body.moved()
+    assert not body.finite()

@@ -139,3 +139,17 @@ def test_torso_matches_darts_friction_without_dampers_springs_limits_or_contacts
         assert np.abs(ours.velocities() - dart.velocities()).max() < 2e-6
     assert ours.joint_friction.fallbacks == 0
     assert 0 < stuck < 120 * model.dofs  # both regimes were exercised
+
+
+def test_step_forces_are_the_python_composition_bit_for_bit():
+    """jf_step (the body's one call a step) gives exactly tau + impulses(mass_matrix, v + h a) / h,
+    warm start included (two solvers fed the same sequence)."""
+    model = load_model(MODELS / "torso.yaml")
+    body, one, apart = DartBody(model), JointFriction(model), JointFriction(model)
+    rng = np.random.default_rng(11)
+    for k in range(20):
+        body.skel.setPositions(body._q0 + 0.2 * rng.normal(size=model.dofs))
+        R, p, _, _ = body.kinematics()
+        v, a, tau = [s * rng.normal(size=model.dofs) for s in ([1e-3, 0.1, 1.0][k % 3], 5.0, 2.0)]
+        want = tau + apart.impulses(apart.mass_matrix(R, p, H), v + H * a, H) / H
+        assert np.array_equal(one.step_forces(R, p, v, a, tau, H), want)
