@@ -53,7 +53,7 @@ class SAR:
     def to_dict(self) -> dict[str, Any]:
         return {
             "id": self.id,
-            "target": [float(x) for x in self.target],
+            "target": np.asarray(self.target, dtype=float).tolist(),
             "action": self.action.to_dict(),
             "reward": float(self.reward),
             "reward_sum": float(self.reward_sum),
