@@ -28,6 +28,8 @@ BENCHES = [
                            "--jobs", "1", "--variant", "final:", "--variant", "paper:proximity_neighbours=null"],
      ["scenario", "presentations", "variants"]),
     ("env_overhead.py", ["--bodies", "planar", "--episodes", "1", "--repeat", "1"], ["episodes", "bodies"]),
+    ("trial_loop.py", ["--scenario", str(SCENARIOS / "reach_learning_2d.yaml"), "--trials", "2"],
+     ["trials", "steps", "us_per_step", "digest"]),
     ("baselines.py", ["--body", "planar", "--budget", "40", "--seeds", "0", "--methods", "learner", "cma", "--jobs", "1"],
      ["body", "budget", "methods", "runs"]),
 ]
@@ -54,6 +56,8 @@ def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
         assert all(len(x["strike_touch"]) == 6 and x["n"] == 1 for x in v.values())
     if script == "env_overhead.py":
         assert data["bodies"]["planar"]["ticks_per_episode"] == data["bodies"]["planar"]["raw_ticks_per_episode"] == 30
+    if script == "trial_loop.py":
+        assert data["trials"] == 2 and data["steps"] > 0 and len(data["digest"]) == 16
     if script == "baselines.py":
         assert set(data["methods"]) == {"learner", "cma"} and all(r["trials"] == 40 for r in data["runs"])
         assert all(len(v["strike_touch"]) == 10 for v in data["methods"].values())
