@@ -1,7 +1,8 @@
 """Learner variants against each other, over several seeds, in this process's physics (no bus).
 
 Each variant is a set of overrides of the scenario's learner config (`key=value`, YAML values;
-`seeds=random` swaps the designed seed co-activations for random ones). Every (variant, seed) is
+`seeds=random` swaps the designed seed co-activations for random ones, `preset=paper` applies a
+`learning.preset` under the variant's other overrides). Every (variant, seed) is
 one whole learning run, played in-process with `LearningSetup.player`, so a study of the planar
 arm takes minutes. Printed and written as JSON: strike+touch and touch per stage (six equal
 stages of the learning presentations, first trials), mean and s.d. over the seeds, and the final
@@ -46,6 +47,8 @@ def variant_scenario(path: str, over: dict, seed: int, presentations: int):
     learning = {"presentations": presentations}
     if "seeds" in over:
         learning["seeds"] = over.pop("seeds")
+    if "preset" in over:  # a preset's fields (learner.config.PRESETS) under the variant's own
+        over = LearnerConfig.with_preset(over.pop("preset"), over)
     learning["config"] = LearnerConfig.model_validate({**sc.learning.config.model_dump(), **over})
     return sc.model_copy(update={"seed": seed, "learning": sc.learning.model_copy(update=learning)})
 
@@ -55,7 +58,11 @@ def run_one(args: tuple[str, str, dict, int, int]) -> dict:
     from cosim.learning_setup import LearningSetup
     from learner.synergies import coactivation_patterns, nmf_curve
 
+    from cosim.scenario import load_scenario
+
     sc = variant_scenario(path, over, seed, presentations)
+    base = load_scenario(Path(path)).learning.config.model_dump()
+    changed = {k: v for k, v in sc.learning.config.model_dump().items() if base[k] != v}  # what the run changed
     setup = LearningSetup.from_scenario(sc)
     learner, play, rng = setup.learner(), setup.player(), setup.target_rng()
     t0 = time.perf_counter()
@@ -80,7 +87,7 @@ def run_one(args: tuple[str, str, dict, int, int]) -> dict:
     diag = learner.diagnostics()
     re = {o: sum(st["reappraisal"][o] for k, st in learner.stats.items() if k != "seeding") for o in ("strike", "touch")}
     n_re = sum(sum(st["reappraisal"].values()) for k, st in learner.stats.items() if k != "seeding")
-    row = {"variant": name, "seed": seed, "stages": stages, "wall_s": time.perf_counter() - t0,
+    row = {"variant": name, "seed": seed, "config": changed, "stages": stages, "wall_s": time.perf_counter() - t0,
            "reappraisal_touch": re["touch"] / max(1, n_re), "reappraisal_strike": re["strike"] / max(1, n_re),
             "seeds_strike_touch": sum(x in ("strike", "touch") for x in seed_outcomes) / max(1, n_seeds),
             "coverage": diag["coverage"], "distinct_actions": diag["distinct_actions"],

@@ -25,7 +25,7 @@ BENCHES = [
                                 "--repeat", "1"], ["trials_per_s", "speedup", "busy", "steal", "projection"]),
     ("soak.py", ["--trials", "64", "--sample-s", "0.2"], ["learner", "worker0", "exit_codes", "trials"]),
     ("learning_study.py", ["--scenario", str(SCENARIOS / "reach_learning_2d.yaml"), "--presentations", "6", "--seeds", "0",
-                           "--jobs", "1", "--variant", "final:", "--variant", "paper:proximity_neighbours=null"],
+                           "--jobs", "1", "--variant", "final:", "--variant", "paper:preset=paper,new_sar_weight=0.5"],
      ["scenario", "presentations", "variants"]),
     ("env_overhead.py", ["--bodies", "planar", "--episodes", "1", "--repeat", "1"], ["episodes", "bodies"]),
     ("trial_loop.py", ["--scenario", str(SCENARIOS / "reach_learning_2d.yaml"), "--trials", "2"],
@@ -52,7 +52,9 @@ def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
         assert data["status"] == "completed" and data["exit_codes"]["learner"] == 0
     if script == "learning_study.py":
         v = data["variants"]
-        assert set(v) == {"final", "paper"} and v["paper"]["overrides"] == {"proximity_neighbours": None}
+        assert set(v) == {"final", "paper"} and v["paper"]["overrides"] == {"preset": "paper", "new_sar_weight": 0.5}
+        assert v["final"]["runs"][0]["config"] == {}  # the preset's fields, the variant's own on top:
+        assert v["paper"]["runs"][0]["config"] == {"proximity_neighbours": None, "replacement": "lowest_q", "new_sar_weight": 0.5}
         assert all(len(x["strike_touch"]) == 6 and x["n"] == 1 for x in v.values())
     if script == "env_overhead.py":
         assert data["bodies"]["planar"]["ticks_per_episode"] == data["bodies"]["planar"]["raw_ticks_per_episode"] == 30
