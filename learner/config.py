@@ -200,7 +200,12 @@ class LearnerConfig(BaseModel):
             "still carry 90 % of the store's variance."
         ),
     )
-    replacement_neighbours: int = Field(3, ge=1, description="Size of the group a new SAR competes with under replacement 'neighbourhood'.")
+    replacement_neighbours: int = Field(3, ge=1, description=(
+        "Size of the group a new SAR competes with under replacement 'neighbourhood' (the paper has "
+        "no such group). Measured (torso, 600 presentations, 4 seeds): stage 1 -> 6 strike+touch "
+        "72 -> 79 +- 7 %, touch 10.2 +- 1.9 % at 1 (each new SAR against its nearest stored one alone: "
+        "12 distinct actions, but a weak SAR's spot is never contested by its better neighbours); "
+        "73 -> 85 +- 6 %, touch 17.2 +- 5.4 % at 6; 72 -> 88 +- 1 %, touch 18.0 +- 3.2 % at 3."))
     new_sar_weight: float = Field(
         0.2,
         gt=0,
