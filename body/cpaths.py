@@ -43,8 +43,7 @@ def library() -> ctypes.CDLL:
             lib = ctypes.CDLL(str(library_path()))
             vp = c_void_p
             for fn, args in (("cp_fk", [vp] * 7), ("cp_evaluate", [vp] * 6), ("cp_wrench", [vp] * 5),
-                             ("cp_joint_forces", [vp] * 6), ("cp_draw", [vp] * 3), ("cp_generalized", [vp] * 8),
-                             ):
+                             ("cp_joint_forces", [vp] * 6), ("cp_draw", [vp] * 3), ("cp_generalized", [vp] * 8)):
                 getattr(lib, fn).argtypes = args
                 getattr(lib, fn).restype = None
             lib.cp_state.argtypes = [vp, c_int] + [vp] * 4

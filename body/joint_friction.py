@@ -101,7 +101,6 @@ class JointFriction:
         self.lib.jf_solve(self.ref, _addr(M), _addr(v), h, _addr(self._lam))
         return self._lam[:self.n_dofs].copy()
 
-
     def step_forces(self, R, p, v, a, tau, h: float) -> np.ndarray:
         """The generalized forces with this step's friction, tau + impulses(mass_matrix(R, p, h), v + h a, h) / h,
         in one C call (the same operations, so the same bits): what the body sets before DART's step."""
