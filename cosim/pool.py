@@ -1,9 +1,9 @@
 """The learner's view of the trial workers: find them on the bus, hand out trials, survive deaths.
 
-A trial goes to an idle worker as one zenoh query; its reply is the result. A worker that dies
-mid-trial finalises the query with no reply (zenoh notices the lost link): the trial goes to
-another worker. A trial whose reply is an error (or that gets none within trial_timeout_s) is
-recorded as failed, with the reason.
+A trial goes to a worker with a free slot as one zenoh query; its reply is the result. A worker
+that dies mid-trial finalises the query with no reply (zenoh notices the lost link): the trial
+goes to another worker. A trial whose reply is an error (or that gets none within trial_timeout_s)
+is recorded as failed, with the reason.
 A worker is used only after it answered a hello naming this run's key and scenario (a hash of the
 scenario file): one started for another scenario refuses, is logged and never gets a trial. Only
 the worker's own refusal counts as one: a hello not answered in time (zenoh's "Timeout" reply; a
@@ -11,6 +11,11 @@ loaded machine) is asked again at the next discovery. A worker that was lost mus
 again before it gets another trial (its liveliness token can outlive it for a moment).
 Replies are matched to their query by request number (cosim.bus.Requests): a late one is dropped
 and counted in `late`.
+Each worker is sent up to `depth` trials at a time (default 2): it answers queries one after the
+other from its inbox, so its next trial starts the moment one ends. With one at a time, the next
+left the learner only after the reply had crossed both processes' threads: 7-10 ms idle per torso
+trial of ~250 ms on a loaded 2-core machine. Which worker plays a trial does not change its result,
+so neither does the depth; its cost is that a trial's timeout also covers the one queued before it.
 """
 
 from __future__ import annotations
@@ -25,8 +30,10 @@ from cosim.errors import RunError
 
 class Pool:
     def __init__(self, session, run_key: str, timeout_s: float, trial_timeout_s: float, log=print,
-                 identity: dict | None = None):
-        self.session, self.run_key = session, run_key
+                 identity: dict | None = None, depth: int = 2):
+        if depth < 1:
+            raise ValueError(f"depth must be >= 1, got {depth}")
+        self.session, self.run_key, self.depth = session, run_key, depth
         self.timeout, self.trial_timeout = timeout_s, trial_timeout_s
         self.log = log
         self.identity = identity  # the scenario's (bus.scenario_id): workers of another scenario refuse
@@ -37,7 +44,7 @@ class Pool:
         self._requests = Requests()
         self._admitted: set[str] = set()
         self._tickets, self._chains, self._pending, self._running = 0, {}, [], {}
-        self._idle: list[str] = []
+        self._idle: list[str] = []  # free slots: a worker is listed once per trial it may still take
         self._discovered = -float("inf")
         self._exec = ThreadPoolExecutor(max_workers=64, thread_name_prefix="trial")
 
@@ -75,7 +82,7 @@ class Pool:
         deadline = time.monotonic() + self.timeout
         while time.monotonic() < deadline:
             self.workers = self.discover()
-            self._idle, self._discovered = list(self.workers), time.monotonic()
+            self._idle, self._discovered = self._slots(self.workers), time.monotonic()
             if len(self.workers) >= n:
                 return
             time.sleep(0.1)
@@ -84,6 +91,10 @@ class Pool:
             raise RunError(f"no trial worker joined the bus (key {key(self.run_key, 'worker/*')}) "
                            f"within {self.timeout:g} s{refused}")
         self.log(f"learner: {len(self.workers)} of {n} workers joined; going on with them")
+
+    def _slots(self, workers: list[str]) -> list[str]:
+        """Every worker's free slots, the first of each worker's before anyone's second."""
+        return [w for _ in range(self.depth) for w in workers]
 
     def _ask(self, worker: str, payload: bytes) -> dict | None:
         body, err = self._requests.ask(self.session, payload, worker, timeout=self.trial_timeout)
@@ -122,22 +133,21 @@ class Pool:
         """Workers that joined (or came back) since we last looked get work too."""
         self._discovered = time.monotonic()
         found = self.discover()
-        busy = {w for _, w in self._running.values()}
+        taken = [w for _, w in self._running.values()] + self._idle
         for w in found:
             if w not in self.workers:
                 self.workers.append(w)
-            if w not in busy and w not in self._idle:
-                self._idle.append(w)
+            self._idle += [w] * (self.depth - taken.count(w))
 
     def _pump(self) -> None:
-        """Start queued trials on idle workers, then wait for one to end and file its result."""
+        """Start queued trials in free slots, then wait for one to end and file its result."""
         while self._pending and self._idle:
             (ticket, k), w = self._pending.pop(0), self._idle.pop(0)
             payload = b"J" + json.dumps({"op": "trial", "trial": ticket, **self._chains[ticket]["jobs"][k]}).encode()
             self._running[self._exec.submit(self._ask, w, payload)] = ((ticket, k), w)
         if not self._running:
             self._recover()
-            self._idle = list(self.workers)
+            self._idle = self._slots(self.workers)
             return
         done, _ = wait(list(self._running), return_when=FIRST_COMPLETED)
         for f in sorted(done, key=lambda f: self._running[f][0]):
@@ -146,12 +156,15 @@ class Pool:
             if res is None:
                 self.log(f"learner: {w} gave no answer (died?); reissuing its trial")
                 self.reissued += 1
-                self.lost.append(w)
+                if w in self.workers:  # its other trials under way come back unanswered too
+                    self.lost.append(w)
                 self._admitted.discard(w)  # back only after a new hello (its token may linger)
                 self.workers = [x for x in self.workers if x != w]
+                self._idle = [x for x in self._idle if x != w]
                 self._pending.insert(0, (ticket, k))
                 continue
-            self._idle.append(w)
+            if w in self.workers:
+                self._idle.append(w)
             c = self._chains[ticket]
             c["results"].append(res)
             nxt = c["follow"](res) if k == 0 and c["follow"] is not None else None
