@@ -3,7 +3,7 @@
 It never imports the physics (no DART, pymunk or FMU code): it reads the scenario's schema and the
 body model's muscle names, asks workers for trials over zenoh and writes, in its output folder:
 `trials.jsonl` (one line per trial), `checkpoint.json` (everything needed to resume, written
-atomically after every presentation), `store.json` (the SAR store), `summary.json`,
+atomically after a presentation, at most once a second, and after the last), `store.json` (the SAR store), `summary.json`,
 `learning.rrd` and `figure8.png`. `--resume` continues from the last checkpoint and, with one
 seeded worker, ends exactly where an uninterrupted run would.
 """
@@ -25,6 +25,11 @@ from learner.loop import Learner, Plan, TrialResult
 from learner.synergy_learner import SynergyLearner
 
 CHECKPOINT = "checkpoint.json"
+# at most one checkpoint a second: serialising the whole store took ~10 ms of every torso
+# presentation's ~230 ms, on a core the workers share. A kill then costs at most a second of
+# presentations, which resume plays again to the same trials (a trial is a function of its
+# target and action), so the resumed run still ends where an uninterrupted one does.
+CHECKPOINT_EVERY_S = 1.0
 
 
 class LearningRun:
@@ -63,6 +68,7 @@ class LearningRun:
         self.log = RunLog(self.out, self.trials_path, self.spec.replays, self.cfg.zonal_radius_m)
         self._writer = ThreadPoolExecutor(max_workers=1, thread_name_prefix="checkpoint")
         self._writing = None
+        self._checkpointed = -float("inf")  # when the last checkpoint was serialised (monotonic)
 
     # presentations in flight -------------------------------------------------------------------
     def _job(self, target, action, flip: bool) -> dict:
@@ -140,7 +146,7 @@ class LearningRun:
                 self.done += 1
                 trials += len(rows)
                 self.log.add(rows)
-                self._checkpoint(time.perf_counter() - t0)
+                self._checkpoint(time.perf_counter() - t0, last=self.done >= goal)
                 bar.update(1)
                 bar.set_postfix_str(self.log.postfix())
         except BaseException:  # a fault or a signal: leave the log of everything checkpointed
@@ -152,12 +158,17 @@ class LearningRun:
         wall = time.perf_counter() - t0
         return self._finish(wall, trials)
 
-    def _checkpoint(self, wall: float) -> None:
+    def _checkpoint(self, wall: float, last: bool = False) -> None:
         """The state after this presentation (the ones still under way included, as planned),
-        serialised now and written (fsync, atomic replace: ~10 ms) by a background thread while
-        trials run; one write at a time, in order.
+        if the last one is CHECKPOINT_EVERY_S old (or this is the `last` presentation): serialised
+        now and written (fsync, atomic replace) by a background thread while trials run; one
+        write at a time, in order.
         A crash mid-write leaves the previous checkpoint, which resume handles (trials.jsonl is
         cut back to the lines it counts)."""
+        now = time.monotonic()
+        if not last and now - self._checkpointed < CHECKPOINT_EVERY_S:
+            return
+        self._checkpointed = now
         text = json.dumps({
             "learner": self.learner.state_dict(), "targets_rng": self.rng.bit_generator.state,
             "trials_written": self.lines, "presentations_done": self.done, "wall_s": self.wall_before + wall,

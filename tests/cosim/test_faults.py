@@ -1,6 +1,7 @@
 """Faults during runs: a split-mode participant killed mid-run is reported at once (who, how it died),
 a trial whose physics goes non-finite is recorded as failed with its reason while the learning run goes
-on, and workers whose learner was killed exit by themselves within their timeout."""
+on, workers whose learner was killed exit by themselves within their timeout, and checkpoints (what
+a kill leaves to resume from) come at most once a second and always after the last presentation."""
 
 from __future__ import annotations
 
@@ -188,3 +189,25 @@ def test_workers_exit_by_themselves_when_the_learner_is_killed(scenario_file, tm
             if p.poll() is None:
                 p.kill()
                 p.wait()
+
+
+@pytest.mark.parametrize("every_s", [0.0, 1e9])
+def test_checkpoints_are_rate_limited_and_the_last_presentation_is_always_checkpointed(scenario_file, tmp_path,
+                                                                                        monkeypatch, every_s):
+    """Every presentation checkpointed at CHECKPOINT_EVERY_S 0; only the first and the last when it
+    is never due; either way the last checkpoint is the run's end."""
+    from cosim import learner_proc
+    from cosim.trial import TrialRunner
+
+    sc = load_scenario(scenario_file("reach_learning_2d", learning__presentations=3, duration=1.5,
+                                     learning__config={"trial_max_s": 1.5}))
+    writes = []
+    real = learner_proc.atomic_write_text
+    monkeypatch.setattr(learner_proc, "atomic_write_text", lambda path, text: (writes.append(text), real(path, text)))
+    monkeypatch.setattr(learner_proc, "CHECKPOINT_EVERY_S", every_s)
+    runner = TrialRunner(sc)
+    s = learner_proc.LearningRun(sc, tmp_path, LocalPool(runner, runner, bad_trials=[]), progress=False).run()
+    goal = s["seed_presentations"] + s["presentations"]
+    done = [json.loads(t)["presentations_done"] for t in writes]
+    assert done == (list(range(1, goal + 1)) if every_s == 0.0 else [1, goal])
+    assert json.loads((tmp_path / "checkpoint.json").read_text())["presentations_done"] == goal
