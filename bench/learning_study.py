@@ -56,7 +56,7 @@ def variant_scenario(path: str, over: dict, seed: int, presentations: int):
 def run_one(args: tuple[str, str, dict, int, int]) -> dict:
     path, name, over, seed, presentations = args
     from cosim.learning_setup import LearningSetup
-    from learner.synergies import coactivation_patterns, nmf_curve
+    from learner.synergies import coactivation_patterns
 
     from cosim.scenario import load_scenario
 
@@ -82,8 +82,9 @@ def run_one(args: tuple[str, str, dict, int, int]) -> dict:
                        "touch": o.count("touch") / len(o), "none": o.count("none") / len(o),
                        "reward": float(np.mean([rewards[i] for i in span]))})
     X, _ = coactivation_patterns(getattr(learner, "motor_store", lambda: learner.store)())
-    vaf = nmf_curve(X, k_max=min(X.shape[1], 16))
-    k90 = next((k + 1 for k, v in enumerate(vaf) if v >= 0.9), len(vaf))
+    k90 = nmf_k90(X)
+    # the same count for the seed co-activations the run started from: how many the store could keep
+    seeds_k90 = nmf_k90(np.vstack([st.weights for s in setup.played_seeds() for st in s.action.stages]))
     diag = learner.diagnostics()
     re = {o: sum(st["reappraisal"][o] for k, st in learner.stats.items() if k != "seeding") for o in ("strike", "touch")}
     n_re = sum(sum(st["reappraisal"].values()) for k, st in learner.stats.items() if k != "seeding")
@@ -91,12 +92,22 @@ def run_one(args: tuple[str, str, dict, int, int]) -> dict:
            "reappraisal_touch": re["touch"] / max(1, n_re), "reappraisal_strike": re["strike"] / max(1, n_re),
             "seeds_strike_touch": sum(x in ("strike", "touch") for x in seed_outcomes) / max(1, n_seeds),
             "coverage": diag["coverage"], "distinct_actions": diag["distinct_actions"],
-            "weight_pairwise_rms": diag["weight_pairwise_rms"], "origin": diag["origin"], "nmf_k90": k90}
+            "weight_pairwise_rms": diag["weight_pairwise_rms"], "origin": diag["origin"], "nmf_k90": k90,
+            "seeds_nmf_k90": seeds_k90}
     st = " ".join(f"{x['strike_touch'] * 100:3.0f}" for x in stages)
     print(f"  {name} seed {seed}: strike+touch {st} touch6 {stages[-1]['touch'] * 100:.0f} "
           f"(reappraisals touch {row['reappraisal_touch'] * 100:.0f} %) coverage {row['coverage']:.2f} "
-          f"distinct {row['distinct_actions']} NMF k90 {row['nmf_k90']} {row['wall_s']:.0f} s", flush=True)
+          f"distinct {row['distinct_actions']} NMF k90 {row['nmf_k90']} (seeds {seeds_k90}) {row['wall_s']:.0f} s",
+          flush=True)
     return row
+
+
+def nmf_k90(X: np.ndarray) -> int:
+    """The fewest uncentred NMF synergies (learner.synergies.nmf_curve) that account for 90 % of |X|^2."""
+    from learner.synergies import nmf_curve
+
+    vaf = nmf_curve(X, k_max=min(X.shape[1], 16))
+    return next((k + 1 for k, v in enumerate(vaf) if v >= 0.9), len(vaf))
 
 
 def summarise(runs: list[dict]) -> dict:
@@ -106,7 +117,8 @@ def summarise(runs: list[dict]) -> dict:
     out = {"n": len(runs), "seeds": [r["seed"] for r in runs]}
     for key in ("strike_touch", "touch", "reward"):
         out[key] = [ms([r["stages"][s][key] for r in runs]) for s in range(STAGES)]
-    for key in ("seeds_strike_touch", "reappraisal_touch", "reappraisal_strike", "coverage", "distinct_actions", "weight_pairwise_rms", "nmf_k90"):
+    for key in ("seeds_strike_touch", "reappraisal_touch", "reappraisal_strike", "coverage", "distinct_actions", "weight_pairwise_rms", "nmf_k90",
+                "seeds_nmf_k90"):
         out[key] = ms([r[key] for r in runs])
     out["designed_kept"] = ms([r["origin"].get("designed", 0) + r["origin"].get("variation", 0) for r in runs])
     return out
@@ -133,7 +145,7 @@ def main() -> None:
         st = " ".join(f"{m * 100:4.0f}±{s * 100:<3.0f}" for m, s in v["strike_touch"])
         print(f"{name:24s} strike+touch by stage {st} | touch6 {v['touch'][-1][0] * 100:4.1f}±{v['touch'][-1][1] * 100:.1f}"
               f" | cov {v['coverage'][0]:.2f} distinct {v['distinct_actions'][0]:.0f} k90 {v['nmf_k90'][0]:.1f}"
-              f" seeds-kept {v['designed_kept'][0]:.0f}")
+              f" (seeds {v['seeds_nmf_k90'][0]:.1f}) seeds-kept {v['designed_kept'][0]:.0f}")
     if a.json:
         a.json.write_text(json.dumps(result, indent=1))
 

@@ -103,7 +103,11 @@ class LearnerConfig(BaseModel):
             "within the zonal radius, so no trial earns anything to select on, whatever the creep. "
             "Torso from random seeds (600 presentations, seeds 0-3): 'additive' 1 +- 1 -> 12 +- 7 % "
             "(relative: 1 -> 5 % at 400); with reappraisal_region 'anywhere' 10 -> 46.5 +- 20 %: "
-            "random seeds leave most muscles at zero, and only an additive step can switch them on."
+            "random seeds leave most muscles at zero, and only an additive step can switch them on. "
+            "Torso from the designed seeds (600 presentations, seeds 0-3): 'additive' 68 +- 2 -> 89 +- 4 %, "
+            "touch 15.2 +- 2.9 %, 59 distinct actions; at k = 0.025 72 -> 88 +- 5 %, touch 12.2 +- 4.8 %, "
+            "14 distinct; against 72 -> 88 +- 1 %, 18.0 +- 3.2 % and 8 distinct relative: no better, fewer "
+            "touches, and the NMF synergies for 90 % VAF stay 2 however many more distinct actions are kept."
         ),
     )
 

@@ -56,6 +56,8 @@ def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
         assert v["final"]["runs"][0]["config"] == {}  # the preset's fields, the variant's own on top:
         assert v["paper"]["runs"][0]["config"] == {"proximity_neighbours": None, "replacement": "lowest_q", "new_sar_weight": 0.5}
         assert all(len(x["strike_touch"]) == 6 and x["n"] == 1 for x in v.values())
+        seeds_k90 = {r["seeds_nmf_k90"] for x in v.values() for r in x["runs"]}
+        assert len(seeds_k90) == 1 and min(seeds_k90) >= 1  # the seeds', not the store's: the same for both
     if script == "env_overhead.py":
         assert data["bodies"]["planar"]["ticks_per_episode"] == data["bodies"]["planar"]["raw_ticks_per_episode"] == 30
     if script == "trial_loop.py":
