@@ -56,7 +56,7 @@ def variant_scenario(path: str, over: dict, seed: int, presentations: int):
 def run_one(args: tuple[str, str, dict, int, int]) -> dict:
     path, name, over, seed, presentations = args
     from cosim.learning_setup import LearningSetup
-    from learner.synergies import coactivation_patterns
+    from learner.synergies import coactivation_patterns, seed_patterns
 
     from cosim.scenario import load_scenario
 
@@ -84,7 +84,7 @@ def run_one(args: tuple[str, str, dict, int, int]) -> dict:
     X, _ = coactivation_patterns(getattr(learner, "motor_store", lambda: learner.store)())
     k90 = nmf_k90(X)
     # the same count for the seed co-activations the run started from: how many the store could keep
-    seeds_k90 = nmf_k90(np.vstack([st.weights for s in setup.played_seeds() for st in s.action.stages]))
+    seeds_k90 = nmf_k90(seed_patterns(setup.played_seeds())[0])
     diag = learner.diagnostics()
     re = {o: sum(st["reappraisal"][o] for k, st in learner.stats.items() if k != "seeding") for o in ("strike", "touch")}
     n_re = sum(sum(st["reappraisal"].values()) for k, st in learner.stats.items() if k != "seeding")
@@ -103,11 +103,11 @@ def run_one(args: tuple[str, str, dict, int, int]) -> dict:
 
 
 def nmf_k90(X: np.ndarray) -> int:
-    """The fewest uncentred NMF synergies (learner.synergies.nmf_curve) that account for 90 % of |X|^2."""
-    from learner.synergies import nmf_curve
+    """The fewest uncentred NMF synergies that account for 90 % of |X|^2: the VAF criterion's floor
+    alone (learner.synergies.vaf_criterion with no plateau test)."""
+    from learner.synergies import nmf_curve, vaf_criterion
 
-    vaf = nmf_curve(X, k_max=min(X.shape[1], 16))
-    return next((k + 1 for k, v in enumerate(vaf) if v >= 0.9), len(vaf))
+    return vaf_criterion(nmf_curve(X, k_max=min(X.shape[1], 16)), threshold=0.9, gain=np.inf)["k"]
 
 
 def summarise(runs: list[dict]) -> dict:

@@ -152,7 +152,7 @@ def run_synergies(run_dir: str | Path, method: str = "nmf", out_dir: str | Path 
     writes synergies.json, two PNGs and synergies.rrd to out_dir (default: the run's). `seeds`
     (SeedActions): their co-activations are factored with the store's, so the basis also holds
     where the run started (cosim experiment --basis store+seeds)."""
-    from learner.synergies import analyse_patterns, coactivation_patterns
+    from learner.synergies import analyse_patterns, coactivation_patterns, seed_patterns
 
     path, store, muscles = load_store(run_dir)
     out = Path(out_dir) if out_dir is not None else Path(run_dir)
@@ -160,9 +160,8 @@ def run_synergies(run_dir: str | Path, method: str = "nmf", out_dir: str | Path 
     try:
         X, index = coactivation_patterns(store)
         if seeds:
-            rows = [(np.asarray(st.weights, dtype=float), {"seed": s.name, "stage": i})
-                    for s in seeds for i, st in enumerate(s.action.stages)]
-            X, index = np.vstack([X] + [r for r, _ in rows]), index + [ix for _, ix in rows]
+            S, seed_index = seed_patterns(seeds)
+            X, index = np.vstack([X, S]), index + seed_index
         a = analyse_patterns(X, method, muscles, index=index, seed=seed, k=k, n_iter=n_iter, criterion=criterion,
                              k_max_curve=k_max_curve)
     except ValueError as e:

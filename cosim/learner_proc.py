@@ -3,8 +3,8 @@
 It never imports the physics (no DART, pymunk or FMU code): it reads the scenario's schema and the
 body model's muscle names, asks workers for trials over zenoh and writes, in its output folder:
 `trials.jsonl` (one line per trial), `checkpoint.json` (everything needed to resume, written
-atomically after a presentation, at most once a second, and after the last), `store.json` (the SAR store), `summary.json`,
-`learning.rrd` and `figure8.png`. `--resume` continues from the last checkpoint and, with one
+atomically after a presentation, at most once a second, and after the last), `store.json` (the
+SAR store), `summary.json`, `learning.rrd` and `figure8.png`. `--resume` continues from the last checkpoint and, with one
 seeded worker, ends exactly where an uninterrupted run would.
 """
 

@@ -91,14 +91,27 @@ VAF_GAIN = 0.01  # ... and one more synergy adds less than this
 # --- data ---------------------------------------------------------------------------------------
 def coactivation_patterns(store: SARStore) -> tuple[np.ndarray, list[dict[str, int]]]:
     """(rows, index): the weights of both (all) stages of every stored action, one row each."""
-    rows, index = [], []
-    for sar in store:
-        for i, st in enumerate(sar.action.stages):
-            rows.append(np.asarray(st.weights, dtype=float))
-            index.append({"sar_id": int(sar.id), "stage": i})
+    rows, index = _stage_rows([(sar.action, {"sar_id": int(sar.id)}) for sar in store])
     if not rows:
         raise ValueError("the store holds no actions")
     return np.vstack(rows), index
+
+
+def seed_patterns(seeds: Sequence) -> tuple[np.ndarray, list[dict[str, Any]]]:
+    """The same for seed actions (learner.seeds.SeedAction), indexed by the seed's name."""
+    rows, index = _stage_rows([(s.action, {"seed": s.name}) for s in seeds])
+    if not rows:
+        raise ValueError("no seed actions")
+    return np.vstack(rows), index
+
+
+def _stage_rows(keyed: list[tuple[Action, dict[str, Any]]]) -> tuple[list[np.ndarray], list[dict[str, Any]]]:
+    rows, index = [], []
+    for action, key in keyed:
+        for i, st in enumerate(action.stages):
+            rows.append(np.asarray(st.weights, dtype=float))
+            index.append({**key, "stage": i})
+    return rows, index
 
 
 def _varying(X: np.ndarray) -> np.ndarray:
