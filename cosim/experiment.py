@@ -21,8 +21,13 @@ Error bars are the sample s.d. (ddof 1) across the runs (0 for a single run). Ph
 uses phase-1 run i's seed: the same presented targets, another action space.
 
 All runs share one worker pool: this process opens the zenoh session, starts `workers` local
-`cosim worker` processes and a `cosim.pool.Pool` once, and plays the runs one after the other on
-it as `cosim learner` would (`cosim.learner_proc.LearningRun`). Workers on other machines may
+`cosim worker` processes and a `cosim.pool.Pool` once, and plays the runs on it as `cosim learner`
+would (`cosim.learner_proc.LearningRun`), `parallel` seeds at a time (default 2), each seed its
+phase 1, its synergies and its phase 2. One run alone leaves its workers idle where it waits for
+its oldest presentation, and between runs (the synergy analysis); the other seed's trials fill
+those pauses. Each run's learner sees the same plans and conclusions in the same order however
+the runs interleave (`LearningRun.step`), and a trial's result does not depend on who plays it,
+so the stores are those of runs played one after the other. Workers on other machines may
 join at any time (the pool looks for new ones every few seconds) with the key printed at the
 start: `cosim worker SCENARIO --connect tcp/HOST:PORT --key KEY --id NAME` (the same scenario
 file: the pool refuses a worker whose file differs; listen on a reachable address with
@@ -51,6 +56,7 @@ import sys
 import threading
 import time
 import uuid
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any, Callable
 
@@ -67,14 +73,16 @@ BASES = ("store", "store+seeds")  # what phase 1's synergies are factored from (
 BASIS = "store+seeds"  # torso, 4 runs: meets "faster and better" where "store" misses (module docstring)
 LEGACY_BASIS = "store"  # what a plan written before the option existed used
 PHASES = ("phase1", "phase2")
+PARALLEL = 2  # seeds' lanes played at once on the pool (module docstring)
 STAGES = 6
 
 
 # --- the plan -----------------------------------------------------------------------------------
 def make_plan(scenario, runs: int, seed: int | None = None, presentations: int | None = None,
               phase2_presentations: int | None = None, workers: int | None = None, method: str = "nmf",
-              criterion: str = CRITERION, basis: str = BASIS) -> dict:
-    """What the experiment is (what a resume must agree with) and how it is served."""
+              criterion: str = CRITERION, basis: str = BASIS, parallel: int = PARALLEL) -> dict:
+    """What the experiment is (what a resume must agree with) and how it is served (workers,
+    runs at once: a resume may change them)."""
     spec = scenario.learning
     s0 = int(scenario.seed if seed is None else seed)
     p1 = int(presentations or spec.presentations)
@@ -83,7 +91,8 @@ def make_plan(scenario, runs: int, seed: int | None = None, presentations: int |
             "runs": int(runs), "seeds": [s0 + i for i in range(runs)], "presentations": p1,
             "phase2_presentations": int(phase2_presentations or p1), "synergy_method": method,
             "synergy_criterion": criterion, "synergy_basis": basis,
-            "batch": spec.batch or (1 if n_workers == 1 else 2 * n_workers), "workers": n_workers}
+            "batch": spec.batch or (1 if n_workers == 1 else 2 * n_workers), "workers": n_workers,
+            "parallel": int(parallel)}
 
 
 def run_name(seed: int) -> str:
@@ -179,7 +188,7 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
                    workers: int | None = None, resume: bool = False, presentations: int | None = None,
                    phase2_presentations: int | None = None, method: str = "nmf", criterion: str = CRITERION,
                    basis: str = BASIS, listen: str | None = None,
-                   run_key: str | None = None, progress: bool = True,
+                   run_key: str | None = None, progress: bool = True, parallel: int = PARALLEL,
                    log: Callable[[str], None] = print) -> dict:
     """The whole protocol (module docstring); returns experiment.json's content."""
     from cosim.analysis import run_synergies, synergies_line
@@ -191,7 +200,8 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
     out.mkdir(parents=True, exist_ok=True)
     if basis not in BASES:
         raise ValueError(f"basis must be one of {BASES}, got {basis!r}")
-    plan = make_plan(scenario, runs, seed, presentations, phase2_presentations, workers, method, criterion, basis)
+    plan = make_plan(scenario, runs, seed, presentations, phase2_presentations, workers, method, criterion, basis,
+                     parallel)
     if resume:
         _check_plan(out, plan)
     atomic_write_json(out / "experiment.json", {"format": FORMAT, "version": VERSION, "status": "running", "plan": plan},
@@ -205,13 +215,21 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
             served = WorkerPool(scenario, plan["workers"], listen, run_key, log)
         return served
 
-    def play(sc, run_dir: Path, label: str) -> None:
+    def play(sc, run_dir: Path, label: str, position: int):
+        """One run, a presentation per resumption (True when it recorded one)."""
         if resume and is_complete(run_dir):
             log(f"experiment: {label}: completed, skipped")
             return
-        served_pool = pool().pool
+        run = LearningRun(sc, run_dir, pool().pool, resume=resume, progress=progress, workers=plan["workers"])
         log(f"experiment: {label} ({sc.learning.presentations} presentations) -> {run_dir}")
-        LearningRun(sc, run_dir, served_pool, resume=resume, progress=progress, workers=plan["workers"]).run()
+        run.begin(position, label=f"{run_dir.parent.name}/{run_dir.name}")
+        try:
+            while not run.complete:
+                yield run.step()
+        except BaseException:  # a fault, a signal, or the experiment stopping for another run's fault
+            run.abort()
+            raise
+        run.end()
 
     def analyse(run_dir: Path, sc) -> None:
         if resume and (run_dir / "synergies.json").is_file() and (run_dir / "synergies.rrd").is_file():
@@ -225,16 +243,41 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
             r = run_synergies(run_dir, method, criterion=criterion, seeds=seeds)
         log(f"experiment: {run_dir.name}: {synergies_line(r)}")
 
+    def lane(i: int, s: int, position: int):
+        """Seed s's phase 1, its synergies (in a thread, while the other lanes' trials run), its phase 2."""
+        d1, sc1 = out / "phase1" / run_name(s), phase_scenario(scenario, s, plan["presentations"])
+        yield from play(sc1, d1, f"phase 1, run {i + 1}/{runs}, seed {s}", position)
+        with ThreadPoolExecutor(max_workers=1, thread_name_prefix="synergies") as ex:
+            job = ex.submit(analyse, d1, sc1)
+            while not job.done():
+                yield None
+            job.result()
+        syn = d1 / "synergies.json"
+        yield from play(phase_scenario(scenario, s, plan["phase2_presentations"], syn), out / "phase2" / run_name(s),
+                        f"phase 2, run {i + 1}/{runs}, seed {s}", position)
+
+    waiting = [(i, s) for i, s in enumerate(plan["seeds"])]
+    lanes: dict[int, Any] = {}  # tqdm position -> its lane
     try:
-        for i, s in enumerate(plan["seeds"]):
-            d1, sc1 = out / "phase1" / run_name(s), phase_scenario(scenario, s, plan["presentations"])
-            play(sc1, d1, f"phase 1, run {i + 1}/{runs}, seed {s}")
-            analyse(d1, sc1)
-        for i, s in enumerate(plan["seeds"]):
-            syn = out / "phase1" / run_name(s) / "synergies.json"
-            play(phase_scenario(scenario, s, plan["phase2_presentations"], syn), out / "phase2" / run_name(s),
-                 f"phase 2, run {i + 1}/{runs}, seed {s}")
+        while waiting or lanes:
+            for position in range(plan["parallel"]):
+                if position not in lanes and waiting:
+                    lanes[position] = lane(*waiting.pop(0), position)
+            moved = False
+            for position, g in list(lanes.items()):
+                try:
+                    moved = next(g) is True or moved
+                except StopIteration:
+                    del lanes[position]
+                    moved = True
+            if not moved:  # every lane waits: for a trial to end, or for a synergy analysis
+                if served is not None and served.pool.busy:
+                    served.pool.pump()
+                else:
+                    time.sleep(0.05)
     finally:
+        for g in lanes.values():
+            g.close()  # their runs leave their logs and checkpoints
         if served is not None:
             served.close()
     result = summarise(out, plan)
@@ -307,8 +350,9 @@ def summarise(out: Path, plan: dict) -> dict:
         curves[phase] = cs
         res[phase] = {"runs": rows, "figure8": aggregate_stages(stage_lists), "learning_curve": curve_band(cs)}
     res["synergies"] = synergy_table(out, plan)
-    # the runs' own wall times (each summed over its resumes): the experiment's cost however often
-    # it was killed and resumed, the synergy analyses between runs excepted
+    # the runs' own wall times, each summed over its resumes: with one run at a time the experiment's
+    # cost however often it was killed and resumed (the synergy analyses excepted); with `parallel`
+    # runs at once, up to that many times the cost
     res["runs_wall_time_s"] = float(sum(r["wall_time_s"] or 0.0 for ph in PHASES for r in res[ph]["runs"]))
     # phase 2 against phase 1, run by run: presentations to reach phase 1's final strike+touch rate
     reach = []
@@ -425,5 +469,6 @@ def report_md(res: dict) -> str:
         lines.append(f"| {r['run']} | {rate} | {n2} |")
     lines += ["", f"Runs: `phase1/<run>/`, `phase2/<run>/` (each an ordinary learning run); all figures in "
               f"`experiment.json`. Wall time {res.get('wall_time_s', 0):.0f} s in this invocation (after a "
-              f"`--resume`: since the resume); the runs' own, over every resume: {res.get('runs_wall_time_s', 0):.0f} s.", ""]
+              f"`--resume`: since the resume); the runs' own, over every resume: {res.get('runs_wall_time_s', 0):.0f} s "
+              f"({p.get('parallel', 1)} at a time).", ""]
     return "\n".join(lines)

@@ -119,44 +119,76 @@ class LearningRun:
         return self.spec.presentations
 
     def run(self) -> dict:
+        """The whole run, this run alone on the pool; its summary."""
+        self.begin()
+        try:
+            while not self.complete:
+                if not self.step():
+                    self.pool.pump()
+        except BaseException:  # a fault or a signal: leave the log of everything checkpointed
+            self.abort()
+            raise
+        return self.end()
+
+    # the run a presentation at a time, so one caller can serve several runs on one pool --------
+    def begin(self, position: int | None = None, label: str = "presentations") -> None:
+        """Start the clock and the progress bar (`label`, at tqdm `position`); resubmit a resumed
+        run's presentations that were under way."""
         from tqdm import tqdm
 
-        t0 = time.perf_counter()
-        n_seeds = self.learner.seed_trials + len(self.learner.pending_seeds)
-        goal = self.total() + n_seeds
-        bar = tqdm(total=goal, initial=self.done, desc="presentations", disable=not self.progress,
-                   leave=False, mininterval=1.0)
-        trials = 0
+        self._t0 = time.perf_counter()
+        self._goal = self.total() + self.learner.seed_trials + len(self.learner.pending_seeds)
+        self._bar = tqdm(total=self._goal, initial=self.done, desc=label, disable=not self.progress, leave=False,
+                         mininterval=1.0, position=position)
+        self._trials = 0
+        for entry in self._inflight:
+            self._submit(entry)
+        self._planned = self.done + len(self._inflight)
+
+    @property
+    def complete(self) -> bool:
+        return self.done >= self._goal
+
+    def step(self) -> bool:
+        """Keep `window` presentations under way; if the oldest one's trials are in, record it
+        (trials.jsonl, checkpoint, progress) and return True. The learner sees the same plans
+        and conclusions in the same order however the calls interleave with other runs'."""
+        inflight = self._inflight
+        while len(inflight) < self.window and self._planned < self._goal:
+            entry = self._plan(len(inflight))
+            self._submit(entry)
+            inflight.append(entry)
+            self._planned += 1
+        if not self.pool.ready(inflight[0]["ticket"]):
+            return False
+        rows = self._conclude(inflight.pop(0))
+        with self.trials_path.open("a") as f:
+            for r in rows:
+                f.write(json.dumps(r) + "\n")
+        self.lines += len(rows)
+        self.done += 1
+        self._trials += len(rows)
+        self.log.add(rows)
+        self._checkpoint(time.perf_counter() - self._t0, last=self.complete)
+        self._bar.update(1)
+        self._bar.set_postfix_str(self.log.postfix())
+        return True
+
+    def end(self) -> dict:
+        """After the last presentation: the outputs (store, summary, figure, learning.rrd)."""
+        self._bar.close()
+        self._checkpoint_done()
+        wall = time.perf_counter() - self._t0
+        return self._finish(wall, self._trials)
+
+    def abort(self) -> None:
+        """After a fault or a signal: learning.rrd of everything recorded, the last checkpoint on
+        disk before we stop."""
         try:
-            inflight = self._inflight
-            for entry in inflight:  # a resumed run's presentations that were under way
-                self._submit(entry)
-            planned = self.done + len(inflight)
-            while self.done < goal:
-                while len(inflight) < self.window and planned < goal:
-                    entry = self._plan(len(inflight))
-                    self._submit(entry)
-                    inflight.append(entry)
-                    planned += 1
-                rows = self._conclude(inflight.pop(0))
-                with self.trials_path.open("a") as f:
-                    for r in rows:
-                        f.write(json.dumps(r) + "\n")
-                self.lines += len(rows)
-                self.done += 1
-                trials += len(rows)
-                self.log.add(rows)
-                self._checkpoint(time.perf_counter() - t0, last=self.done >= goal)
-                bar.update(1)
-                bar.set_postfix_str(self.log.postfix())
-        except BaseException:  # a fault or a signal: leave the log of everything checkpointed
             self.log.write()
-            raise
         finally:
-            bar.close()
-            self._checkpoint_done()  # also on a fault: the last checkpoint is on disk before we stop
-        wall = time.perf_counter() - t0
-        return self._finish(wall, trials)
+            self._bar.close()
+            self._checkpoint_done()
 
     def _checkpoint(self, wall: float, last: bool = False) -> None:
         """The state after this presentation (the ones still under way included, as planned),

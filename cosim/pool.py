@@ -129,6 +129,22 @@ class Pool:
         c = self._chains.pop(ticket)
         return c["results"][0], (c["results"][1] if len(c["results"]) > 1 else None)
 
+    def ready(self, ticket: int) -> bool:
+        """This ticket's trial (and follow-up) are done: `collect` returns at once."""
+        return self._chains[ticket]["done"]
+
+    @property
+    def busy(self) -> bool:
+        """Some trial is queued or under way (so `pump` has something to wait for)."""
+        return bool(self._pending or self._running)
+
+    def pump(self) -> None:
+        """Start queued trials in free slots and wait for one to end (what `collect` does while
+        its ticket is not done), for callers that serve several runs' tickets at once."""
+        if time.monotonic() - self._discovered > 5.0:
+            self._join_new()
+        self._pump()
+
     def _join_new(self) -> None:
         """Workers that joined (or came back) since we last looked get work too."""
         self._discovered = time.monotonic()

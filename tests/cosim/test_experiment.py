@@ -28,7 +28,7 @@ RUNS = ("seed0", "seed1")
 @pytest.fixture(scope="module")
 def experiment(tmp_path_factory):
     out = tmp_path_factory.mktemp("experiment") / "exp"
-    code, stdout, stderr = cosim("experiment", *ARGS, "--out", out, timeout=600)
+    code, stdout, stderr = cosim("experiment", *ARGS, "--out", out, "--parallel", 1, timeout=600)  # one run at a time
     assert code == 0, stderr
     return out, stdout, stderr
 
@@ -68,9 +68,10 @@ def test_experiment_writes_every_promised_file(experiment):
     assert all(set(r["k_by"]) == {"kaiser", "parallel", "vaf"} and 0 <= r["vaf"] <= 1 for r in e["synergies"])
     assert len(e["phase2_reaches_phase1"]) == 2
     own = [json.loads((out / ph / run / "summary.json").read_text())["wall_time_s"] for ph in ("phase1", "phase2") for run in RUNS]
+    assert e["plan"]["parallel"] == 1  # so the runs' walls add up to at most the whole
     assert e["runs_wall_time_s"] == pytest.approx(sum(own)) and 0 < sum(own) <= e["wall_time_s"]
     report = (out / "report.md").read_text()
-    assert f"the runs' own, over every resume: {e['runs_wall_time_s']:.0f} s" in report
+    assert f"the runs' own, over every resume: {e['runs_wall_time_s']:.0f} s (1 at a time)" in report
     assert "Phase 1" in report and "Phase 2" in report and "Kaiser" in report and report.count("| seed1 |") == 2
 
 
@@ -78,7 +79,7 @@ def test_resume_of_a_finished_experiment_skips_every_run(experiment, tmp_path):
     out = tmp_path / "exp"
     shutil.copytree(experiment[0], out)
     before = {p: p.stat().st_mtime_ns for p in out.glob("phase*/*/*")}
-    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", timeout=300)
+    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--parallel", 1, timeout=300)
     assert code == 0, stderr
     assert stderr.count("completed, skipped") == 4 and "cosim worker" not in stderr  # no pool was needed
     assert {p: p.stat().st_mtime_ns for p in out.glob("phase*/*/*")} == before
@@ -127,6 +128,9 @@ def _trials(path):
 
 
 def test_killed_and_resumed_it_ends_where_the_uninterrupted_one_ends(experiment, tmp_path):
+    """Played 2 seeds at a time (the default: their trials interleave on the one worker, the synergy
+    analysis of one overlaps the other's run), killed in both phase-1 runs and resumed, every run
+    ends as the fixture's, played one after the other, uninterrupted."""
     out = tmp_path / "exp"
     p = subprocess.Popen([sys.executable, "-m", "cosim", "experiment", *map(str, ARGS), "--out", str(out)],
                          stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -140,7 +144,8 @@ def test_killed_and_resumed_it_ends_where_the_uninterrupted_one_ends(experiment,
     assert p.poll() is None, "the experiment ended before it could be killed"
     os.killpg(p.pid, signal.SIGKILL)  # the experiment and its workers
     p.wait()
-    assert not (out / "phase1" / "seed0" / "summary.json").exists()
+    for run in RUNS:  # both under way when killed
+        assert (out / "phase1" / run / "trials.jsonl").read_text() and not (out / "phase1" / run / "summary.json").exists()
     code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", timeout=600)
     assert code == 0, stderr
     for phase in ("phase1", "phase2"):
@@ -151,6 +156,7 @@ def test_killed_and_resumed_it_ends_where_the_uninterrupted_one_ends(experiment,
     old, new = (json.loads((d / "experiment.json").read_text()) for d in (experiment[0], out))
     assert new["phase1"]["figure8"] == old["phase1"]["figure8"] and new["synergies"] == old["synergies"]
     assert new["phase2"]["figure8"] == old["phase2"]["figure8"]
+    assert (new["plan"]["parallel"], old["plan"]["parallel"]) == (2, 1)
 
 
 def test_error_bars_are_mean_and_sd_across_runs():

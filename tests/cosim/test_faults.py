@@ -68,17 +68,23 @@ class LocalPool:
         from learner.action import Action
 
         self.Action, self.good, self.bad, self.bad_trials = Action, good, bad, set(bad_trials)
-        self.lost, self.reissued, self.late, self.count, self.queued = [], 0, 0, 0, []
+        self.lost, self.reissued, self.late, self.count, self.queued, self.results = [], 0, 0, 0, [], {}
 
     def submit(self, job, follow=None):
         self.queued.append((job, follow))
         return len(self.queued) - 1
 
+    def ready(self, ticket):  # a ticket's trials run when the learner first asks for them
+        if ticket not in self.results:
+            job, follow = self.queued[ticket]
+            first = self._run(job)
+            nxt = follow(first) if follow is not None else None
+            self.results[ticket] = (first, None if nxt is None else self._run(nxt))
+        return True
+
     def collect(self, ticket):
-        job, follow = self.queued[ticket]
-        first = self._run(job)
-        nxt = follow(first) if follow is not None else None
-        return first, None if nxt is None else self._run(nxt)
+        self.ready(ticket)
+        return self.results.pop(ticket)
 
     def _run(self, job):
         runner = self.bad if self.count in self.bad_trials else self.good
