@@ -111,6 +111,7 @@ def execution_tool_loaded() -> bool:
     """An FMU that runs an interpreter of its own (needsExecutionTool) was loaded in this process."""
     return bool(_tool_libraries)
 _tmp_root: list[Path] = []
+_ROOT_PREFIX = "cosim-fmus-"  # then the owning process's id and a dash: see _sweep_stale
 
 
 def _cleanup() -> None:
@@ -119,6 +120,25 @@ def _cleanup() -> None:
 
 
 atexit.register(_cleanup)
+
+
+def _sweep_stale(tmp: Path) -> int:
+    """Remove the extraction folders of processes that are gone. A process killed outright
+    (SIGKILL, a lost worker, a killed experiment) runs no exit handler, so its folder stays;
+    the next process to extract an FMU removes it. Returns how many it removed."""
+    removed = 0
+    for d in tmp.glob(_ROOT_PREFIX + "*-*"):
+        pid = d.name[len(_ROOT_PREFIX):].split("-", 1)[0]
+        if not pid.isdigit() or int(pid) == os.getpid() or not d.is_dir() or d.is_symlink():
+            continue
+        try:
+            os.kill(int(pid), 0)
+        except ProcessLookupError:  # no such process: stale
+            shutil.rmtree(d, ignore_errors=True)
+            removed += 1
+        except OSError:  # alive, someone else's
+            pass
+    return removed
 
 
 def _platform_dirs(version: int) -> list[str]:
@@ -139,7 +159,8 @@ def unpack(fmu: Path) -> tuple[Path, object]:
         if hit:
             return hit
         if not _tmp_root:
-            _tmp_root.append(Path(tempfile.mkdtemp(prefix="cosim-fmus-")))
+            _sweep_stale(Path(tempfile.gettempdir()))
+            _tmp_root.append(Path(tempfile.mkdtemp(prefix=f"{_ROOT_PREFIX}{os.getpid()}-")))
         target = Path(tempfile.mkdtemp(prefix=fmu.stem + "-", dir=_tmp_root[0]))
         try:
             with zipfile.ZipFile(fmu) as zf:

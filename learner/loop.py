@@ -137,22 +137,27 @@ class TrialRecord:
 
 @dataclass
 class Plan:
-    """A presentation under way (see `Learner.plan`): its target, the proposal, the contributors
-    and the mutation its reappraisal will play, all fixed when it was planned."""
+    """A presentation under way (see `Learner.plan`): its target, the proposal, the contributors,
+    the mutation its reappraisal will play and the contact gap that places its bottle (mode
+    "touch"), all fixed when it was planned: its reappraisal's target then does not depend on how
+    many other presentations were concluded by the time its first trial came back."""
 
     target: np.ndarray
     action: Action
     contributions: Contributions
     mutated: Action
+    contact_gap: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {"target": [float(x) for x in self.target], "action": self.action.to_dict(),
-                "contributions": [[int(i), float(w)] for i, w in self.contributions], "mutated": self.mutated.to_dict()}
+                "contributions": [[int(i), float(w)] for i, w in self.contributions], "mutated": self.mutated.to_dict(),
+                "contact_gap": self.contact_gap}
 
     @classmethod
     def from_dict(cls, d: dict[str, Any], cfg: LearnerConfig | None = None) -> "Plan":
         return cls(np.asarray(d["target"], dtype=float), Action.from_dict(d["action"], cfg),
-                   [(int(i), float(w)) for i, w in d["contributions"]], Action.from_dict(d["mutated"], cfg))
+                   [(int(i), float(w)) for i, w in d["contributions"]], Action.from_dict(d["mutated"], cfg),
+                   d.get("contact_gap"))
 
 
 def best_target(
@@ -411,10 +416,10 @@ class Learner:
         target = np.asarray(target, dtype=float).reshape(3)
         if ahead < len(self.pending_seeds):
             action = self.pending_seeds[ahead].action
-            return Plan(target, action, [], action)
+            return Plan(target, action, [], action, self.gap.mean)
         action, contributions = self._blend(target)
         mutated = mutate(action, self.rng, self.cfg)
-        return Plan(target, mutated if self.cfg.mutate_first else action, contributions, mutated)
+        return Plan(target, mutated if self.cfg.mutate_first else action, contributions, mutated, self.gap.mean)
 
     def first_trial(self, plan: Plan) -> tuple[np.ndarray, Action]:
         """The (target, action) the physics plays first."""
@@ -422,7 +427,7 @@ class Learner:
 
     def follow(self, plan: Plan, result: TrialResult) -> tuple[np.ndarray, Action] | None:
         """The reappraisal trial once the first trial's result is in (None after a failure)."""
-        return None if result.failed else (best_target(plan.target, result, self.cfg, self.gap.mean), plan.mutated)
+        return None if result.failed else (best_target(plan.target, result, self.cfg, plan.contact_gap), plan.mutated)
 
     def conclude(self, plan: Plan, first: TrialResult, second: TrialResult | None) -> list[TrialRecord]:
         """Record a planned presentation's trials (presentations must be concluded in plan order)."""

@@ -317,3 +317,30 @@ def test_fmpy_rebuilds_from_sources(fmu_file, tmp_path, monkeypatch, version):
         for k in range(10):
             s.do_step(k * 0.003, 0.003)
         assert r[-1]["omega"] == pytest.approx(s.get_real(s.vrs(["omega"]))[0], rel=1e-12)
+
+
+def test_a_killed_process_extraction_folder_is_removed_by_the_next_one(fmu_file, tmp_path):
+    """A process killed outright runs no exit handler, so the folder it unpacked its FMUs into
+    stays behind; the next process that unpacks one removes it. Folders of live processes, and
+    ones not named by a process id, are left alone."""
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    env = {**os.environ, "TMPDIR": str(tmp_path)}
+    load = "import fmus; fmus.Slave(%r, 'm').close(); " % str(fmu_file("DCMotor"))
+    r = subprocess.run([sys.executable, "-c", load + "import os, signal; os.kill(os.getpid(), signal.SIGKILL)"],
+                       env=env, timeout=120)
+    assert r.returncode == -signal.SIGKILL
+    (killed,) = tmp_path.glob("cosim-fmus-*")
+    assert killed.name.split("-")[2].isdigit() and any(killed.rglob("modelDescription.xml"))
+    alive = tmp_path / f"cosim-fmus-{os.getpid()}-live"  # this test's own process: alive
+    other = tmp_path / "cosim-fmus-notapid"
+    for d in (alive, other):
+        d.mkdir()
+    r = subprocess.run([sys.executable, "-c", load + "import fmus.slave as s; print(s._tmp_root[0].name)"],
+                       env=env, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert not killed.exists() and alive.is_dir() and other.is_dir()
+    assert r.stdout.strip().startswith("cosim-fmus-") and not (tmp_path / r.stdout.strip()).exists()  # its own: at exit

@@ -89,6 +89,25 @@ def test_learner_learns_the_contact_gap_and_keeps_it():
     assert Learner.from_state(json.loads(json.dumps(lrn.state_dict()))).gap.mean == pytest.approx(0.10)
 
 
+def test_a_plans_reappraisal_uses_the_contact_gap_of_its_planning():
+    """With presentations in flight, others may be concluded (and move the gap) between a plan and
+    its first trial's return: its reappraisal's target, and the record of it, stay those of the
+    gap when it was planned, and a checkpoint keeps that gap with the plan."""
+    lrn = Learner(toy_config(reappraisal_target="touch"), N_MOTORS, seed=0)
+    lrn._note_contact(TrialResult(distances=[0.3, 0.02], contact_speed=0.05))
+    plan = lrn.plan(CENTER)
+    slowing = CENTER + np.array([[-0.14, 0, 0], [-0.07, 0, 0], [0.0, 0, 0], [0.015, 0, 0], [0.02, 0, 0]])
+    first = TrialResult(distances=np.ones(5), hand_positions=slowing)
+    expected = best_target(CENTER, first, lrn.cfg, contact_gap=0.02)
+    for _ in range(5):  # contacts of presentations concluded meanwhile: the gap is now 0.1
+        lrn._note_contact(TrialResult(distances=[0.3, 0.116], contact_speed=0.05))
+    assert lrn.gap.mean == pytest.approx(0.1)
+    np.testing.assert_allclose(lrn.follow(plan, first)[0], expected)
+    back = type(plan).from_dict(json.loads(json.dumps(plan.to_dict())))
+    np.testing.assert_allclose(lrn.follow(back, first)[0], expected)
+    assert not np.allclose(best_target(CENTER, first, lrn.cfg, contact_gap=lrn.gap.mean), expected)  # it would move
+
+
 def test_seeding_then_learning_protocol():
     L = Learner(CFG, N_MOTORS, seed=0)
     arm, rng = ToyArm(CFG), np.random.default_rng(1)
