@@ -30,6 +30,7 @@ CHECKPOINT = "checkpoint.json"
 # presentations, which resume plays again to the same trials (a trial is a function of its
 # target and action), so the resumed run still ends where an uninterrupted one does.
 CHECKPOINT_EVERY_S = 1.0
+RRD_CPU_SHARE = 0.02  # of one core, at most, for rewriting learning.rrd (RunLog)
 
 
 class LearningRun:
@@ -256,9 +257,12 @@ class RunLog:
     `min_interval_s`, it is written anew from trials.jsonl into a temporary file that replaces it
     atomically, by a short-lived child process (each rerun recording costs its process memory it
     never gives back: the learner's stays flat; only the first file, before any trial, is written
-    in this process). A rewrite costs about a CPU-second (half of it the child's start-up), which
-    trial workers on the same machine would otherwise lose: hence the interval. What a killed run
-    leaves is a complete file at most that old.
+    in this process). A rewrite costs CPU that trial workers on the same machine would otherwise
+    lose: ~1.4 s of the child's start-up (rerun's import alone is ~1 s) and ~1 s more at 2000 trials,
+    the whole of trials.jsonl being read again. Hence the interval: `min_interval_s`, or longer
+    where the last rewrite's CPU time (its rusage) would be more than RRD_CPU_SHARE of a core. At
+    30 s flat, the torso experiment's rewrites took ~6 % of its CPU with two runs at a time. What a
+    killed run leaves is a complete file at most one interval old.
     """
 
     def __init__(self, out: Path, trials_path: Path, replays: int, zonal_radius: float, every: int = 10,
@@ -271,6 +275,7 @@ class RunLog:
         self.recent = [r for r in _read_lines(trials_path) if _learning_first(r)][-100:]
         self.since = 0
         self.child = None
+        self.cost = 0.0  # CPU seconds of the last rewrite that ended
         # from the start there is a whole file (a resumed run's, rebuilt): written here, before any
         # trial runs, so no worker loses the CPU for it (one recording in this process: ~1 MB once)
         write_learning_rrd(self.out, self.replays, self.zonal_radius)
@@ -280,8 +285,23 @@ class RunLog:
         """One presentation's trials (already appended to trials.jsonl)."""
         self.recent = (self.recent + [r for r in rows if _learning_first(r)])[-100:]
         self.since += len({r["presentation"] for r in rows if r["kind"] == "proposal"})
-        if self.since >= self.every and time.monotonic() - self.last_write >= self.min_interval:
+        if not self._busy() and self.since >= self.every and time.monotonic() - self.last_write >= self.interval():
             self.write_soon()
+
+    def interval(self) -> float:
+        """Seconds from one rewrite to the next (the class docstring)."""
+        return max(self.min_interval, self.cost / RRD_CPU_SHARE)
+
+    def _busy(self) -> bool:
+        """A rewrite is under way. One that has ended is reaped here, its CPU time kept as `cost`
+        (the reaped children's rusage across its reaping: only this child ends in between)."""
+        if self.child is None:
+            return False
+        before = _children_cpu()
+        if self.child.poll() is None:
+            return True
+        self.cost, self.child = _children_cpu() - before, None
+        return False
 
     def postfix(self) -> str:
         last = [r["outcome"] for r in self.recent]
@@ -294,7 +314,7 @@ class RunLog:
         import subprocess
         import sys
 
-        if self.child is not None and self.child.poll() is None:
+        if self._busy():
             return
         self.child = subprocess.Popen([sys.executable, "-m", "cosim.learner_proc", str(self.out), str(self.replays),
                                        str(self.zonal_radius)], stdin=subprocess.DEVNULL)
@@ -302,7 +322,9 @@ class RunLog:
 
     def wait(self) -> None:
         if self.child is not None:
+            before = _children_cpu()
             self.child.wait()
+            self.cost, self.child = _children_cpu() - before, None
 
     def write(self, stages: list[dict] | None = None) -> None:
         self.wait()
@@ -311,6 +333,14 @@ class RunLog:
     def finish(self, stages: list[dict], png: Path) -> None:
         self.report.figure8_png(stages, png)
         self.write(stages)
+
+
+def _children_cpu() -> float:
+    """User + system CPU seconds of this process's children that have ended and been reaped."""
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def write_learning_rrd(out: Path, replays: int, zonal_radius: float, stages: list[dict] | None = None) -> None:

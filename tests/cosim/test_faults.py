@@ -217,3 +217,29 @@ def test_checkpoints_are_rate_limited_and_the_last_presentation_is_always_checkp
     done = [json.loads(t)["presentations_done"] for t in writes]
     assert done == (list(range(1, goal + 1)) if every_s == 0.0 else [1, goal])
     assert json.loads((tmp_path / "checkpoint.json").read_text())["presentations_done"] == goal
+
+
+def test_learning_rrd_rewrites_are_spaced_by_their_measured_cost(tmp_path):
+    """A rewrite of learning.rrd runs in a child process whose CPU time (its rusage) is measured;
+    the next one waits until that time is at most RRD_CPU_SHARE of the interval (min_interval_s
+    at least), so the rewrites' cost stays bounded however long trials.jsonl grows."""
+    import time
+
+    from cosim.learner_proc import RRD_CPU_SHARE, RunLog
+
+    trials = tmp_path / "trials.jsonl"
+    trials.write_text("")
+    log = RunLog(tmp_path, trials, replays=0, zonal_radius=0.2, every=1, min_interval_s=0.0)
+    assert log.cost == 0.0 and log.interval() == 0.0
+    log.write_soon()
+    log.wait()
+    assert 0.1 < log.cost < 30 and log.interval() == pytest.approx(log.cost / RRD_CPU_SHARE)  # a Python start-up at least
+    row = lambda i: {"presentation": i, "kind": "proposal", "phase": "learning", "outcome": "none", "reward": 0.0}  # noqa: E731
+    log.last_write = time.monotonic() - 0.5 * log.interval()
+    log.add([row(1)])
+    assert log.child is None  # not yet: half the interval
+    log.last_write = time.monotonic() - 1.01 * log.interval()
+    log.add([row(2)])
+    assert log.child is not None
+    log.wait()
+    assert (tmp_path / "learning.rrd").stat().st_size > 0
