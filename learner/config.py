@@ -128,7 +128,18 @@ class LearnerConfig(BaseModel):
     )
 
     # --- reward -------------------------------------------------------------------------------
-    v_fast: float = Field(0.5, gt=0, description="Hand speed above which a strike counts as uniformly fast (paper: 0.5 m/s).")
+    v_fast: float = Field(
+        0.5,
+        gt=0,
+        description=(
+            "Hand speed above which a strike counts as uniformly fast (paper: 0.5 m/s). kappa scales the "
+            "contact bonus and the speed term together; v_fast alone sets how much a slower contact "
+            "pays against any contact. Hypothesis: the learner aims a little past the bottle (a sure "
+            "contact) because 0.05 and 0.15 m/s differ by only kappa/5; halved, by 2 kappa/5. "
+            "Measured (torso, 600 presentations, 4 seeds) at 0.25: stage-6 strike+touch 88 +- 2 %, "
+            "touch 19.0 +- 3.7 %, against 87.8 +- 1.3 % and 18.0 +- 3.2 % at 0.5: no change, as for kappa."
+        ),
+    )
     kappa: float = Field(
         30.0,
         gt=0,
