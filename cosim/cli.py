@@ -71,6 +71,15 @@ def _new_run_dir(name: str, root: Path = Path("runs")) -> Path:
             continue
 
 
+def _log_beside_bars(progress: bool):
+    """A log line to stderr; with progress bars on, above them (tqdm.write) rather than through them."""
+    if not progress:
+        return lambda m: click.echo(m, err=True)
+    from tqdm import tqdm
+
+    return lambda m: tqdm.write(m, file=sys.stderr)
+
+
 @cli.command()
 @click.argument("scenario", type=click.Path(dir_okay=False))
 @click.option("--out", "out", type=click.Path(file_okay=False), default=None,
@@ -104,7 +113,7 @@ def run(scenario, out, seed, split, external, key, workers, resume, no_progress)
                    f"touch {last['touch']:.0%} -> {Path(out) / 'summary.json'}")
         return
     s = run_master(sc, Path(out), processes=_parts(split, "--split"), external=_parts(external, "--external") or [],
-                   progress=not no_progress, run_key=key, log=lambda m: click.echo(m, err=True))
+                   progress=not no_progress, run_key=key, log=_log_beside_bars(not no_progress))
     if s["status"] == "ended_by_fmu":  # a clean end an FMU asked for: one line naming it and the time
         click.echo(f"{sc.name}: ended by {s['ended_by']['message']}", err=True)
     click.echo(f"{sc.name}: {s['steps']} steps, {s['sim_time_s']:.3f} s simulated in {s['wall_time_s']:.2f} s "
@@ -271,7 +280,7 @@ def experiment(scenario, out, runs, seed, workers, resume, presentations, phase2
     r = run_experiment(_scenario(scenario, None, physics=False), Path(out), runs, seed=seed, workers=workers,
                        resume=resume, presentations=presentations, phase2_presentations=phase2_presentations,
                        criterion=criterion or CRITERION, basis=basis, listen=listen, run_key=key, progress=not no_progress,
-                       parallel=parallel or PARALLEL, log=lambda m: click.echo(m, err=True))
+                       parallel=parallel or PARALLEL, log=_log_beside_bars(not no_progress))
     f1, f2 = r["phase1"]["figure8"][-1]["strike_touch"], r["phase2"]["figure8"][-1]["strike_touch"]
     click.echo(f"{sc.name}: {runs} + {runs} runs; last stage strike+touch phase 1 {f1['mean']:.0%} ± {f1['sd']:.0%}, "
                f"phase 2 {f2['mean']:.0%} ± {f2['sd']:.0%} -> {Path(out) / 'report.md'}")
