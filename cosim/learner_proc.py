@@ -292,13 +292,14 @@ class RunLog:
         """Seconds from one rewrite to the next (the class docstring)."""
         return max(self.min_interval, self.cost / RRD_CPU_SHARE)
 
-    def _busy(self) -> bool:
-        """A rewrite is under way. One that has ended is reaped here, its CPU time kept as `cost`
-        (the reaped children's rusage across its reaping: only this child ends in between)."""
+    def _busy(self, wait: bool = False) -> bool:
+        """A rewrite is under way (`wait`: not after this, it waits for it). One that has ended is
+        reaped here, its CPU time kept as `cost` (the reaped children's rusage across its reaping:
+        only this child ends in between)."""
         if self.child is None:
             return False
         before = _children_cpu()
-        if self.child.poll() is None:
+        if (self.child.wait() if wait else self.child.poll()) is None:
             return True
         self.cost, self.child = _children_cpu() - before, None
         return False
@@ -321,10 +322,7 @@ class RunLog:
         self.since, self.last_write = 0, time.monotonic()
 
     def wait(self) -> None:
-        if self.child is not None:
-            before = _children_cpu()
-            self.child.wait()
-            self.cost, self.child = _children_cpu() - before, None
+        self._busy(wait=True)
 
     def write(self, stages: list[dict] | None = None) -> None:
         self.wait()

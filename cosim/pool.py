@@ -122,10 +122,8 @@ class Pool:
 
     def collect(self, ticket: int) -> tuple[dict, dict | None]:
         """Keep the pool going until this ticket's trial (and follow-up) are done; their results."""
-        if time.monotonic() - self._discovered > 5.0:
-            self._join_new()
-        while not self._chains[ticket]["done"]:
-            self._pump()
+        while not self.ready(ticket):
+            self.pump()
         c = self._chains.pop(ticket)
         return c["results"][0], (c["results"][1] if len(c["results"]) > 1 else None)
 
