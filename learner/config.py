@@ -259,6 +259,21 @@ class LearnerConfig(BaseModel):
             "'zone' stays the default and `learning.preset: babbling` sets both for random seeds."
         ),
     )
+    reappraisal_keeps: Literal["mutant", "better"] = Field(
+        "mutant",
+        description=(
+            "Which action a presentation stores (paper: the mutant, re-trialled at the target its "
+            "parent's trial revealed). 'better': where the first trial made contact both trials "
+            "played the same target, and the blend is stored instead if it earned more (a (1+1) "
+            "selection; ties and every other case keep the mutant). Hypothesis: a run touches about "
+            "as often as its stored SARs touch at home (bench/store_resolution.py: 37 and 61 %), and "
+            "the mutant of a touching blend strikes more often than not, so storing the better of the "
+            "two should raise the store's at-home touch and with it the run's. Measured (torso, 600 "
+            "presentations, 4 seeds): stage-6 strike+touch 86 +- 4 %, touch 21.0 +- 0.7 % (21, 22, 20, "
+            "21), against 87.8 +- 1.3 % and 18.0 +- 3.2 % (18, 23, 17, 14) for the defaults: 3 points "
+            "more touch on three seeds of four, within the seeds' spread, and 2 points less contact."
+        ),
+    )
     reappraisal_target: Literal["linger", "closest", "reward", "touch"] = Field(
         "linger",
         description=(

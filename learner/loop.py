@@ -36,6 +36,8 @@ Choices the paper leaves open:
 
 * Reappraisal target rule: `LearnerConfig.reappraisal_target` ("linger" default, "closest",
   "reward"); see its field description.
+* What is stored: the mutant, as the paper states; `reappraisal_keeps: better` stores the blend
+  instead where both trials played the one target and the blend earned more (its field).
 
 Why the paper's strict reading does not learn, and what does (learner.config, README): with the
 paper's kernel p = 1 - d/d_max over the zone's diameter and psi, a blend weighs nearly the whole
@@ -376,8 +378,10 @@ class Learner:
             self._finish_presentation()
         return rec
 
-    def _record_second(self, target: Any, action: Action, result: TrialResult) -> TrialRecord:
-        """Digest the second trial: store its SAR (Q = its reward), prune, end the presentation."""
+    def _record_second(self, target: Any, action: Action, result: TrialResult,
+                       instead: tuple[Action, Reward] | None = None) -> TrialRecord:
+        """Digest the second trial: store its SAR (Q = its reward), or the action and reward
+        `instead` (the better blend), prune, end the presentation."""
         target = np.asarray(target, dtype=float).reshape(3)
         st = self._stage_stats()
         sar_id = None
@@ -388,9 +392,10 @@ class Learner:
             self._log_failure("reappraisal", target, result.failure_reason)
         else:
             origin = self.pending_seeds[0].origin if self.seeding else "learned"
-            meta = {"name": self.pending_seeds[0].name} if self.seeding else {}
+            meta = {"name": self.pending_seeds[0].name} if self.seeding else {"kept": "blend"} if instead else {}
             compete = self.cfg.replacement_neighbours if self.cfg.replacement == "neighbourhood" else None
-            sar, _ = self.store.add(target, action, reward.total, origin=origin, created=self._index(), meta=meta,
+            kept, kept_reward = instead or (action, reward)
+            sar, _ = self.store.add(target, kept, kept_reward.total, origin=origin, created=self._index(), meta=meta,
                                     weight=self.cfg.new_sar_weight, compete_with=compete,
                                     protected=("designed", "variation") if self.cfg.keep_seeds else ())
             self.last["new_q"] = float(sar.q)
@@ -436,8 +441,19 @@ class Learner:
         if req is not None:
             if second is None:
                 raise ValueError("a successful first trial needs its reappraisal result")
-            records.append(self._record_second(req[0], req[1], second))
+            records.append(self._record_second(req[0], req[1], second, self._better_first(plan, req[0], first, second)))
         return records
+
+    def _better_first(self, plan: Plan, target: np.ndarray, first: TrialResult, second: TrialResult) -> tuple[Action, Reward] | None:
+        """The blend and its reward when it is the action to store (`reappraisal_keeps: better`):
+        both trials at the one target, both sound, and the blend earned strictly more; else None."""
+        if self.cfg.reappraisal_keeps != "better" or self.seeding or first.failed or second.failed:
+            return None
+        if not np.array_equal(target, plan.target):
+            return None
+        r1, _ = score_trial(first, self.cfg, self.zonal.mean)
+        r2, _ = score_trial(second, self.cfg, self.zonal.mean)
+        return (plan.action, r1) if r1.total > r2.total else None
 
     def run_presentation(self, target: Any, run_trial: Callable[[np.ndarray, Action], TrialResult]) -> list[TrialRecord]:
         """One whole presentation with a caller-supplied trial runner; returns its trial records."""

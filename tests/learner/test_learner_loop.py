@@ -108,6 +108,39 @@ def test_a_plans_reappraisal_uses_the_contact_gap_of_its_planning():
     assert not np.allclose(best_target(CENTER, first, lrn.cfg, contact_gap=lrn.gap.mean), expected)  # it would move
 
 
+def test_reappraisal_keeps_better_stores_the_blend_only_where_it_earned_more_at_the_same_target():
+    """`reappraisal_keeps: better`: a contact keeps the target, so both trials played it; the
+    blend that touched is stored in place of a mutant that struck, a mutant that did as well is
+    stored as ever, and a first trial without contact (the mutant sent elsewhere) stores the mutant."""
+    arm, rng = ToyArm(CFG), np.random.default_rng(1)
+
+    def learned(keeps):
+        lrn = Learner(toy_config(reappraisal_keeps=keeps), N_MOTORS, seed=0)
+        while lrn.seeding:
+            lrn.run_presentation(sample_target(rng), arm)
+        return lrn
+
+    touch = TrialResult(distances=[0.1, 0.01], contact_speed=0.02)
+    strike = TrialResult(distances=[0.1, 0.01], contact_speed=0.4)
+    short = TrialResult(distances=[0.1, 0.08], hand_positions=[CENTER + 0.1, CENTER + 0.05])
+    for keeps, first, second, stored in [("better", touch, strike, "blend"), ("mutant", touch, strike, "mutant"),
+                                          ("better", touch, touch, "mutant"), ("better", strike, touch, "mutant"),
+                                          ("better", short, strike, "mutant")]:
+        lrn = learned(keeps)
+        plan = lrn.plan(CENTER)
+        assert plan.action != plan.mutated
+        target, _ = lrn.follow(plan, first)
+        assert np.array_equal(target, CENTER) == (first.contact_speed is not None)
+        rec = lrn.conclude(plan, first, second)[1]
+        sar = lrn.store.get(rec.sar_id)
+        assert sar is not None, (keeps, stored)
+        expected = {"blend": plan.action, "mutant": plan.mutated}[stored]
+        assert sar.action == expected, (keeps, first.contact_speed, second.contact_speed)
+        won = first if stored == "blend" else second
+        assert sar.reward == pytest.approx(trial_reward(won.distances, won.contact_speed, lrn.cfg).total)
+        assert rec.reward.total == pytest.approx(trial_reward(second.distances, second.contact_speed, lrn.cfg).total)
+
+
 def test_seeding_then_learning_protocol():
     L = Learner(CFG, N_MOTORS, seed=0)
     arm, rng = ToyArm(CFG), np.random.default_rng(1)
