@@ -7,9 +7,14 @@ nearest stored SAR's action alone at fresh targets drawn uniformly in the zone, 
 touch and strike+touch by tercile of the distance to the nearest stored target. It also plays
 every stored SAR at its own stored target ("at home"): the share of the store that touches there
 is what a blend at a stored target can reach, the bound the nearest tercile is judged against.
+With `--oracle M` it also plays each of the M stored SARs nearest a fresh target alone there and
+reports the share of targets at which the best of the m nearest touches, m = 1..M: what a learner
+that picked the right stored action, without blending, could reach from this store (selection's
+share of the shortfall, against the store content's).
 Nothing is learned or stored, so the run is not changed.
 
     python bench/store_resolution.py RUN_DIR --scenario scenarios/reach_learning.yaml --targets 150 --json out.json
+    python bench/store_resolution.py RUN_DIR --targets 60 --oracle 10
 """
 
 from __future__ import annotations
@@ -26,9 +31,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from learner.reward import CONTACT  # noqa: E402 (after the path insert)
 
 
-def probe(run_dir: Path, scenario: Path, n: int, seed: int) -> tuple[list[dict], list[dict]]:
-    """One row per fresh target (the nearest stored target's distance and both plays' outcomes),
-    and one per stored SAR played at its own target (its outcome and contact speed)."""
+def probe(run_dir: Path, scenario: Path, n: int, seed: int, oracle: int = 0) -> tuple[list[dict], list[dict]]:
+    """One row per fresh target (the nearest stored target's distance, both plays' outcomes and,
+    with `oracle` M, the outcomes of the M nearest stored SARs alone, nearest first), and one per
+    stored SAR played at its own target (its outcome and contact speed)."""
     from cosim.learning_setup import LearningSetup
     from cosim.scenario import load_scenario
     from learner.loop import Learner
@@ -49,7 +55,10 @@ def probe(run_dir: Path, scenario: Path, n: int, seed: int) -> tuple[list[dict],
         blend, _ = learner.propose(t)
         _, o_blend = setup.score(play(t, blend), learner.zonal.mean)
         _, o_nearest = setup.score(play(t, actions[int(np.argmin(d))]), learner.zonal.mean)
-        rows.append({"target": t.tolist(), "nearest_m": float(d.min()), "blend": o_blend, "nearest": o_nearest})
+        order = np.argsort(d, kind="stable")
+        alone = [o_nearest] + [setup.score(play(t, actions[int(i)]), learner.zonal.mean)[1] for i in order[1:oracle]]
+        rows.append({"target": t.tolist(), "nearest_m": float(d.min()), "blend": o_blend, "nearest": o_nearest,
+                     "nearest_alone": alone[:max(oracle, 1)]})
     home = []
     for sar in learner.store:
         r = play(np.asarray(sar.target), sar.action)
@@ -69,6 +78,13 @@ def at_home(home: list[dict]) -> dict:
     outcomes = [h["outcome"] for h in home]
     return {"n": len(home), "touch": _pct(outcomes, ("touch",)), "strike_touch": _pct(outcomes, CONTACT),
             "median_contact_speed_m_s": float(np.median(speeds)) if speeds else None}
+
+
+def oracle_touch(rows: list[dict]) -> list[float]:
+    """Share (%) of the targets at which at least one of the m nearest stored SARs, played alone,
+    touches: one figure per m = 1..M."""
+    m = min(len(r["nearest_alone"]) for r in rows)
+    return [_pct(["touch" if "touch" in r["nearest_alone"][:k] else "" for r in rows], ("touch",)) for k in range(1, m + 1)]
 
 
 def terciles(rows: list[dict]) -> list[dict]:
@@ -91,9 +107,10 @@ def main() -> None:
     ap.add_argument("--scenario", type=Path, default=Path("scenarios/reach_learning.yaml"))
     ap.add_argument("--targets", type=int, default=150)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--oracle", type=int, default=0, metavar="M", help="Also play the M nearest stored SARs alone at each target.")
     ap.add_argument("--json", type=Path)
     a = ap.parse_args()
-    rows, home = probe(a.run_dir, a.scenario, a.targets, a.seed)
+    rows, home = probe(a.run_dir, a.scenario, a.targets, a.seed, a.oracle)
     table, h = terciles(rows), at_home(home)
     print(f"{a.run_dir}: {a.targets} fresh targets; touch / strike+touch (%) by the nearest stored target's distance")
     for t in table:
@@ -103,9 +120,13 @@ def main() -> None:
     v = h["median_contact_speed_m_s"]
     print(f"  at home (the {h['n']} stored SARs at their own targets): {h['touch']:5.1f} / {h['strike_touch']:5.1f}, "
           f"median contact speed {'-' if v is None else f'{v:.3f} m/s'}")
+    best = oracle_touch(rows) if a.oracle > 1 else []
+    if best:
+        print("  touch by the best of the m nearest stored SARs alone, m = 1.." + str(len(best)) + ": "
+              + " ".join(f"{x:.0f}" for x in best) + " %")
     if a.json:
         a.json.write_text(json.dumps({"run_dir": str(a.run_dir), "targets": a.targets, "terciles": table, "rows": rows,
-                                      "at_home": h, "home": home}, indent=1))
+                                      "at_home": h, "home": home, "oracle_touch": best}, indent=1))
 
 
 if __name__ == "__main__":
