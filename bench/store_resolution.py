@@ -10,7 +10,9 @@ is what a blend at a stored target can reach, the bound the nearest tercile is j
 With `--oracle M` it also plays each of the M stored SARs nearest a fresh target alone there and
 reports the share of targets at which the best of the m nearest touches, m = 1..M: what a learner
 that picked the right stored action, without blending, could reach from this store (selection's
-share of the shortfall, against the store content's).
+share of the shortfall, against the store content's); beside it, from the same plays, the share
+at which the highest-Q SAR of the m nearest touches: whether what the store knows of its SARs
+could make that pick.
 Nothing is learned or stored, so the run is not changed.
 
     python bench/store_resolution.py RUN_DIR --scenario scenarios/reach_learning.yaml --targets 150 --json out.json
@@ -47,7 +49,7 @@ def probe(run_dir: Path, scenario: Path, n: int, seed: int, oracle: int = 0) -> 
         raise SystemExit(2)
     learner = Learner.from_state(ck["learner"])
     play, rng = setup.player(), np.random.default_rng([seed, 99])
-    targets, actions = learner.store.targets(), learner.store.actions()
+    targets, actions, q = learner.store.targets(), learner.store.actions(), learner.store.q_values()
     rows = []
     for _ in range(n):
         t, _ = setup.canonical(setup.sample_target(rng))
@@ -58,7 +60,7 @@ def probe(run_dir: Path, scenario: Path, n: int, seed: int, oracle: int = 0) -> 
         order = np.argsort(d, kind="stable")
         alone = [o_nearest] + [setup.score(play(t, actions[int(i)]), learner.zonal.mean)[1] for i in order[1:oracle]]
         rows.append({"target": t.tolist(), "nearest_m": float(d.min()), "blend": o_blend, "nearest": o_nearest,
-                     "nearest_alone": alone[:max(oracle, 1)]})
+                     "nearest_alone": alone[:max(oracle, 1)], "nearest_q": q[order[:max(oracle, 1)]].tolist()})
     home = []
     for sar in learner.store:
         r = play(np.asarray(sar.target), sar.action)
@@ -85,6 +87,13 @@ def oracle_touch(rows: list[dict]) -> list[float]:
     touches: one figure per m = 1..M."""
     m = min(len(r["nearest_alone"]) for r in rows)
     return [_pct(["touch" if "touch" in r["nearest_alone"][:k] else "" for r in rows], ("touch",)) for k in range(1, m + 1)]
+
+
+def q_pick_touch(rows: list[dict]) -> list[float]:
+    """Share (%) of the targets at which the highest-Q of the m nearest stored SARs, played alone,
+    touches: one figure per m = 1..M (m = 1 is the nearest alone)."""
+    m = min(len(r["nearest_alone"]) for r in rows)
+    return [_pct([r["nearest_alone"][int(np.argmax(r["nearest_q"][:k]))] for r in rows], ("touch",)) for k in range(1, m + 1)]
 
 
 def terciles(rows: list[dict]) -> list[dict]:
@@ -120,13 +129,15 @@ def main() -> None:
     v = h["median_contact_speed_m_s"]
     print(f"  at home (the {h['n']} stored SARs at their own targets): {h['touch']:5.1f} / {h['strike_touch']:5.1f}, "
           f"median contact speed {'-' if v is None else f'{v:.3f} m/s'}")
-    best = oracle_touch(rows) if a.oracle > 1 else []
+    best, by_q = (oracle_touch(rows), q_pick_touch(rows)) if a.oracle > 1 else ([], [])
     if best:
         print("  touch by the best of the m nearest stored SARs alone, m = 1.." + str(len(best)) + ": "
               + " ".join(f"{x:.0f}" for x in best) + " %")
+        print("  touch by the highest-Q of the m nearest, m = 1.." + str(len(by_q)) + ":            "
+              + " ".join(f"{x:.0f}" for x in by_q) + " %")
     if a.json:
         a.json.write_text(json.dumps({"run_dir": str(a.run_dir), "targets": a.targets, "terciles": table, "rows": rows,
-                                      "at_home": h, "home": home, "oracle_touch": best}, indent=1))
+                                      "at_home": h, "home": home, "oracle_touch": best, "q_pick_touch": by_q}, indent=1))
 
 
 if __name__ == "__main__":
