@@ -271,7 +271,13 @@ class LearnerConfig(BaseModel):
             "two should raise the store's at-home touch and with it the run's. Measured (torso, 600 "
             "presentations, 4 seeds): stage-6 strike+touch 86 +- 4 %, touch 21.0 +- 0.7 % (21, 22, 20, "
             "21), against 87.8 +- 1.3 % and 18.0 +- 3.2 % (18, 23, 17, 14) for the defaults: 3 points "
-            "more touch on three seeds of four, within the seeds' spread, and 2 points less contact."
+            "more touch on three seeds of four, within the seeds' spread, and 2 points less contact. "
+            "The whole experiment (cosim experiment, 4 runs, 1000 presentations): phase-1 stage-6 "
+            "touch 24.1 +- 6.9 % (14.5, 25.3, 30.7, 25.9) against 20.2 +- 11.1 (12.7, 15.7, 36.7, "
+            "15.7), strike+touch 87.0 +- 5.7 against 88.6 +- 2.5, and one phase-2 run needs 705 "
+            "presentations (over the 60 %). The stores touch more at home in every run (44, 60, 64, "
+            "53 % against 37, 47, 61, 42: the mechanism holds), but their blends at 60 fresh targets "
+            "do not (22 +- 7 % against 27 +- 7). Not a clear gain, so the paper's 'mutant' stays."
         ),
     )
     reappraisal_target: Literal["linger", "closest", "reward", "touch"] = Field(
