@@ -86,7 +86,7 @@ def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_pat
     (run / "checkpoint.json").write_text(json.dumps({"learner": state}))
     out = tmp_path / "res.json"
     r = subprocess.run([sys.executable, str(ROOT / "bench" / "store_resolution.py"), str(run), "--scenario", str(scenario),
-                        "--targets", "6", "--json", str(out)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+                        "--targets", "6", "--oracle", "3", "--json", str(out)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     data = json.loads(out.read_text())
     assert sum(t["n"] for t in data["terciles"]) == 6 and len(data["rows"]) == 6
@@ -98,3 +98,23 @@ def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_pat
     home = data["at_home"]
     assert home["n"] == len(data["home"]) and 0.0 <= home["touch"] <= home["strike_touch"] <= 100.0
     assert json.loads((run / "checkpoint.json").read_text())["learner"] == json.loads(json.dumps(state))
+    # the oracle: the nearest is played first, the best of more neighbours never touches less, and
+    # the highest-Q pick is one of the oracle's plays, so it never beats the oracle
+    assert all(len(row["nearest_alone"]) == len(row["nearest_q"]) == 3 and row["nearest_alone"][0] == row["nearest"]
+               for row in data["rows"])
+    best, by_q = data["oracle_touch"], data["q_pick_touch"]
+    nearest_touch = 100.0 * sum(row["nearest"] == "touch" for row in data["rows"]) / 6
+    assert len(best) == len(by_q) == 3 and best[0] == by_q[0] == pytest.approx(nearest_touch)
+    assert best == sorted(best) and all(q <= b for q, b in zip(by_q, best))
+
+
+def test_the_oracle_and_the_highest_q_pick_count_what_they_say(monkeypatch):
+    """Constructed rows: the oracle counts a target where any of the m nearest touches, the Q pick
+    only where the highest-Q one of them does."""
+    monkeypatch.syspath_prepend(str(ROOT / "bench"))
+    from store_resolution import oracle_touch, q_pick_touch
+
+    rows = [{"nearest_alone": ["strike", "touch", "none"], "nearest_q": [1.0, 2.0, 3.0]},
+            {"nearest_alone": ["strike", "strike", "touch"], "nearest_q": [5.0, 1.0, 4.0]}]
+    assert oracle_touch(rows) == [0.0, 50.0, 100.0]
+    assert q_pick_touch(rows) == [0.0, 50.0, 0.0]
