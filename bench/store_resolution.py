@@ -12,11 +12,14 @@ reports the share of targets at which the best of the m nearest touches, m = 1..
 that picked the right stored action, without blending, could reach from this store (selection's
 share of the shortfall, against the store content's); beside it, from the same plays, the share
 at which the highest-Q SAR of the m nearest touches: whether what the store knows of its SARs
-could make that pick.
+could make that pick. With `--gain-scales F ...` it also plays the blend at each fresh target with
+every stage's gain scaled by F (`learner.seeds.vary`): whether the learned blends arrive
+systematically too fast (or too slow) for a touch, which a uniform scale would mend.
 Nothing is learned or stored, so the run is not changed.
 
     python bench/store_resolution.py RUN_DIR --scenario scenarios/reach_learning.yaml --targets 150 --json out.json
     python bench/store_resolution.py RUN_DIR --targets 60 --oracle 10
+    python bench/store_resolution.py RUN_DIR --targets 60 --gain-scales 0.8 0.9 1.1
 """
 
 from __future__ import annotations
@@ -33,13 +36,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from learner.reward import CONTACT  # noqa: E402 (after the path insert)
 
 
-def probe(run_dir: Path, scenario: Path, n: int, seed: int, oracle: int = 0) -> tuple[list[dict], list[dict]]:
-    """One row per fresh target (the nearest stored target's distance, both plays' outcomes and,
-    with `oracle` M, the outcomes of the M nearest stored SARs alone, nearest first), and one per
-    stored SAR played at its own target (its outcome and contact speed)."""
+def probe(run_dir: Path, scenario: Path, n: int, seed: int, oracle: int = 0,
+          gain_scales: tuple[float, ...] = ()) -> tuple[list[dict], list[dict]]:
+    """One row per fresh target (the nearest stored target's distance, both plays' outcomes,
+    with `oracle` M the outcomes of the M nearest stored SARs alone, nearest first, and the blend's
+    outcome at each gain scale), and one per stored SAR played at its own target (its outcome and
+    contact speed)."""
     from cosim.learning_setup import LearningSetup
     from cosim.scenario import load_scenario
     from learner.loop import Learner
+    from learner.seeds import vary
 
     setup = LearningSetup.from_scenario(load_scenario(scenario))
     ck = json.loads((run_dir / "checkpoint.json").read_text(encoding="utf-8"))
@@ -60,7 +66,9 @@ def probe(run_dir: Path, scenario: Path, n: int, seed: int, oracle: int = 0) -> 
         order = np.argsort(d, kind="stable")
         alone = [o_nearest] + [setup.score(play(t, actions[int(i)]), learner.zonal.mean)[1] for i in order[1:oracle]]
         rows.append({"target": t.tolist(), "nearest_m": float(d.min()), "blend": o_blend, "nearest": o_nearest,
-                     "nearest_alone": alone[:max(oracle, 1)], "nearest_q": q[order[:max(oracle, 1)]].tolist()})
+                     "nearest_alone": alone[:max(oracle, 1)], "nearest_q": q[order[:max(oracle, 1)]].tolist(),
+                     "blend_gain": {str(f): setup.score(play(t, vary(blend, f, 1.0, learner.cfg)), learner.zonal.mean)[1]
+                                    for f in gain_scales}})
     home = []
     for sar in learner.store:
         r = play(np.asarray(sar.target), sar.action)
@@ -96,6 +104,15 @@ def q_pick_touch(rows: list[dict]) -> list[float]:
     return [_pct([r["nearest_alone"][int(np.argmax(r["nearest_q"][:k]))] for r in rows], ("touch",)) for k in range(1, m + 1)]
 
 
+def by_gain(rows: list[dict]) -> dict[str, list[float]]:
+    """Touch and strike+touch shares (%) of the blend at each gain scale, 1 the unscaled blend."""
+    out = {}
+    for f in sorted({float(f) for r in rows for f in r["blend_gain"]} | {1.0}):
+        outcomes = [r["blend"] if f == 1.0 else r["blend_gain"][str(f)] for r in rows]
+        out[str(f)] = [_pct(outcomes, ("touch",)), _pct(outcomes, CONTACT)]
+    return out
+
+
 def terciles(rows: list[dict]) -> list[dict]:
     """Touch and strike+touch shares of both plays per tercile of the nearest stored target's distance."""
     d = np.array([r["nearest_m"] for r in rows])
@@ -117,9 +134,11 @@ def main() -> None:
     ap.add_argument("--targets", type=int, default=150)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--oracle", type=int, default=0, metavar="M", help="Also play the M nearest stored SARs alone at each target.")
+    ap.add_argument("--gain-scales", type=float, nargs="+", default=[], metavar="F",
+                    help="Also play the blend with every stage's gain x F at each target.")
     ap.add_argument("--json", type=Path)
     a = ap.parse_args()
-    rows, home = probe(a.run_dir, a.scenario, a.targets, a.seed, a.oracle)
+    rows, home = probe(a.run_dir, a.scenario, a.targets, a.seed, a.oracle, tuple(f for f in a.gain_scales if f != 1.0))
     table, h = terciles(rows), at_home(home)
     print(f"{a.run_dir}: {a.targets} fresh targets; touch / strike+touch (%) by the nearest stored target's distance")
     for t in table:
@@ -135,9 +154,13 @@ def main() -> None:
               + " ".join(f"{x:.0f}" for x in best) + " %")
         print("  touch by the highest-Q of the m nearest, m = 1.." + str(len(by_q)) + ":            "
               + " ".join(f"{x:.0f}" for x in by_q) + " %")
+    gains = by_gain(rows) if a.gain_scales else {}
+    if gains:
+        print("  the blend with every gain scaled, touch / strike+touch: "
+              + ", ".join(f"x{float(f):g} {t:.0f} / {c:.0f} %" for f, (t, c) in gains.items()))
     if a.json:
         a.json.write_text(json.dumps({"run_dir": str(a.run_dir), "targets": a.targets, "terciles": table, "rows": rows,
-                                      "at_home": h, "home": home, "oracle_touch": best, "q_pick_touch": by_q}, indent=1))
+                                      "at_home": h, "home": home, "oracle_touch": best, "q_pick_touch": by_q, "by_gain": gains}, indent=1))
 
 
 if __name__ == "__main__":

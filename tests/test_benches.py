@@ -86,7 +86,7 @@ def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_pat
     (run / "checkpoint.json").write_text(json.dumps({"learner": state}))
     out = tmp_path / "res.json"
     r = subprocess.run([sys.executable, str(ROOT / "bench" / "store_resolution.py"), str(run), "--scenario", str(scenario),
-                        "--targets", "6", "--oracle", "3", "--json", str(out)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+                        "--targets", "6", "--oracle", "3", "--gain-scales", "0.9", "--json", str(out)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     data = json.loads(out.read_text())
     assert sum(t["n"] for t in data["terciles"]) == 6 and len(data["rows"]) == 6
@@ -106,6 +106,10 @@ def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_pat
     nearest_touch = 100.0 * sum(row["nearest"] == "touch" for row in data["rows"]) / 6
     assert len(best) == len(by_q) == 3 and best[0] == by_q[0] == pytest.approx(nearest_touch)
     assert best == sorted(best) and all(q <= b for q, b in zip(by_q, best))
+    # the gain scales: x1 is the unscaled blend itself, x0.9 a play of its own at every target
+    assert set(data["by_gain"]) == {"0.9", "1.0"} and all(row["blend_gain"]["0.9"] in OUTCOMES for row in data["rows"])
+    blend_touch = 100.0 * sum(row["blend"] == "touch" for row in data["rows"]) / 6
+    assert data["by_gain"]["1.0"][0] == pytest.approx(blend_touch)
 
 
 def test_the_oracle_and_the_highest_q_pick_count_what_they_say(monkeypatch):
