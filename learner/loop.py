@@ -379,9 +379,9 @@ class Learner:
         return rec
 
     def _record_second(self, target: Any, action: Action, result: TrialResult,
-                       instead: tuple[Action, Reward] | None = None) -> TrialRecord:
-        """Digest the second trial: store its SAR (Q = its reward), or the action and reward
-        `instead` (the better blend), prune, end the presentation."""
+                       rival: tuple[Action, Reward] | None = None) -> TrialRecord:
+        """Digest the second trial: store its SAR (Q = its reward), or the `rival` action and
+        reward (the blend) where it earned strictly more, prune, end the presentation."""
         target = np.asarray(target, dtype=float).reshape(3)
         st = self._stage_stats()
         sar_id = None
@@ -392,9 +392,10 @@ class Learner:
             self._log_failure("reappraisal", target, result.failure_reason)
         else:
             origin = self.pending_seeds[0].origin if self.seeding else "learned"
-            meta = {"name": self.pending_seeds[0].name} if self.seeding else {"kept": "blend"} if instead else {}
+            keep_rival = rival is not None and rival[1].total > reward.total
+            meta = {"name": self.pending_seeds[0].name} if self.seeding else {"kept": "blend"} if keep_rival else {}
             compete = self.cfg.replacement_neighbours if self.cfg.replacement == "neighbourhood" else None
-            kept, kept_reward = instead or (action, reward)
+            kept, kept_reward = rival if keep_rival else (action, reward)
             sar, _ = self.store.add(target, kept, kept_reward.total, origin=origin, created=self._index(), meta=meta,
                                     weight=self.cfg.new_sar_weight, compete_with=compete,
                                     protected=("designed", "variation") if self.cfg.keep_seeds else ())
@@ -441,19 +442,15 @@ class Learner:
         if req is not None:
             if second is None:
                 raise ValueError("a successful first trial needs its reappraisal result")
-            records.append(self._record_second(req[0], req[1], second, self._better_first(plan, req[0], first, second)))
+            records.append(self._record_second(req[0], req[1], second, self._rival(plan, req[0], records[0])))
         return records
 
-    def _better_first(self, plan: Plan, target: np.ndarray, first: TrialResult, second: TrialResult) -> tuple[Action, Reward] | None:
-        """The blend and its reward when it is the action to store (`reappraisal_keeps: better`):
-        both trials at the one target, both sound, and the blend earned strictly more; else None."""
-        if self.cfg.reappraisal_keeps != "better" or self.seeding or first.failed or second.failed:
+    def _rival(self, plan: Plan, target: np.ndarray, first: TrialRecord) -> tuple[Action, Reward] | None:
+        """The blend and its recorded reward, to be stored in place of the mutant if it earned more
+        (`reappraisal_keeps: better`): only where both trials played the one target; else None."""
+        if self.cfg.reappraisal_keeps != "better" or self.seeding or not np.array_equal(target, plan.target):
             return None
-        if not np.array_equal(target, plan.target):
-            return None
-        r1, _ = score_trial(first, self.cfg, self.zonal.mean)
-        r2, _ = score_trial(second, self.cfg, self.zonal.mean)
-        return (plan.action, r1) if r1.total > r2.total else None
+        return plan.action, first.reward
 
     def run_presentation(self, target: Any, run_trial: Callable[[np.ndarray, Action], TrialResult]) -> list[TrialRecord]:
         """One whole presentation with a caller-supplied trial runner; returns its trial records."""
