@@ -62,11 +62,11 @@ def probe(run_dir: Path, scenario: Path, n: int, seed: int, oracle: int = 0,
         d = np.linalg.norm(targets - t, axis=1)
         blend, _ = learner.propose(t)
         _, o_blend = setup.score(play(t, blend), learner.zonal.mean)
-        _, o_nearest = setup.score(play(t, actions[int(np.argmin(d))]), learner.zonal.mean)
-        order = np.argsort(d, kind="stable")
-        alone = [o_nearest] + [setup.score(play(t, actions[int(i)]), learner.zonal.mean)[1] for i in order[1:oracle]]
+        nearest = np.argsort(d, kind="stable")[:max(oracle, 1)]  # the nearest first
+        alone = [setup.score(play(t, actions[int(i)]), learner.zonal.mean)[1] for i in nearest]
+        o_nearest = alone[0]
         rows.append({"target": t.tolist(), "nearest_m": float(d.min()), "blend": o_blend, "nearest": o_nearest,
-                     "nearest_alone": alone[:max(oracle, 1)], "nearest_q": q[order[:max(oracle, 1)]].tolist(),
+                     "nearest_alone": alone, "nearest_q": q[nearest].tolist(),
                      "blend_gain": {str(f): setup.score(play(t, vary(blend, f, 1.0, learner.cfg)), learner.zonal.mean)[1]
                                     for f in gain_scales}})
     home = []
