@@ -86,8 +86,20 @@ def _first(outcomes: list[str], wanted: tuple[str, ...]) -> int | None:
     return next((i + 1 for i, o in enumerate(outcomes) if o in wanted), None)
 
 
+def held_entries(setup: LearningSetup, muscles: Sequence[str]) -> np.ndarray:
+    """Which entries of the flat action vector are the weights of `muscles`, in every stage."""
+    held = set(muscles)
+    unknown = held - set(setup.names)
+    if unknown:
+        raise InputError(setup.scenario.source, "held", f"expected muscles of the body, got {sorted(unknown)}")
+    n, k = len(setup.names), setup.cfg.n_waypoints
+    stage = np.zeros(n + 2 + 2 * k, bool)
+    stage[:n] = [m in held for m in setup.names]
+    return np.tile(stage, setup.cfg.n_stages)
+
+
 def _one_target(setup: LearningSetup, trials: _Trials, seeds, index: int, world: np.ndarray, budget: int,
-                sigma0: float, n_mutants: int) -> dict:
+                sigma0: float, n_mutants: int, held: np.ndarray | None = None) -> dict:
     import cma
 
     target, flipped = setup.canonical(world)
@@ -107,14 +119,22 @@ def _one_target(setup: LearningSetup, trials: _Trials, seeds, index: int, world:
     b = int(np.argmax(seed_rewards))
     ss = np.random.SeedSequence([setup.seed, _STREAM, index])
     rng = np.random.default_rng(ss)
-    x0 = np.clip((actions[b].to_vector() - lo) / span, 0.0, 1.0)
-    es = cma.CMAEvolutionStrategy(x0, sigma0, {
+    start = actions[b].to_vector()
+    x0 = np.clip((start - lo) / span, 0.0, 1.0)
+    free = np.ones(x0.size, bool) if held is None else ~held
+
+    def full(x) -> Action:  # the held entries stay the start seed's, exactly
+        v = start.copy()
+        v[free] = lo[free] + x * span[free]
+        return Action.from_vector(v, *shape, cfg=setup.cfg)
+
+    es = cma.CMAEvolutionStrategy(x0[free], sigma0, {
         "bounds": [0.0, 1.0], "seed": int(ss.generate_state(1)[0]) | 1, "randn": lambda *s: rng.standard_normal(s),
         "verbose": -9, "verb_disp": 0, "verb_log": 0})
     used = 0
     while used < budget and not es.stop():
         X = es.ask()[: budget - used]
-        rewards = play([Action.from_vector(lo + np.asarray(x) * span, *shape, cfg=setup.cfg) for x in X])
+        rewards = play([full(np.asarray(x)) for x in X])
         used += len(X)
         if len(X) < es.popsize:
             break
@@ -146,15 +166,14 @@ def _one_target(setup: LearningSetup, trials: _Trials, seeds, index: int, world:
 
 
 def ceiling(scenario, n_targets: int, budget: int = 200, seed: int | None = None, *, workers: int = 1,
-            sigma0: float = SIGMA0, n_mutants: int = N_MUTANTS,
+            sigma0: float = SIGMA0, n_mutants: int = N_MUTANTS, held: Sequence[str] = (),
             on_target: Callable[[dict], None] | None = None) -> dict:
     """The ceiling of a learning scenario over `n_targets` targets (module docstring).
 
     `seed` overrides the scenario's (targets, seed variations, CMA-ES and mutants all follow it);
-    `on_target` is called with each target's entry as it is done. Returns the JSON-ready dict.
+    the weights of the `held` muscles keep the start seed's values (cosim.seed_design holds the
+    idle arm); `on_target` is called with each target's entry as it is done. Returns the JSON-ready dict.
     """
-    if getattr(scenario, "learning", None) is None:
-        raise InputError(scenario.source, "learning", "expected a learning block in a scenario for the ceiling")
     for name, v, ok in (("n_targets", n_targets, n_targets >= 1), ("budget", budget, budget >= 1),
                         ("workers", workers, workers >= 1), ("n_mutants", n_mutants, n_mutants >= 0),
                         ("sigma0", sigma0, 0 < sigma0 <= 1)):
@@ -166,10 +185,11 @@ def ceiling(scenario, n_targets: int, budget: int = 200, seed: int | None = None
     seeds = setup.played_seeds()
     t0 = time.perf_counter()
     rng, rows = setup.target_rng(), []
+    mask = held_entries(setup, held) if held else None
     trials = _Trials(setup, workers)
     try:
         for i in range(n_targets):
-            rows.append(_one_target(setup, trials, seeds, i, setup.sample_target(rng), budget, sigma0, n_mutants))
+            rows.append(_one_target(setup, trials, seeds, i, setup.sample_target(rng), budget, sigma0, n_mutants, mask))
             if on_target is not None:
                 on_target(rows[-1])
     finally:
@@ -182,6 +202,7 @@ def ceiling(scenario, n_targets: int, budget: int = 200, seed: int | None = None
         "sigma0": sigma0,
         "n_seeds": len(seeds),
         "mutation_k": setup.cfg.mutation_k,
+        "held": sorted(held),
         "workers": workers,
         "wall_s": time.perf_counter() - t0,
         "summary": _summary(rows),

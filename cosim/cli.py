@@ -320,6 +320,29 @@ def ceiling_cmd(scenario, n_targets, budget, seed, out, workers, mutants) -> Non
     click.echo(f"-> {write(r, out or Path('runs/ceiling') / sc.name)}")
 
 
+@cli.command("design-seeds")
+@click.argument("scenario", type=click.Path(dir_okay=False))
+@click.option("--targets", "n_targets", type=click.IntRange(min=1), default=10, show_default=True, help="Seeds to design, one per target drawn in the zone.")
+@click.option("--budget", type=click.IntRange(min=1), default=200, show_default=True, help="CMA-ES trials per target, after its seed trials.")
+@click.option("--seed", type=click.IntRange(min=0), default=None, help="Override the scenario's seed (the targets, CMA-ES).")
+@click.option("--out", "out", type=click.Path(dir_okay=False), required=True, help="The seed file to write (YAML).")
+@click.option("--workers", type=click.IntRange(min=1, max=64), default=1, show_default=True, help="Processes playing a population's trials.")
+def design_seeds_cmd(scenario, n_targets, budget, seed, out, workers) -> None:
+    """Tune one designed seed per target by CMA-ES from the scenario's seeds, the idle arm held: a seed file."""
+    from common.files import atomic_write_json
+    from cosim.ceiling import table
+    from cosim.seed_design import design_seeds, write_seeds
+
+    sc = _scenario(scenario, seed)
+    templates, r = design_seeds(sc, n_targets, budget, workers=workers,
+                                on_target=lambda t: click.echo(f"target {t['index']}: best {t['best']['reward']:.1f} ({t['best']['outcome']})", err=True))
+    click.echo(table(r))
+    command = f"cosim design-seeds {Path(scenario).name} --targets {n_targets} --budget {budget} --seed {r['seed']}"
+    beside = Path(out).with_suffix(".ceiling.json")  # the whole optimisation, as `cosim ceiling` writes it
+    atomic_write_json(beside, r)
+    click.echo(f"-> {write_seeds(templates, r, out, command)} (and {beside})")
+
+
 _got_sigterm = False
 
 
