@@ -326,18 +326,20 @@ def ceiling_cmd(scenario, n_targets, budget, seed, out, workers, mutants) -> Non
 @click.option("--budget", type=click.IntRange(min=1), default=200, show_default=True, help="CMA-ES trials per target, after its seed trials.")
 @click.option("--seed", type=click.IntRange(min=0), default=None, help="Override the scenario's seed (the targets, CMA-ES).")
 @click.option("--out", "out", type=click.Path(dir_okay=False), required=True, help="The seed file to write (YAML).")
+@click.option("--sigma0", type=click.FloatRange(min=0, max=1, min_open=True), default=0.1, show_default=True,
+              help="CMA-ES step size, a fraction of every entry's range: how far a seed may move from its start.")
 @click.option("--workers", type=click.IntRange(min=1, max=64), default=1, show_default=True, help="Processes playing a population's trials.")
-def design_seeds_cmd(scenario, n_targets, budget, seed, out, workers) -> None:
+def design_seeds_cmd(scenario, n_targets, budget, seed, out, sigma0, workers) -> None:
     """Tune one designed seed per target by CMA-ES from the scenario's seeds, the idle arm held: a seed file."""
     from common.files import atomic_write_json
     from cosim.ceiling import table
     from cosim.seed_design import design_seeds, write_seeds
 
     sc = _scenario(scenario, seed)
-    templates, r = design_seeds(sc, n_targets, budget, workers=workers,
+    templates, r = design_seeds(sc, n_targets, budget, workers=workers, sigma0=sigma0,
                                 on_target=lambda t: click.echo(f"target {t['index']}: best {t['best']['reward']:.1f} ({t['best']['outcome']})", err=True))
     click.echo(table(r))
-    command = f"cosim design-seeds {Path(scenario).name} --targets {n_targets} --budget {budget} --seed {r['seed']}"
+    command = f"cosim design-seeds {Path(scenario).name} --targets {n_targets} --budget {budget} --seed {r['seed']} --sigma0 {sigma0:g}"
     beside = Path(out).with_suffix(".ceiling.json")  # the whole optimisation, as `cosim ceiling` writes it
     atomic_write_json(beside, r)
     click.echo(f"-> {write_seeds(templates, r, out, command)} (and {beside})")

@@ -21,7 +21,7 @@ from typing import Callable
 
 import yaml
 
-from cosim.ceiling import ceiling
+from cosim.ceiling import SIGMA0, ceiling
 from cosim.learning_setup import LearningSetup
 from common.files import atomic_write_text
 from learner.action import Action
@@ -37,12 +37,12 @@ def idle_muscles(setup: LearningSetup) -> list[str]:
 
 
 def design_seeds(scenario, n_targets: int, budget: int = 200, seed: int | None = None, *, workers: int = 1,
-                 on_target: Callable[[dict], None] | None = None) -> tuple[list[dict], dict]:
+                 sigma0: float = SIGMA0, on_target: Callable[[dict], None] | None = None) -> tuple[list[dict], dict]:
     """(seed templates as plain data, the ceiling's result they came from)."""
     if seed is not None:
         scenario = scenario.model_copy(update={"seed": int(seed)})
     setup = LearningSetup.from_scenario(scenario)
-    result = ceiling(scenario, n_targets, budget, workers=workers, n_mutants=0, held=idle_muscles(setup),
+    result = ceiling(scenario, n_targets, budget, workers=workers, sigma0=sigma0, n_mutants=0, held=idle_muscles(setup),
                      on_target=on_target)
     return [template(setup, row) for row in result["targets"]], result
 
@@ -66,7 +66,7 @@ def write_seeds(templates: list[dict], result: dict, path: str | Path, command: 
     """The seed file (a YAML list of templates), headed by how it was made and what each reached."""
     lines = [f"# {len(templates)} designed seed actions of scenario {result['scenario']!r}, tuned by trials:",
              f"#   {command}",
-             f"# CMA-ES ({result['budget']} trials per target, from the best present seed) under the learner's reward at",
+             f"# CMA-ES ({result['budget']} trials per target, sigma0 {result['sigma0']:g}, from the best present seed) under the learner's reward at",
              f"# targets drawn on seed {result['seed']}; the idle arm's weights held. Per seed: target, outcome, reward.",
              *(f"#   {t['name']}: {', '.join(f'{x:+.3f}' for x in r['target'])}  {r['best']['outcome']}  {r['best']['reward']:.1f}"
                for t, r in zip(templates, result["targets"]))]
