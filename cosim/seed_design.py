@@ -44,6 +44,8 @@ def design_seeds(scenario, n_targets: int, budget: int = 200, seed: int | None =
     setup = LearningSetup.from_scenario(scenario)
     result = ceiling(scenario, n_targets, budget, workers=workers, sigma0=sigma0, n_mutants=0, held=idle_muscles(setup),
                      on_target=on_target)
+    seeds = scenario.learning.seeds
+    result["start_seeds"] = seeds if seeds in (None, "random") else Path(seeds).name  # the seeds CMA-ES started from
     return [template(setup, row) for row in result["targets"]], result
 
 
@@ -66,7 +68,8 @@ def write_seeds(templates: list[dict], result: dict, path: str | Path, command: 
     """The seed file (a YAML list of templates), headed by how it was made and what each reached."""
     lines = [f"# {len(templates)} designed seed actions of scenario {result['scenario']!r}, tuned by trials:",
              f"#   {command}",
-             f"# CMA-ES ({result['budget']} trials per target, sigma0 {result['sigma0']:g}, from the best present seed) under the learner's reward at",
+             f"# CMA-ES ({result['budget']} trials per target, sigma0 {result['sigma0']:g}, from the best seed of "
+             f"{result.get('start_seeds') or 'the learner'}) under the learner's reward at",
              f"# targets drawn on seed {result['seed']}; the idle arm's weights held. Per seed: target, outcome, reward.",
              *(f"#   {t['name']}: {', '.join(f'{x:+.3f}' for x in r['target'])}  {r['best']['outcome']}  {r['best']['reward']:.1f}"
                for t, r in zip(templates, result["targets"]))]

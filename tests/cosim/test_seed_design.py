@@ -32,6 +32,7 @@ def test_the_file_is_a_seed_file_whose_actions_are_the_best_ones(designed):
     tpls = load_seed_templates(path)
     assert [t.name for t in tpls] == ["tuned_0", "tuned_1"]
     assert "cosim design-seeds reach_learning_2d.yaml --targets 2 --budget 14 --seed 5 --sigma0 0.1" in path.read_text()
+    assert "from the best seed of planar_arm.seeds.yaml" in path.read_text() and result["start_seeds"] == "planar_arm.seeds.yaml"
     for t, row in zip(tpls, result["targets"]):
         want = Action.from_dict(row["best"]["action"], setup.cfg).to_vector()
         assert np.allclose(designed_action(t, setup.names, setup.cfg).to_vector(), want, atol=1e-6)
