@@ -1,6 +1,5 @@
 # The paper's experiment on the DART torso: 1000 learning presentations after 30 seed
-# presentations (10 designed co-activations from torso.tuned.seeds.yaml, tuned by `cosim design-seeds`
-# from the hand-designed torso.seeds.yaml, and 20 variations), two trials
+# presentations (10 designed co-activations from torso.seeds.yaml and 20 variations), two trials
 # each, a bottle placed at random in a sphere in front of the robot, the nearest hand used and
 # muscles of both sides free to take part. Back and neck pretensioned as in torso_ready_hold
 # (N = 200 gearboxes hold the ready pose by back-drive resistance); the arms' gearboxes are N = 53.
@@ -35,7 +34,7 @@ logging:
 learning:
   presentations: 1000
   workers: 2
-  seeds: torso.tuned.seeds.yaml
+  seeds: torso.seeds.yaml
   trial_timeout_s: 120
   replays: 6
 bus:

@@ -39,7 +39,7 @@ logging:
 learning:
   presentations: 1000
   workers: 2
-  seeds: torso.tuned.seeds.yaml
+  seeds: torso.seeds.yaml
   trial_timeout_s: 120
   replays: 6
   synergies: ../runs/reach_learning/synergies.json   # from `cosim synergies` on phase 1

@@ -99,3 +99,16 @@ def test_yaml_header_names_each_seeds_outcome(designed):
     head = [ln for ln in path.read_text().splitlines() if ln.startswith("#   tuned_")]
     assert len(head) == 2 and all(r["best"]["outcome"] in ln for ln, r in zip(head, result["targets"]))
     assert isinstance(yaml.safe_load(path.read_text()), list)
+
+
+def test_the_shipped_tuned_seeds_load_and_use_every_muscle():
+    from cosim.learning_setup import LearningSetup, load_seed_templates
+    from cosim.scenario import load_scenario
+    from learner.seeds import unused_motors
+
+    setup = LearningSetup.from_scenario(load_scenario(SCENARIOS / "reach_learning_tuned.yaml"))
+    seeds = setup.played_seeds()
+    assert len(seeds) == 30 and all(s.name.startswith("tuned_") for s in seeds[:10])
+    assert not unused_motors(load_seed_templates(setup.scenario.learning.seeds), setup.names)
+    header = (SCENARIOS.parent / "body" / "models" / "torso.tuned.seeds.yaml").read_text()
+    assert "cosim design-seeds reach_learning.yaml --targets 10 --budget 200 --seed 100 --sigma0 0.2" in header
