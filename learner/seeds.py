@@ -3,9 +3,9 @@
 The paper's ten designed actions were hand-tuned to span the target zone and use every muscle;
 they depend on the body, so the body package supplies them as data (`SeedTemplate`: per stage a
 mapping muscle name -> weight, optionally the signal shape; `cosim design-seeds` tunes them by
-trials), and this module turns them into actions. The twenty variations apply a gain change and a time stretch to a designed action
-(cycling through them), both drawn log-uniformly from the configured ranges with the Generator
-passed in. `random_templates` makes generic templates for bodies that provide none (and tests).
+trials), and this module turns them into actions. The twenty variations apply a gain change and
+a time stretch to a designed action (cycling through them), both drawn log-uniformly from the
+configured ranges with the Generator passed in. `random_templates` makes generic templates for bodies that provide none (and tests).
 """
 
 from __future__ import annotations
