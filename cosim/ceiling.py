@@ -37,7 +37,7 @@ import numpy as np
 
 from cosim.errors import InputError
 from cosim.learning_setup import LearningSetup
-from learner.action import Action
+from learner.action import Action, stage_vector_size
 from learner.loop import TrialResult
 from learner.mutation import mutate
 from learner.reward import CONTACT
@@ -92,9 +92,8 @@ def held_entries(setup: LearningSetup, muscles: Sequence[str]) -> np.ndarray:
     unknown = held - set(setup.names)
     if unknown:
         raise InputError(setup.scenario.source, "held", f"expected muscles of the body, got {sorted(unknown)}")
-    n, k = len(setup.names), setup.cfg.n_waypoints
-    stage = np.zeros(n + 2 + 2 * k, bool)
-    stage[:n] = [m in held for m in setup.names]
+    stage = np.zeros(stage_vector_size(len(setup.names), setup.cfg.n_waypoints), bool)
+    stage[:len(setup.names)] = [m in held for m in setup.names]
     return np.tile(stage, setup.cfg.n_stages)
 
 

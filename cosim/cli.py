@@ -301,6 +301,11 @@ def compare(run_a, run_b, out, window) -> None:
                f"presentations to reach A's final rate: A {na}, B {nb if nb is not None else 'never'} -> {Path(out) / 'compare.json'}")
 
 
+def _echo_target(t: dict) -> None:
+    """A ceiling target's line as it is done (the ceiling and design-seeds)."""
+    click.echo(f"target {t['index']}: best {t['best']['reward']:.1f} ({t['best']['outcome']})", err=True)
+
+
 @cli.command("ceiling")
 @click.argument("scenario", type=click.Path(dir_okay=False))
 @click.option("--targets", "n_targets", type=click.IntRange(min=1), required=True, help="Fixed targets drawn in the zone.")
@@ -315,7 +320,7 @@ def ceiling_cmd(scenario, n_targets, budget, seed, out, workers, mutants) -> Non
 
     sc = _scenario(scenario, seed)
     r = ceiling(sc, n_targets, budget, workers=workers, n_mutants=mutants,
-                on_target=lambda t: click.echo(f"target {t['index']}: best {t['best']['reward']:.1f} ({t['best']['outcome']})", err=True))
+                on_target=_echo_target)
     click.echo(table(r))
     click.echo(f"-> {write(r, out or Path('runs/ceiling') / sc.name)}")
 
@@ -337,7 +342,7 @@ def design_seeds_cmd(scenario, n_targets, budget, seed, out, sigma0, workers) ->
 
     sc = _scenario(scenario, seed)
     templates, r = design_seeds(sc, n_targets, budget, workers=workers, sigma0=sigma0,
-                                on_target=lambda t: click.echo(f"target {t['index']}: best {t['best']['reward']:.1f} ({t['best']['outcome']})", err=True))
+                                on_target=_echo_target)
     click.echo(table(r))
     command = f"cosim design-seeds {Path(scenario).name} --targets {n_targets} --budget {budget} --seed {r['seed']} --sigma0 {sigma0:g}"
     beside = Path(out).with_suffix(".ceiling.json")  # the whole optimisation, as `cosim ceiling` writes it

@@ -38,12 +38,11 @@ def idle_muscles(setup: LearningSetup) -> list[str]:
 
 def design_seeds(scenario, n_targets: int, budget: int = 200, seed: int | None = None, *, workers: int = 1,
                  sigma0: float = SIGMA0, on_target: Callable[[dict], None] | None = None) -> tuple[list[dict], dict]:
-    """(seed templates as plain data, the ceiling's result they came from)."""
-    if seed is not None:
-        scenario = scenario.model_copy(update={"seed": int(seed)})
+    """(seed templates as plain data, the ceiling's result they came from); `seed` overrides the
+    scenario's as in the ceiling (the muscles and the mirror do not depend on it)."""
     setup = LearningSetup.from_scenario(scenario)
-    result = ceiling(scenario, n_targets, budget, workers=workers, sigma0=sigma0, n_mutants=0, held=idle_muscles(setup),
-                     on_target=on_target)
+    result = ceiling(scenario, n_targets, budget, seed, workers=workers, sigma0=sigma0, n_mutants=0,
+                     held=idle_muscles(setup), on_target=on_target)
     seeds = scenario.learning.seeds
     result["start_seeds"] = seeds if seeds in (None, "random") else Path(seeds).name  # the seeds CMA-ES started from
     return [template(setup, row) for row in result["targets"]], result
@@ -56,12 +55,16 @@ def template(setup: LearningSetup, row: dict) -> dict:
     if setup.mirror is not None:
         side = "left" if row["mirrored"] else "right"
         action = setup.mirror.action(action) if row["mirrored"] else action
-    stages = [{"weights": {m: round(float(w), DIGITS) for m, w in zip(setup.names, st.weights) if round(float(w), DIGITS) != 0.0},
-               "duration_s": round(float(st.duration), DIGITS), "gain": round(float(st.gain), DIGITS),
-               "waypoints": [[round(float(t), DIGITS), round(float(v), DIGITS)] for t, v in zip(st.times, st.levels)]}
-              for st in action.stages]
+    stages = [_stage_template(st, setup.names) for st in action.stages]
     name = f"tuned_{row['index']}" + (f"_{side}" if side else "")
     return {"name": name, **({"side": side} if side else {}), "stages": stages}
+
+
+def _stage_template(st, names) -> dict:
+    weights = {m: round(float(w), DIGITS) for m, w in zip(names, st.weights)}
+    return {"weights": {m: w for m, w in weights.items() if w != 0.0},
+            "duration_s": round(float(st.duration), DIGITS), "gain": round(float(st.gain), DIGITS),
+            "waypoints": [[round(float(t), DIGITS), round(float(v), DIGITS)] for t, v in zip(st.times, st.levels)]}
 
 
 def write_seeds(templates: list[dict], result: dict, path: str | Path, command: str) -> Path:

@@ -5,7 +5,8 @@ they depend on the body, so the body package supplies them as data (`SeedTemplat
 mapping muscle name -> weight, optionally the signal shape; `cosim design-seeds` tunes them by
 trials), and this module turns them into actions. The twenty variations apply a gain change and
 a time stretch to a designed action (cycling through them), both drawn log-uniformly from the
-configured ranges with the Generator passed in. `random_templates` makes generic templates for bodies that provide none (and tests).
+configured ranges with the Generator passed in. `random_templates` makes generic templates for
+bodies that provide none (and tests).
 """
 
 from __future__ import annotations
