@@ -168,6 +168,7 @@ def run_synergies(run_dir: str | Path, method: str = "nmf", out_dir: str | Path 
         raise InputError(path, "sars", f"co-activation patterns that can be factored ({e})") from None
     d = a.to_dict()
     d["source"] = path.name
+    d["seed_patterns"] = len(S) if seeds else 0  # how many of the rows came from the seeds (the basis option)
     from common.files import atomic_write_json
 
     atomic_write_json(out / "synergies.json", d)

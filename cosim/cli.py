@@ -165,8 +165,7 @@ def learner(scenario, out, listen, key, workers, seed, resume, no_progress) -> N
     from cosim.learner_proc import main_learner
 
     sc = _scenario(scenario, seed, physics=False)
-    if sc.learning is None:
-        raise InputError(scenario, "learning", "expected a learning block in a scenario for the learner")
+    sc.learning_spec("for the learner")
     main_learner(sc, Path(out), listen, key, workers, resume, progress=not no_progress)
 
 
@@ -182,8 +181,7 @@ def worker(scenario, connect, key, worker_id, timeout) -> None:
     from cosim.worker import Worker
 
     sc = _scenario(scenario, None)
-    if sc.learning is None:
-        raise InputError(scenario, "learning", "expected a learning block in a scenario for a worker")
+    sc.learning_spec("for a worker")
     w = Worker(sc, worker_id)
     try:
         session = open_session(connect=connect)
@@ -275,8 +273,7 @@ def experiment(scenario, out, runs, seed, workers, resume, presentations, phase2
     from cosim.experiment import CRITERION, PARALLEL, run_experiment
 
     sc = _scenario(scenario, None)  # checked whole (the workers' view); the runs need its schema only
-    if sc.learning is None:
-        raise InputError(scenario, "learning", "expected a learning block in a scenario for an experiment")
+    sc.learning_spec("for an experiment")
     r = run_experiment(_scenario(scenario, None, physics=False), Path(out), runs, seed=seed, workers=workers,
                        resume=resume, presentations=presentations, phase2_presentations=phase2_presentations,
                        criterion=criterion or CRITERION, basis=basis, listen=listen, run_key=key, progress=not no_progress,

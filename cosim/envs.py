@@ -38,7 +38,6 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from cosim.errors import InputError
 from cosim.learning_setup import LearningSetup
 from learner.action import Action
 from learner.loop import TrialResult
@@ -57,8 +56,7 @@ def _setup(scenario) -> LearningSetup:
         if not path.exists() and (SCENARIOS / path).exists():
             path = SCENARIOS / path
         scenario = load_scenario(path)
-    if scenario.learning is None:
-        raise InputError(scenario.source, "learning", "expected a learning scenario (a learning block with a target zone)")
+    scenario.learning_spec("for an environment")
     return LearningSetup.from_scenario(scenario)
 
 

@@ -125,6 +125,19 @@ def _check_plan(out: Path, plan: dict) -> None:
                              f"{plan[key]!r}); start anew without --resume or in another folder")
 
 
+def _analysed_so(path: Path, method: str, criterion: str, basis: str) -> bool:
+    """Whether a run's synergy file was made with these options (a folder copied from another
+    experiment may hold one made with others, which --resume must not reuse)."""
+    from cosim.analysis import _read_json
+
+    try:
+        d = _read_json(path)
+    except InputError:  # absent or torn: made anew
+        return False
+    return isinstance(d, dict) and (d.get("method") == method and (d.get("criterion") or {}).get("criterion") == criterion
+            and "seed_patterns" in d and bool(d["seed_patterns"]) == (basis == "store+seeds"))
+
+
 # --- the shared worker pool ---------------------------------------------------------------------
 class WorkerPool:
     """One zenoh session, `n` local `cosim worker` processes and a Pool, for many runs."""
@@ -194,8 +207,7 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
     from cosim.analysis import run_synergies, synergies_line
     from cosim.learner_proc import LearningRun
 
-    if scenario.learning is None:
-        raise InputError(scenario.source, "learning", "expected a learning block in a scenario for an experiment")
+    scenario.learning_spec("for an experiment")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     if basis not in BASES:
@@ -232,7 +244,8 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
         run.end()
 
     def analyse(run_dir: Path, sc) -> None:
-        if resume and (run_dir / "synergies.json").is_file() and (run_dir / "synergies.rrd").is_file():
+        if resume and (run_dir / "synergies.rrd").is_file() and _analysed_so(run_dir / "synergies.json", method,
+                                                                           criterion, basis):
             return  # written last: the analysis is whole (and seeded: the same again)
         seeds = None
         if basis == "store+seeds":

@@ -84,8 +84,7 @@ class LearningSetup:
 
     @classmethod
     def from_scenario(cls, scenario) -> "LearningSetup":
-        if getattr(scenario, "learning", None) is None:
-            raise InputError(scenario.source, "learning", "expected a learning block (a learning scenario)")
+        scenario.learning_spec("for learning")
         names = muscle_names(scenario)
         c, r = target_zone(scenario)
         # The zone is the problem-state space: proximity is scaled by its diameter, and reappraisal

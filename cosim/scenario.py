@@ -220,6 +220,12 @@ class Scenario(Strict):
     learning: LearningSpec | None = None
     source: Path | None = Field(default=None, exclude=True)
 
+    def learning_spec(self, purpose: str) -> LearningSpec:
+        """The learning block; without one, the one-line input error (exit 2) that names `purpose`."""
+        if self.learning is None:
+            raise InputError(self.source, "learning", f"expected a learning block in a scenario {purpose}")
+        return self.learning
+
     @property
     def n_steps(self) -> int:
         """Whole communication steps in the duration (integer time base: t = n · step)."""

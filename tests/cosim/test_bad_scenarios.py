@@ -3,7 +3,7 @@
 import pytest
 
 from cosim.cli import main
-from tests.cosim.conftest import cosim
+from tests.cosim.conftest import SCENARIOS, cosim
 
 
 def run_cli(monkeypatch, capsys, *args):
@@ -66,3 +66,20 @@ def test_bad_input_from_a_real_process(scenario_file, tmp_path):
     """The same through the installed entry point: one line on stderr, no traceback."""
     code, out, err = cosim("run", scenario_file(step=0), "--out", tmp_path / "o")
     assert code == 2 and len(err.strip().splitlines()) == 1 and "step" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("command", [
+    ("learner", "--out", "{out}", "--listen", "tcp/127.0.0.1:1", "--key", "k"),
+    ("worker", "--connect", "tcp/127.0.0.1:1", "--key", "k", "--id", "w"),
+    ("experiment", "--out", "{out}"),
+    ("ceiling", "--targets", "1"),
+    ("design-seeds", "--out", "{out}/seeds.yaml"),
+])
+def test_learning_commands_need_a_learning_block(command, tmp_path, monkeypatch, capsys):
+    """Every command that learns names the scenario and its missing `learning` block in one line."""
+    path = SCENARIOS / "single_muscle.yaml"
+    name, *rest = command
+    code, err = run_cli(monkeypatch, capsys, name, path, *(a.format(out=tmp_path / "o") for a in rest))
+    assert code == 2 and len(err.strip().splitlines()) == 1, err
+    assert str(path) in err and "learning: expected a learning block in a scenario" in err, err
+    assert not (tmp_path / "o").exists()

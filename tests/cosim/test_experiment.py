@@ -110,6 +110,19 @@ def test_resume_with_another_synergy_basis_is_refused(experiment, tmp_path):
     assert code == 2 and "plan.synergy_basis" in stderr, stderr
 
 
+def test_resume_redoes_synergies_made_with_other_options(experiment, tmp_path):
+    """Phase-1 runs copied without their experiment.json keep a synergy file made under Kaiser's
+    criterion; resumed under the VAF criterion, the analysis is made anew, not reused."""
+    out = tmp_path / "exp"
+    shutil.copytree(experiment[0] / "phase1", out / "phase1")
+    assert {json.loads((out / "phase1" / r / "synergies.json").read_text())["criterion"]["criterion"] for r in RUNS} == {"kaiser"}
+    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--criterion", "vaf", "--parallel", 1, timeout=600)
+    assert code == 0, stderr
+    assert stderr.count("completed, skipped") == 2  # phase 1 only
+    for r in RUNS:
+        assert json.loads((out / "phase1" / r / "synergies.json").read_text())["criterion"]["criterion"] == "vaf"
+
+
 def test_a_plan_from_before_the_basis_option_resumes_as_store(tmp_path):
     from cosim.errors import InputError
     from cosim.experiment import _check_plan
