@@ -103,17 +103,36 @@ EXPORT void jf_mass_matrix(Tree *T, const double *R, const double *p, double h, 
     for (int d = 0; d < n; d++) M[d * n + d] += h * T->damping[d] + h * h * T->stiffness[d];
 }
 
-/* In-place Cholesky (lower, row-major m x m); 0 if positive definite. */
+/* In-place Cholesky (lower, row-major m x m); 0 if positive definite. Every entry's sum runs in
+ * the textbook order (the same bits); four rows at a time only overlap their independent sums,
+ * which are otherwise one long chain of dependent subtractions each (most of a step's solve). */
 static int cholesky(double *A, int m) {
     for (int j = 0; j < m; j++) {
-        double d = A[j * m + j];
-        for (int k = 0; k < j; k++) d -= A[j * m + k] * A[j * m + k];
+        const double *Aj = A + j * m;
+        double d = Aj[j];
+        for (int k = 0; k < j; k++) d -= Aj[k] * Aj[k];
         if (!(d > 0.0)) return -1;
         d = sqrt(d);
         A[j * m + j] = d;
-        for (int i = j + 1; i < m; i++) {
+        int i = j + 1;
+        for (; i + 3 < m; i += 4) {
+            double *A0 = A + i * m, *A1 = A0 + m, *A2 = A1 + m, *A3 = A2 + m;
+            double s0 = A0[j], s1 = A1[j], s2 = A2[j], s3 = A3[j];
+            for (int k = 0; k < j; k++) {
+                const double a = Aj[k];
+                s0 -= A0[k] * a;
+                s1 -= A1[k] * a;
+                s2 -= A2[k] * a;
+                s3 -= A3[k] * a;
+            }
+            A0[j] = s0 / d;
+            A1[j] = s1 / d;
+            A2[j] = s2 / d;
+            A3[j] = s3 / d;
+        }
+        for (; i < m; i++) {
             double s = A[i * m + j];
-            for (int k = 0; k < j; k++) s -= A[i * m + k] * A[j * m + k];
+            for (int k = 0; k < j; k++) s -= A[i * m + k] * Aj[k];
             A[i * m + j] = s / d;
         }
     }
