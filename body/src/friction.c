@@ -155,13 +155,14 @@ static void cholesky_solve(const double *L, int m, double *x) {
 /* Velocities and impulses for the current sets: u_S = 0, lambda_L fixed, Mh (u - v*) = lambda.
  * d = u - v* (n), lam (n). Returns 0, or -1 if the sliding block is not positive definite. */
 static int evaluate(Tree *T, const double *M, const double *vs, const double *b, double *d, double *lam) {
-    int n = T->n_dofs, m = 0;
+    int n = T->n_dofs, m = 0, ns = 0;
     double *A = T->work, *x = T->work + n * n;
-    int *idx = (int *)(T->work + n * n + n);  /* n ints fit in n doubles */
+    int *idx = (int *)(T->work + n * n + n), *stuck = idx + n;  /* 2n ints fit in n doubles */
     for (int i = 0; i < n; i++) {
         int s = T->state[i];
         if (s == STUCK) {
             d[i] = -vs[i];
+            stuck[ns++] = i;
         } else {
             lam[i] = s == FREE ? 0.0 : -s * b[i];
             idx[m++] = i;
@@ -171,8 +172,7 @@ static int evaluate(Tree *T, const double *M, const double *vs, const double *b,
         for (int r = 0; r < m; r++) {
             int i = idx[r];
             double s = lam[i];
-            for (int j = 0; j < n; j++)
-                if (T->state[j] == STUCK) s += M[i * n + j] * vs[j];
+            for (int q = 0; q < ns; q++) s += M[i * n + stuck[q]] * vs[stuck[q]];  /* the stuck DOFs, in order */
             x[r] = s;
             for (int q = 0; q < m; q++) A[r * m + q] = M[i * n + idx[q]];
         }
