@@ -168,6 +168,12 @@ class Kernel:
         ok = self._state(self.ref, n, _addr(_f64(q)), _addr(_f64(qd)), _addr(kin), _addr(buf))
         return kin, buf, bool(ok)
 
+    def addresses(self, kin: np.ndarray, buf: np.ndarray) -> tuple[int, int, int]:
+        """The data addresses of a state's R, p and buffer (`state`'s kin and buf): derived once a
+        pose, for the step's calls that take them (`at`) instead of deriving them again each call."""
+        a = _addr(kin)
+        return a, a + 72 * self.B, _addr(buf)
+
     def kinematics(self, kin: np.ndarray):
         """The views R (B,3,3), p, v, w (B,3) of a flat kinematics array (fk's and state's layout)."""
         B = self.B
@@ -198,16 +204,18 @@ class Kernel:
         self._jf(self.ref, _addr(R), _addr(p), _addr(f), _addr(t), _addr(tau))
         return tau[:self.n_dofs]
 
-    def generalized_forces(self, tension: np.ndarray, buf: np.ndarray, R, p) -> np.ndarray:
-        """joint_forces(R, p, *wrench(tension, buf)) in one C call (the wrenches stay internal)."""
+    def generalized_forces(self, tension: np.ndarray, buf: np.ndarray, R, p, at=None) -> np.ndarray:
+        """joint_forces(R, p, *wrench(tension, buf)) in one C call (the wrenches stay internal);
+        `at`: `addresses` of the state R, p and buf are from."""
         if "parent" not in self._arrays:
             raise ValueError("generalized_forces needs the kernel built with the model")
-        t, R, p = _f64(tension), _f64(R), _f64(p)
+        t = _f64(tension)
         if t.shape != (self.plan.n_muscles,):
             raise ValueError(f"expected {self.plan.n_muscles} tensions, got shape {t.shape}")
+        a_R, a_p, a_buf = at or (_addr(_f64(R)), _addr(_f64(p)), _addr(buf))
         tau = np.empty(max(self.n_dofs, 1))
         a = self._scratch_addr
-        self._gen(self.ref, _addr(t), _addr(buf), _addr(R), _addr(p), a, a + 24 * max(self.B, 1), _addr(tau))
+        self._gen(self.ref, _addr(t), a_buf, a_R, a_p, a, a + 24 * max(self.B, 1), _addr(tau))
         return tau[:self.n_dofs]
 
     def draw(self, buf: np.ndarray, n_draw: int) -> np.ndarray:

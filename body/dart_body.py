@@ -94,6 +94,7 @@ class DartBody(Body):
         self._shape_names: dict = {}  # for contacts()
         self._kin = None
         self._buf = None  # the compiled path kernel's buffer at the present pose (_now)
+        self._at = None  # the data addresses of that pose's R, p and buffer (Kernel.addresses)
         self._finite = True
         self.joint_forces = True  # muscle wrenches as one J^T generalized force (compiled paths only)
         if self.paths.kernel is not None and self.paths.kernel.n_dofs != self.skel.getNumDofs():
@@ -207,6 +208,7 @@ class DartBody(Body):
             k = self.paths.kernel
             kin, self._buf, self._finite = k.state(self.skel.getPositions(), self.skel.getVelocities())
             self._kin = k.kinematics(kin)
+            self._at = k.addresses(kin, self._buf)
         return self._buf
 
     def finite(self) -> bool:
@@ -241,7 +243,7 @@ class DartBody(Body):
         # clears it, like external forces, after the step)
         buf = self._now()
         self._set_time_step(h)
-        tau = k.generalized_forces(np.asarray(tension, dtype=float), buf, self._kin[0], self._kin[1])
+        tau = k.generalized_forces(np.asarray(tension, dtype=float), buf, self._kin[0], self._kin[1], self._at)
         self.skel.setForces(tau)
         self._advance(h, tau)
         self.moved()
@@ -278,7 +280,7 @@ class DartBody(Body):
             if self.paths.kernel is not None and self._kin is not None:  # M, v*, impulses: one C call
                 tau = skel.getForces() if tau is None else tau
                 skel.setForces(jf.step_forces(self._kin[0], self._kin[1], skel.getVelocities(),
-                                              skel.getAccelerations(), tau, h))
+                                              skel.getAccelerations(), tau, h, self._at))
             else:
                 v_free = skel.getVelocities() + h * skel.getAccelerations()
                 skel.setForces(skel.getForces() + jf.impulses(skel.getAugMassMatrix(), v_free, h) / h)

@@ -101,14 +101,16 @@ class JointFriction:
         self.lib.jf_solve(self.ref, _addr(M), _addr(v), h, _addr(self._lam))
         return self._lam[:self.n_dofs].copy()
 
-    def step_forces(self, R, p, v, a, tau, h: float) -> np.ndarray:
+    def step_forces(self, R, p, v, a, tau, h: float, at=None) -> np.ndarray:
         """The generalized forces with this step's friction, tau + impulses(mass_matrix(R, p, h), v + h a, h) / h,
-        in one C call (the same operations, so the same bits): what the body sets before DART's step."""
-        R, p, v, a, tau = _f64(R), _f64(p), _f64(v), _f64(a), _f64(tau)
+        in one C call (the same operations, so the same bits): what the body sets before DART's step.
+        `at`: the path kernel's `addresses` of the state R and p are from."""
+        v, a, tau = _f64(v), _f64(a), _f64(tau)
         n = self.n_dofs
         if v.shape != (n,) or a.shape != (n,) or tau.shape != (n,):
             raise ValueError(f"expected v, a and tau of {n} DOFs")
+        a_R, a_p = at[:2] if at else (_addr(_f64(R)), _addr(_f64(p)))
         out = np.empty(max(n, 1))
-        self.lib.jf_step(self.ref, _addr(R), _addr(p), _addr(v), _addr(a), _addr(tau), h,
+        self.lib.jf_step(self.ref, a_R, a_p, _addr(v), _addr(a), _addr(tau), h,
                          self._M_addr, self._vs_addr, self._lam_addr, _addr(out))
         return out[:n]

@@ -55,12 +55,15 @@ class Tracker:
         target = b.target_position()
         if target is None or not self.hands:
             return
+        look = contacts and self.contact is None  # contacts matter until the first one
         near, target = False, target.tolist()
         for h in self.hands:
             d = math.dist(b.bone_com(h).tolist(), target)
-            self.min_dist = min(self.min_dist, d)
-            near = near or (d <= self.touch_range[h] and b.in_contact(h))
-        if contacts and near and self.contact is None:
+            if d < self.min_dist:  # as min(), NaN included, without the call
+                self.min_dist = d
+            if look and not near and d <= self.touch_range[h]:
+                near = b.in_contact(h)
+        if near:
             names = {b.bone_names[h] for h in self.hands}
             for a, c in b.contacts():
                 hand = a if a in names and c == "target" else c if c in names and a == "target" else None
