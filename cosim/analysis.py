@@ -187,8 +187,8 @@ def synergies_line(r: dict[str, Any]) -> str:
     parts = "mean + factors" if r["method"] == "fa" else "synergies"
     vc = r["reconstruction_vaf_centred"]
     return (f"{r['method']}: k = {r['k']} {parts} ({how}; NMF VAF {kb['vaf']}, Kaiser {kb['kaiser']}, parallel "
-            f"analysis {kb['parallel']}) from {r['n_patterns']} patterns, reconstruction VAF {r['reconstruction_vaf']:.3f}"
-            f" (around the mean {'-' if vc is None else f'{vc:.3f}'})")
+            f"analysis {kb['parallel']}, replay {kb.get('replay', '-')}) from {r['n_patterns']} patterns, "
+            f"reconstruction VAF {r['reconstruction_vaf']:.3f} (around the mean {'-' if vc is None else f'{vc:.3f}'})")
 
 
 def plot_variance_explained(d: dict[str, Any], path: str | Path) -> None:

@@ -9,6 +9,7 @@ from pathlib import Path
 import click
 
 from cosim.errors import InputError, RunError, Terminated
+from learner.synergies import CRITERIA
 
 
 def _fail(msg: str, code: int) -> None:
@@ -228,7 +229,7 @@ def fmus_check(fmu_file, json_out) -> None:
 @click.argument("run_dir", type=click.Path())
 @click.option("--method", type=click.Choice(["nmf", "fa"]), default="nmf", show_default=True,
               help="NMF on the +/- split weights, or factor analysis (varimax; its basis: the mean pattern and the factors).")
-@click.option("--criterion", type=click.Choice(["vaf", "kaiser", "parallel"]), default=None,
+@click.option("--criterion", type=click.Choice(CRITERIA), default=None,
               help="What picks k (default: vaf for nmf, parallel for fa's factors); every count is reported.")
 @click.option("--out", "out", type=click.Path(file_okay=False), default=None, help="Output folder (default: RUN_DIR).")
 @click.option("--k", "k", type=click.IntRange(min=1), default=None, help="Synergies in the basis (overrides the criterion).")
@@ -254,10 +255,11 @@ def synergies(run_dir, method, criterion, out, k, seed) -> None:
 @click.option("--listen", default=None, help="Zenoh endpoint for the workers (default: the scenario's bus.endpoint); "
               "e.g. tcp/0.0.0.0:7447 for workers on other machines.")
 @click.option("--key", default=None, help="Bus key (default: generated and printed).")
-@click.option("--criterion", type=click.Choice(["vaf", "kaiser", "parallel"]), default=None,
+@click.option("--criterion", type=click.Choice(CRITERIA), default=None,
               help="What picks each phase-1 run's k for phase 2 (default: Kaiser's count, the paper's reading: a "
               "larger basis than cosim synergies' default, vaf, and phase 2 plays better over it; torso, 4 runs: "
-              "stage-6 strike+touch 87 ± 6 % against 80 ± 9 %).")
+              "stage-6 strike+touch 87 ± 6 % against 80 ± 9 %; replay, the smallest basis that replays the store "
+              "and the seeds at VAF 0.97, was no better on tuned seeds: 84 % against 82 % and vaf's 88 %).")
 @click.option("--basis", type=click.Choice(["store", "store+seeds"]), default="store+seeds", show_default=True,
               help="What each phase-1 run's synergies are factored from: its final store (the paper), or the store "
               "and the seeds the run started from (the basis then also expresses phase 2's seeds; torso, 4 runs: "

@@ -468,12 +468,12 @@ def report_md(res: dict) -> str:
             lines.append(f"| {i} | " + " | ".join(pct(a[o]) for o in OUTCOME_KEYS) + f" | {pct(a['strike_touch'])} |")
         lines.append("")
     lines += ["## Synergies of the phase-1 runs", "",
-              "| run | method | k (basis) | NMF VAF criterion | Kaiser | parallel analysis | VAF | VAF around the mean |",
-              "|---|---|---|---|---|---|---|---|"]
+              "| run | method | k (basis) | NMF VAF criterion | Kaiser | parallel analysis | replay | VAF | VAF around the mean |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for r in res["synergies"]:
         vc = "-" if r["vaf_centred"] is None else f"{r['vaf_centred']:.3f}"
         lines.append(f"| {r['run']} | {r['method']} | {r['k']} | {r['k_by']['vaf']} | {r['k_by']['kaiser']} | "
-                     f"{r['k_by']['parallel']} | {r['vaf']:.3f} | {vc} |")
+                     f"{r['k_by']['parallel']} | {r['k_by'].get('replay', '-')} | {r['vaf']:.3f} | {vc} |")
     lines += ["", f"## Phase 2 against phase 1 (`learning_curves.png`, moving mean of {res['curve_window']})", "",
               "| run | phase 1 final strike+touch | phase 2 presentations to reach it |", "|---|---|---|"]
     for r in res["phase2_reaches_phase1"]:

@@ -7,7 +7,7 @@ module does that analysis on a SAR store and writes a synergy file the learner c
 
 Data: one row per stage of every stored action (its weights w, one column per motor).
 
-How many synergies: three counts, all reported (`criteria`), one of them picks k.
+How many synergies: four counts, all reported (`criteria`), one of them picks k.
 
 * ``kaiser``: Kaiser's criterion, the number of eigenvalues of the patterns' correlation matrix
   above 1 (SPSS's default extraction rule, the usual reading of the paper's FA).
@@ -22,6 +22,15 @@ How many synergies: three counts, all reported (`criteria`), one of them picks k
   floor alone is too lenient on uncentred data: the mean pattern alone already accounts for
   most of |X|^2 (on five known synergies in 36 motors, VAF 0.77 at k = 1 and 0.92 at k = 3,
   whose basis replays only 77 % of the patterns' variance around their mean).
+* ``replay``: the smallest k whose NMF basis, driven as phase 2 drives it (bounded activations,
+  clipped weights), replays each group of patterns, the store's and the seeds' (rows indexed
+  by "seed", when the analysis includes them), at VAF >= 0.97 (`REPLAY_VAF`). Phase 2 starts
+  from the seeds and learns towards what the store holds, so its basis must play both; the
+  whole's VAF is dominated by the store (200 rows against 60), and a criterion on it can leave
+  the seeds half expressed when they are more diverse than the store. Measured (torso, tuned
+  seeds, 4 runs): k = 15 replays them at 0.97-0.98 where Kaiser's 7-8 replay them at 0.78-0.82,
+  but phase 2 is no better for it (stage 6 84 % against 82 % over Kaiser's and 88 % over the VAF
+  criterion's basis; bench/README.md): the seeds' fidelity is not what holds phase 2 back.
 
 Motors that never vary are left out of the correlation (Kaiser, parallel analysis) and of FA.
 
@@ -82,10 +91,11 @@ VERSION = 1
 W_MAX = 0.999  # decoded motor weights are clipped to (-W_MAX, W_MAX)
 C_MAX = 1.0 - 1e-6  # synergy activations are clipped into the open interval (-1, 1)
 METHODS = ("nmf", "fa")  # the first is the default
-CRITERIA = ("vaf", "kaiser", "parallel")
+CRITERIA = ("vaf", "kaiser", "parallel", "replay")
 DEFAULT_CRITERION = {"nmf": "vaf", "fa": "parallel"}
 VAF_THRESHOLD = 0.9  # the vaf criterion: VAF at least this ...
 VAF_GAIN = 0.01  # ... and one more synergy adds less than this
+REPLAY_VAF = 0.97  # the replay criterion: each group of patterns replayed at least this well
 
 
 # --- data ---------------------------------------------------------------------------------------
@@ -171,6 +181,28 @@ def parallel_analysis(X: np.ndarray, n_iter: int = 200, percentile: float = 95.0
     k = int(np.argmin(above)) if not above.all() else p
     return {"name": "parallel_analysis", "percentile": percentile, "n_iter": n_iter, "seed": seed,
             "eigenvalues": eig.tolist(), "threshold": thr.tolist(), "k": k}
+
+
+def replay_criterion(X: np.ndarray, groups: dict[str, np.ndarray], threshold: float = REPLAY_VAF,
+                     seed: int = 0) -> dict[str, Any]:
+    """The smallest k whose NMF basis, driven as phase 2 drives it (`SynergyBasis`: bounded
+    activations, clipped weights), replays every group of rows of X (the store's patterns, the
+    seeds') at VAF >= threshold; the number of motors if none does (`reached` False)."""
+    X = np.asarray(X, dtype=float)
+    for k in range(1, X.shape[1] + 1):
+        basis = SynergyBasis(normalise_rows(fit_nmf(X, k, seed)[0]))
+        vaf = {name: basis.vaf(X[rows]) for name, rows in groups.items()}
+        if min(vaf.values()) >= threshold:
+            break
+    return {"name": "replay", "rule": f"smallest k whose NMF basis replays each of {', '.join(groups)} at VAF >= "
+            f"{threshold:g}", "threshold": float(threshold), "k": k, "reached": min(vaf.values()) >= threshold,
+            "vaf_by_group": vaf}
+
+
+def pattern_groups(index: list[dict[str, Any]] | None, n: int) -> dict[str, np.ndarray]:
+    """Row numbers of the store's patterns and of the seeds' (`seed_patterns` rows carry "seed")."""
+    seed = np.array(["seed" in ix for ix in index] if index else [False] * n)
+    return {name: np.nonzero(rows)[0] for name, rows in (("store", ~seed), ("seeds", seed)) if rows.any()}
 
 
 # --- the two factorisations ---------------------------------------------------------------------
@@ -381,7 +413,7 @@ class SynergyAnalysis:
     synergies: np.ndarray  # (k, n), direction-normalised, in (-1, 1)
     variance_explained: list[float]  # per synergy, in the method's own measure
     criterion: dict[str, Any]  # the one that picked k (or k given)
-    criteria: dict[str, dict[str, Any]]  # kaiser, parallel, vaf: every count
+    criteria: dict[str, dict[str, Any]]  # kaiser, parallel, vaf, replay: every count
     curve: dict[str, Any]  # the method's own curve
     nmf_curve: dict[str, Any]  # uncentred NMF VAF for k = 1..
     patterns: list[dict[str, Any]]  # per pattern: sar_id, stage, rmse, relative
@@ -394,7 +426,7 @@ class SynergyAnalysis:
         return SynergyBasis(self.synergies, self.muscles)
 
     def k_by(self) -> dict[str, int]:
-        """k by each criterion (kaiser, parallel, vaf)."""
+        """k by each criterion (kaiser, parallel, vaf, replay)."""
         return {name: int(c["k"]) for name, c in self.criteria.items()}
 
     def to_dict(self) -> dict[str, Any]:
@@ -452,7 +484,8 @@ def analyse_patterns(
     k_max = min(k_max_curve or n, n)
     ncurve = {"name": "nmf_vaf", "k": list(range(1, k_max + 1)), "value": nmf_curve(X, k_max, seed)}
     criteria = {"kaiser": kaiser(X), "parallel": parallel_analysis(X, n_iter=n_iter, percentile=percentile, seed=seed),
-                "vaf": vaf_criterion(ncurve["value"], vaf_threshold, vaf_gain)}
+                "vaf": vaf_criterion(ncurve["value"], vaf_threshold, vaf_gain),
+                "replay": replay_criterion(X, pattern_groups(index, X.shape[0]), seed=seed)}
     # fa counts factors, its basis adds the mean pattern as a row
     k_used = int(k) if k is not None else max(1, criteria[criterion]["k"]) + (1 if method == "fa" else 0)
     crit = dict(criteria[criterion], criterion=criterion, k_given=k is not None)

@@ -65,7 +65,7 @@ def test_experiment_writes_every_promised_file(experiment):
         assert band["runs"] == 2 and len(band["presentation"]) == 6
         assert len(band["contact_ma"]["mean"]) == len(band["reward_ma"]["sd"]) == 6
     assert [r["run"] for r in e["synergies"]] == list(RUNS)
-    assert all(set(r["k_by"]) == {"kaiser", "parallel", "vaf"} and 0 <= r["vaf"] <= 1 for r in e["synergies"])
+    assert all(set(r["k_by"]) == {"kaiser", "parallel", "vaf", "replay"} and 0 <= r["vaf"] <= 1 for r in e["synergies"])
     assert len(e["phase2_reaches_phase1"]) == 2
     own = [json.loads((out / ph / run / "summary.json").read_text())["wall_time_s"] for ph in ("phase1", "phase2") for run in RUNS]
     assert e["plan"]["parallel"] == 1  # so the runs' walls add up to at most the whole

@@ -10,8 +10,12 @@ from learner.synergies import (
     analyse_store,
     best_match,
     coactivation_patterns,
+    fit_nmf,
     kaiser,
+    normalise_rows,
     parallel_analysis,
+    pattern_groups,
+    replay_criterion,
     save_synergies,
     vaf_criterion,
 )
@@ -135,6 +139,26 @@ def test_vaf_criterion_wants_the_floor_and_the_plateau():
     assert vaf_criterion([0.5, 0.8, 0.95, 0.99], threshold=0.8, gain=0.2)["k"] == 2
 
 
+def test_replay_criterion_serves_the_seeds_as_well_as_the_store():
+    """Store patterns from 3 synergies, a few seed patterns from 3 others: the VAF criterion on the
+    whole stops before the seeds are served; the replay criterion's k replays both groups at
+    0.97, and one synergy fewer does not."""
+    _, store = five_synergy_patterns(seed=3, k=3, m=200, noise=0.01)
+    _, seeds = five_synergy_patterns(seed=4, k=3, m=50, noise=0.01)
+    seeds *= 0.4  # a small share of the whole's sum of squares, as few seeds beside a full store
+    X = np.vstack([store, seeds])
+    index = [{"sar_id": i} for i in range(200)] + [{"seed": f"s{i}"} for i in range(50)]
+    groups = pattern_groups(index, len(X))
+    assert {name: len(g) for name, g in groups.items()} == {"store": 200, "seeds": 50}
+    a = analyse_patterns(X, "nmf", index=index, criterion="replay", k_max_curve=10, n_iter=20)
+    r = a.criteria["replay"]
+    assert r["reached"] and a.k == r["k"] and r["k"] > a.criteria["vaf"]["k"]
+    assert a.basis.vaf(store) >= 0.97 and a.basis.vaf(seeds) >= 0.97
+    fewer = SynergyBasis(normalise_rows(fit_nmf(X, r["k"] - 1)[0]))
+    assert min(fewer.vaf(store), fewer.vaf(seeds)) < 0.97
+    assert list(pattern_groups(None, 4)) == ["store"]  # no index: one group
+
+
 def test_parallel_analysis_on_noise_finds_nothing_and_is_seeded():
     X = np.random.default_rng(3).standard_normal((200, 12))
     pa = parallel_analysis(X, n_iter=100, seed=7)
@@ -164,7 +188,7 @@ def test_store_analysis_and_synergy_file(tmp_path):
     assert d["method"] == "nmf" and d["k"] == 5 and d["muscles"] == names
     assert np.array(d["synergies"]).shape == (5, X.shape[1])
     assert len(d["variance_explained"]) == 5 and d["criterion"]["k"] == 5
-    assert set(d["k_by"]) == set(d["criteria"]) == {"kaiser", "parallel", "vaf"} and d["k_by"]["vaf"] == 5
+    assert set(d["k_by"]) == set(d["criteria"]) == {"kaiser", "parallel", "vaf", "replay"} and d["k_by"]["vaf"] == 5
     assert d["nmf_curve"]["k"] == list(range(1, 7)) and len(d["nmf_curve"]["value"]) == 6
     assert d["reconstruction"]["vaf"] > 0.95 and 0 < d["reconstruction"]["vaf_centred"] <= d["reconstruction"]["vaf"]
     assert {"sar_id", "stage", "rmse", "relative"} <= set(d["reconstruction"]["patterns"][0])
