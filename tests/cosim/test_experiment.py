@@ -110,17 +110,24 @@ def test_resume_with_another_synergy_basis_is_refused(experiment, tmp_path):
     assert code == 2 and "plan.synergy_basis" in stderr, stderr
 
 
-def test_resume_redoes_synergies_made_with_other_options(experiment, tmp_path):
-    """Phase-1 runs copied without their experiment.json keep a synergy file made under Kaiser's
-    criterion; resumed under the VAF criterion, the analysis is made anew, not reused."""
-    out = tmp_path / "exp"
-    shutil.copytree(experiment[0] / "phase1", out / "phase1")
-    assert {json.loads((out / "phase1" / r / "synergies.json").read_text())["criterion"]["criterion"] for r in RUNS} == {"kaiser"}
-    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--criterion", "vaf", "--parallel", 1, timeout=600)
-    assert code == 0, stderr
-    assert stderr.count("completed, skipped") == 2  # phase 1 only
-    for r in RUNS:
-        assert json.loads((out / "phase1" / r / "synergies.json").read_text())["criterion"]["criterion"] == "vaf"
+def test_resume_reuses_only_synergies_made_with_the_same_options(experiment, tmp_path):
+    """A phase-1 run's synergy file (here Kaiser's, over the store and its seeds) is reused by
+    --resume only under the same method, criterion and basis; a folder copied from another
+    experiment has no experiment.json to refuse the change, so the file itself must tell."""
+    from cosim.experiment import _analysed_so
+
+    path = experiment[0] / "phase1" / RUNS[0] / "synergies.json"
+    assert _analysed_so(path, "nmf", "kaiser", "store+seeds")
+    assert not _analysed_so(path, "nmf", "vaf", "store+seeds")
+    assert not _analysed_so(path, "fa", "kaiser", "store+seeds")
+    assert not _analysed_so(path, "nmf", "kaiser", "store")
+    torn = tmp_path / "synergies.json"
+    torn.write_text(path.read_text()[:100])
+    assert not _analysed_so(torn, "nmf", "kaiser", "store+seeds")
+    assert not _analysed_so(tmp_path / "absent.json", "nmf", "kaiser", "store+seeds")
+    legacy = tmp_path / "legacy.json"  # written before the file recorded its seed rows: made anew
+    legacy.write_text(json.dumps({k: v for k, v in json.loads(path.read_text()).items() if k != "seed_patterns"}))
+    assert not _analysed_so(legacy, "nmf", "kaiser", "store+seeds")
 
 
 def test_a_plan_from_before_the_basis_option_resumes_as_store(tmp_path):
