@@ -35,7 +35,9 @@ def _run_dir(run_dir: str | Path) -> Path:
     return d
 
 
-def _read_json(path: Path) -> Any:
+def read_json(path: Path) -> Any:
+    """A JSON file's document, or InputError naming the file (absent, not UTF-8, or not JSON and
+    where): the one reader of the run files every command checks."""
     if not path.is_file():
         raise InputError(path, "", "an existing JSON file")
     try:
@@ -49,7 +51,7 @@ def _read_json(path: Path) -> Any:
 def read_summary(run_dir: str | Path, require: tuple[str, ...] = ()) -> dict[str, Any]:
     d = _run_dir(run_dir)
     path = d / "summary.json"
-    s = _read_json(path)
+    s = read_json(path)
     if not isinstance(s, dict):
         raise InputError(path, "", "a JSON object at the top level")
     for key in require:
@@ -92,7 +94,7 @@ def load_store(run_dir: str | Path):
     from learner.store import SARStore
 
     path = store_path(run_dir)
-    data = _read_json(path)
+    data = read_json(path)
     try:
         store = SARStore.from_dict(data)
     except (KeyError, TypeError, ValueError, AttributeError) as e:

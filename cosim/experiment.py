@@ -63,7 +63,7 @@ from typing import Any, Callable
 import numpy as np
 
 from learner.reward import CONTACT, OUTCOMES as OUTCOME_KEYS
-from cosim.analysis import learning_curve, presentations_to_reach, read_summary, read_trials
+from cosim.analysis import learning_curve, presentations_to_reach, read_json, read_summary, read_trials
 from cosim.errors import InputError
 from common.files import atomic_write_json, atomic_write_text
 
@@ -115,9 +115,7 @@ def _check_plan(out: Path, plan: dict) -> None:
     path = out / "experiment.json"
     if not path.is_file():
         return
-    from cosim.analysis import _read_json
-
-    old = _read_json(path).get("plan", {})
+    old = read_json(path).get("plan", {})
     for key in ("scenario", "runs", "seeds", "presentations", "phase2_presentations", "synergy_method",
                 "synergy_criterion", "synergy_basis", "batch"):
         if old.get(key, LEGACY_BASIS if key == "synergy_basis" else None) != plan[key]:
@@ -128,10 +126,8 @@ def _check_plan(out: Path, plan: dict) -> None:
 def _analysed_so(path: Path, method: str, criterion: str, basis: str) -> bool:
     """Whether a run's synergy file was made with these options (a folder copied from another
     experiment may hold one made with others, which --resume must not reuse)."""
-    from cosim.analysis import _read_json
-
     try:
-        d = _read_json(path)
+        d = read_json(path)
     except InputError:  # absent or torn: made anew
         return False
     return isinstance(d, dict) and (d.get("method") == method and (d.get("criterion") or {}).get("criterion") == criterion
@@ -384,11 +380,9 @@ def _last(x: np.ndarray) -> float | None:
 
 def synergy_table(out: Path, plan: dict) -> list[dict[str, Any]]:
     """Per phase-1 run: k of the basis, k by each criterion, reconstruction VAF (raw, centred)."""
-    from cosim.analysis import _read_json
-
     rows = []
     for s in plan["seeds"]:
-        d = _read_json(out / "phase1" / run_name(s) / "synergies.json")
+        d = read_json(out / "phase1" / run_name(s) / "synergies.json")
         rec = d["reconstruction"]
         rows.append({"run": run_name(s), "method": d["method"], "k": d["k"], "k_by": d["k_by"],
                      "vaf": rec["vaf"], "vaf_centred": rec["vaf_centred"], "n_patterns": d["n_patterns"],
