@@ -37,8 +37,13 @@ their silence timeout does not end them.
 `resume`: runs whose summary.json says `completed` are skipped, an unfinished run continues from
 its checkpoint (LearningRun(resume=True)); a run's result does not depend on which workers
 serve it, so a killed and resumed experiment ends where an uninterrupted one ends. The options
-that make the result (runs, seeds, presentations, synergy criterion and basis, batch) must be those of the
+that make the result (runs, seeds, presentations, synergy criterion, basis and k, batch) must be those of the
 experiment being resumed (experiment.json's `plan`).
+
+`k`: every phase-1 run's basis has k synergies, whatever the criterion says. With k = the number
+of motors (36 on the torso) the basis is full rank: phase 2 is then phase 1 in other coordinates,
+the null against which "faster and better" is a claim about the synergies. On the torso it is
+not: over a full-rank basis phase 2 reaches phase 1's final in 3 runs of 4 too (bench/README.md).
 
 `basis`: "store" factors each phase-1 run's final store, as the paper did; "store+seeds" (the
 default) adds the co-activations of the seeds the run started from, so the basis can also express
@@ -80,7 +85,7 @@ STAGES = 6
 # --- the plan -----------------------------------------------------------------------------------
 def make_plan(scenario, runs: int, seed: int | None = None, presentations: int | None = None,
               phase2_presentations: int | None = None, workers: int | None = None, method: str = "nmf",
-              criterion: str = CRITERION, basis: str = BASIS, parallel: int = PARALLEL) -> dict:
+              criterion: str = CRITERION, basis: str = BASIS, parallel: int = PARALLEL, k: int | None = None) -> dict:
     """What the experiment is (what a resume must agree with) and how it is served (workers,
     runs at once: a resume may change them)."""
     spec = scenario.learning
@@ -90,7 +95,7 @@ def make_plan(scenario, runs: int, seed: int | None = None, presentations: int |
     return {"scenario": scenario.name, "scenario_file": Path(scenario.source).name if scenario.source else None,
             "runs": int(runs), "seeds": [s0 + i for i in range(runs)], "presentations": p1,
             "phase2_presentations": int(phase2_presentations or p1), "synergy_method": method,
-            "synergy_criterion": criterion, "synergy_basis": basis,
+            "synergy_criterion": criterion, "synergy_basis": basis, "synergy_k": None if k is None else int(k),
             "batch": spec.batch or (1 if n_workers == 1 else 2 * n_workers), "workers": n_workers,
             "parallel": int(parallel)}
 
@@ -117,20 +122,24 @@ def _check_plan(out: Path, plan: dict) -> None:
         return
     old = read_json(path).get("plan", {})
     for key in ("scenario", "runs", "seeds", "presentations", "phase2_presentations", "synergy_method",
-                "synergy_criterion", "synergy_basis", "batch"):
+                "synergy_criterion", "synergy_basis", "synergy_k", "batch"):
         if old.get(key, LEGACY_BASIS if key == "synergy_basis" else None) != plan[key]:
             raise InputError(path, f"plan.{key}", f"{old.get(key)!r} to resume with the same options (given "
                              f"{plan[key]!r}); start anew without --resume or in another folder")
 
 
-def _analysed_so(path: Path, method: str, criterion: str, basis: str) -> bool:
+def _analysed_so(path: Path, method: str, criterion: str, basis: str, k: int | None = None) -> bool:
     """Whether a run's synergy file was made with these options (a folder copied from another
     experiment may hold one made with others, which --resume must not reuse)."""
     try:
         d = read_json(path)
     except InputError:  # absent or torn: made anew
         return False
-    return isinstance(d, dict) and (d.get("method") == method and (d.get("criterion") or {}).get("criterion") == criterion
+    if not isinstance(d, dict):
+        return False
+    picked = d.get("criterion") or {}
+    same_k = (d.get("k") == k and picked.get("k_given") is True) if k is not None else not picked.get("k_given", False)
+    return (d.get("method") == method and picked.get("criterion") == criterion and same_k
             and "seed_patterns" in d and bool(d["seed_patterns"]) == (basis == "store+seeds"))
 
 
@@ -196,7 +205,7 @@ class WorkerPool:
 def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | None = None,
                    workers: int | None = None, resume: bool = False, presentations: int | None = None,
                    phase2_presentations: int | None = None, method: str = "nmf", criterion: str = CRITERION,
-                   basis: str = BASIS, listen: str | None = None,
+                   basis: str = BASIS, k: int | None = None, listen: str | None = None,
                    run_key: str | None = None, progress: bool = True, parallel: int = PARALLEL,
                    log: Callable[[str], None] = print) -> dict:
     """The whole protocol (module docstring); returns experiment.json's content."""
@@ -204,12 +213,18 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
     from cosim.learner_proc import LearningRun
 
     scenario.learning_spec("for an experiment")
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     if basis not in BASES:
         raise ValueError(f"basis must be one of {BASES}, got {basis!r}")
+    if k is not None:
+        from cosim.learning_setup import muscle_names
+
+        n = len(muscle_names(scenario))
+        if not 1 <= k <= n:
+            raise InputError(scenario.source, "--k", f"1 to {n} synergies (the body's muscles), got {k}")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
     plan = make_plan(scenario, runs, seed, presentations, phase2_presentations, workers, method, criterion, basis,
-                     parallel)
+                     parallel, k)
     if resume:
         _check_plan(out, plan)
     atomic_write_json(out / "experiment.json", {"format": FORMAT, "version": VERSION, "status": "running", "plan": plan},
@@ -241,7 +256,7 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
 
     def analyse(run_dir: Path, sc) -> None:
         if resume and (run_dir / "synergies.rrd").is_file() and _analysed_so(run_dir / "synergies.json", method,
-                                                                           criterion, basis):
+                                                                           criterion, basis, k):
             return  # written last: the analysis is whole (and seeded: the same again)
         seeds = None
         if basis == "store+seeds":
@@ -249,7 +264,7 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
 
             seeds = LearningSetup.from_scenario(sc).played_seeds()
         with served.kept_alive() if served is not None else contextlib.nullcontext():
-            r = run_synergies(run_dir, method, criterion=criterion, seeds=seeds)
+            r = run_synergies(run_dir, method, criterion=criterion, seeds=seeds, k=k)
         log(f"experiment: {run_dir.name}: {synergies_line(r)}")
 
     def lane(i: int, s: int, position: int):
@@ -448,10 +463,11 @@ def report_md(res: dict) -> str:
     def pct(a: dict) -> str:
         return f"{100 * a['mean']:.1f} ± {100 * a['sd']:.1f}"
 
+    picked = f"k by {p['synergy_criterion']}" if p.get("synergy_k") is None else f"k fixed at {p['synergy_k']}"
     lines = [f"# Experiment: {p['scenario']}", "",
              f"{p['runs']} runs per phase on seeds {', '.join(map(str, p['seeds']))}; phase 1: {p['presentations']} "
              f"presentations on the muscles; phase 2: {p['phase2_presentations']} over each phase-1 run's "
-             f"{p['synergy_method'].upper()} synergies (k by {p['synergy_criterion']}); {p['batch']} presentation(s) under way, {p['workers']} local "
+             f"{p['synergy_method'].upper()} synergies ({picked}); {p['batch']} presentation(s) under way, {p['workers']} local "
              f"worker(s). Mean ± s.d. (sample, across runs) of the share of trials (%), first trials of the learning "
              f"presentations in {STAGES} equal stages.", ""]
     for phase, label in zip(PHASES, ("Phase 1 (muscles)", "Phase 2 (synergies)")):

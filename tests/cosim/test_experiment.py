@@ -128,6 +128,51 @@ def test_resume_reuses_only_synergies_made_with_the_same_options(experiment, tmp
     legacy = tmp_path / "legacy.json"  # written before the file recorded its seed rows: made anew
     legacy.write_text(json.dumps({k: v for k, v in json.loads(path.read_text()).items() if k != "seed_patterns"}))
     assert not _analysed_so(legacy, "nmf", "kaiser", "store+seeds")
+    d = json.loads(path.read_text())
+    assert not _analysed_so(path, "nmf", "kaiser", "store+seeds", k=d["k"])  # k picked, not given
+    given = tmp_path / "given.json"  # made with --k: reused only with the same k
+    given.write_text(json.dumps({**d, "criterion": {**d["criterion"], "k_given": True}}))
+    assert _analysed_so(given, "nmf", "kaiser", "store+seeds", k=d["k"])
+    assert not _analysed_so(given, "nmf", "kaiser", "store+seeds", k=d["k"] + 1)
+    assert not _analysed_so(given, "nmf", "kaiser", "store+seeds")
+
+
+def test_resume_with_another_k_is_refused_and_a_k_beyond_the_muscles_is_bad_input(experiment, tmp_path):
+    out = tmp_path / "exp"
+    shutil.copytree(experiment[0], out)
+    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--k", 3)
+    assert code == 2 and "plan.synergy_k" in stderr, stderr
+    fresh = tmp_path / "fresh"
+    code, _, stderr = cosim("experiment", *ARGS, "--out", fresh, "--k", 99)
+    assert code == 2 and len(stderr.strip().splitlines()) == 1 and "--k" in stderr and "reach_learning_2d.yaml" in stderr, stderr
+    assert not fresh.exists()  # refused before anything is written
+
+
+def test_the_k_given_is_every_phase1_runs_basis(experiment, tmp_path, monkeypatch):
+    """--k reaches the analysis: the phase-1 runs of a copied folder (no experiment.json) are
+    factored anew into k synergies (stopped before phase 2 plays)."""
+    import cosim.analysis
+    from cosim.experiment import run_experiment
+
+    out = tmp_path / "exp"
+    shutil.copytree(experiment[0] / "phase1", out / "phase1")
+    real, made = cosim.analysis.run_synergies, []
+
+    class Stop(Exception):
+        pass
+
+    def analysed(run_dir, *a, **kw):
+        made.append(real(run_dir, *a, **kw))
+        raise Stop  # here: phase 2 is not what this test is about
+
+    monkeypatch.setattr(cosim.analysis, "run_synergies", analysed)
+    with pytest.raises(Stop):
+        run_experiment(load_scenario(SCENARIO), out, 2, workers=1, resume=True, presentations=6, phase2_presentations=6,
+                       k=2, progress=False, parallel=1, log=lambda s: None)
+    assert len(made) == 1 and made[0]["k"] == 2 and made[0]["k_given"]
+    d = json.loads((out / "phase1" / RUNS[0] / "synergies.json").read_text())
+    assert d["k"] == 2 and len(d["synergies"]) == 2 and d["criterion"]["k_given"] is True
+    assert json.loads((out / "experiment.json").read_text())["plan"]["synergy_k"] == 2
 
 
 def test_a_plan_from_before_the_basis_option_resumes_as_store(tmp_path):
@@ -137,9 +182,11 @@ def test_a_plan_from_before_the_basis_option_resumes_as_store(tmp_path):
     plan = {"scenario": "s.yaml", "runs": 1, "seeds": [0], "presentations": 5, "phase2_presentations": 5,
             "synergy_method": "nmf", "synergy_criterion": "kaiser", "batch": 4}
     (tmp_path / "experiment.json").write_text(json.dumps({"plan": plan}))
-    _check_plan(tmp_path, {**plan, "synergy_basis": "store"})
+    _check_plan(tmp_path, {**plan, "synergy_basis": "store", "synergy_k": None})
     with pytest.raises(InputError, match="plan.synergy_basis"):
-        _check_plan(tmp_path, {**plan, "synergy_basis": "store+seeds"})
+        _check_plan(tmp_path, {**plan, "synergy_basis": "store+seeds", "synergy_k": None})
+    with pytest.raises(InputError, match="plan.synergy_k"):  # nor had k: it was picked by the criterion
+        _check_plan(tmp_path, {**plan, "synergy_basis": "store", "synergy_k": 3})
 
 
 def _trials(path):
