@@ -31,6 +31,7 @@ class Body(ABC):
         self.bone_names = [b.name for b in model.bones]
         self.muscle_names = self.paths.names
         self._state: PathState | None = None
+        self._buf: np.ndarray | None = None  # the compiled path kernel's buffer at the present pose (_now)
 
     @property
     def dofs(self) -> int:
@@ -64,29 +65,39 @@ class Body(ABC):
     # shared ------------------------------------------------------------------------------------
     def path_state(self) -> PathState:
         if self._state is None:
-            self._state = self.paths.evaluate(*self.kinematics())
+            k = self.paths.kernel
+            self._state = self.paths.evaluate(*self.kinematics()) if k is None else self.paths.from_buffer(self._now())
         return self._state
+
+    def _now(self) -> np.ndarray:
+        """Compiled: the path kernel's output buffer at the present pose, computed once per pose; the
+        step reads lengths, speeds and wrenches from it without making the path state's views."""
+        if self._buf is None:
+            self._buf = self.paths.kernel.buffer(*self.kinematics())
+        return self._buf
 
     def moved(self) -> None:
         """Forget the path state computed for the last pose: after a step, a reset, or a caller
         setting the skeleton's state by hand."""
         self._state = None
+        self._buf = None
 
     def muscle_state(self) -> tuple[np.ndarray, np.ndarray]:
         """Path lengths (m) and lengthening speeds (m/s) of every muscle, now."""
+        k = self.paths.kernel
+        if k is not None:
+            return k.length_speed(self._now())
         s = self.path_state()
         return s.length, s.speed
 
     def step(self, tension: np.ndarray, h: float) -> None:
         """Pull every muscle with its tension (N) for one step."""
-        self._pull(np.asarray(tension, dtype=float), self.path_state(), h)
+        tension = np.asarray(tension, dtype=float)
+        k = self.paths.kernel
+        force, torque = self.paths.wrench(tension, self.path_state()) if k is None else k.wrench(tension, self._now())
+        self._apply_and_advance(force, torque, h)
         self.moved()
         self.observe(h)
-
-    def _pull(self, tension: np.ndarray, state: PathState, h: float) -> None:
-        """Apply the muscles' pull for one step and advance (a backend may do it its own way)."""
-        force, torque = self.paths.wrench(tension, state)
-        self._apply_and_advance(force, torque, h)
 
     def observe(self, h: float) -> None:
         """Called after every step: task trackers (head drift, hand-target distance) update here."""

@@ -95,6 +95,12 @@ def _f64(a) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float64)
 
 
+def kinematics_views(kin: np.ndarray, B: int):
+    """The views R (B,3,3), p, v, w (B,3) of a flat kinematics array: R, p, v, w of B bones in turn."""
+    return (kin[:9 * B].reshape(B, 3, 3), kin[9 * B:12 * B].reshape(B, 3), kin[12 * B:15 * B].reshape(B, 3),
+            kin[15 * B:].reshape(B, 3))
+
+
 class Kernel:
     """The C plan of one MusclePaths (and, given the model, its joint tree)."""
 
@@ -145,12 +151,27 @@ class Kernel:
 
     def evaluate(self, R, p, v, w):
         """The raw output buffer and its views: x, r, u, length, speed, active, C, e1, e2, n, th1, phi, h1, h2, arc_len."""
+        buf = self.buffer(R, p, v, w)
+        return buf, self.views(buf)
+
+    def buffer(self, R, p, v, w) -> np.ndarray:
+        """The raw output buffer alone (evaluate without the views: a step reads it as it is)."""
         R, p, v, w = _f64(R), _f64(p), _f64(v), _f64(w)
         if R.shape != (self.B, 3, 3) or p.shape != (self.B, 3) or v.shape != (self.B, 3) or w.shape != (self.B, 3):
             raise ValueError(f"expected R (B,3,3) and p, v, w (B,3) with B = {self.B}")
         buf = np.empty(max(self.size, 1))
         self._eval(self.ref, _addr(R), _addr(p), _addr(v), _addr(w), _addr(buf))
-        return buf, self.views(buf)
+        return buf
+
+    def buffer_at(self, kin: np.ndarray) -> np.ndarray:
+        """buffer() of a flat kinematics array (`kinematics_views`' layout, float64): one address
+        for the four arrays and no checks of their shapes."""
+        if kin.dtype != np.float64 or kin.shape != (18 * self.B,):
+            raise ValueError(f"expected a flat float64 kinematics array of {18 * self.B}")
+        buf = np.empty(max(self.size, 1))
+        a = _addr(kin)
+        self._eval(self.ref, a, a + 72 * self.B, a + 96 * self.B, a + 120 * self.B, _addr(buf))
+        return buf
 
     def views(self, buf: np.ndarray) -> list[np.ndarray]:
         """The arrays of an output buffer (evaluate's order), as views."""
@@ -176,9 +197,7 @@ class Kernel:
 
     def kinematics(self, kin: np.ndarray):
         """The views R (B,3,3), p, v, w (B,3) of a flat kinematics array (fk's and state's layout)."""
-        B = self.B
-        return (kin[:9 * B].reshape(B, 3, 3), kin[9 * B:12 * B].reshape(B, 3), kin[12 * B:15 * B].reshape(B, 3),
-                kin[15 * B:].reshape(B, 3))
+        return kinematics_views(kin, self.B)
 
     def length_speed(self, buf: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The path lengths and lengthening speeds in an output buffer (views)."""

@@ -93,7 +93,6 @@ class DartBody(Body):
         self._time_step = None
         self._shape_names: dict = {}  # for contacts()
         self._kin = None
-        self._buf = None  # the compiled path kernel's buffer at the present pose (_now)
         self._at = None  # the data addresses of that pose's R, p and buffer (Kernel.addresses)
         self._finite = True
         self.joint_forces = True  # muscle wrenches as one J^T generalized force (compiled paths only)
@@ -226,14 +225,6 @@ class DartBody(Body):
             else:
                 self._state = self.paths.from_buffer(self._now())
         return self._state
-
-    def muscle_state(self):
-        k = self.paths.kernel
-        return super().muscle_state() if k is None else k.length_speed(self._now())
-
-    def moved(self) -> None:
-        super().moved()
-        self._buf = None
 
     def step(self, tension, h):
         k = self.paths.kernel

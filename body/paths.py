@@ -122,7 +122,7 @@ class MusclePaths:
     def evaluate(self, R: np.ndarray, p: np.ndarray, v: np.ndarray, w: np.ndarray) -> PathState:
         """Lengths and speeds from bone rotations R (B,3,3), origins p, origin velocities v, spins w."""
         if self.kernel is not None:
-            return self.from_buffer(self.kernel.evaluate(R, p, v, w)[0])
+            return self.from_buffer(self.kernel.buffer(R, p, v, w))
         b = self.bone
         x = np.empty((len(b), 3))
         x[self.fixed] = np.einsum("pij,pj->pi", R[b[self.fixed]], self.local) + p[b[self.fixed]]

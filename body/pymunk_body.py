@@ -21,6 +21,7 @@ import numpy as np
 import pymunk
 
 from body.base import Body
+from body.cpaths import kinematics_views
 from body.model import BodyModel, Target, rpy_matrix
 from cosim.errors import InputError
 
@@ -33,6 +34,7 @@ class PymunkBody(Body):
         self.check_planar(model, source)
         self.target_spec = target
         self.target_center = None if target is None else self._planar(target.place(seed, planar=True))
+        self._trig = None  # the bones' cos and sin of -angle at the present pose (_pose)
         self._build()
         from body.task import Tracker
 
@@ -106,6 +108,8 @@ class PymunkBody(Body):
                 motor.max_force = j.friction
                 self.space.add(motor)
             self._joints.append((i, par, sign, j.damping, rest))
+        self._dynamic = [i for i, b in enumerate(self.bodies) if b.body_type == pymunk.Body.DYNAMIC]
+        self._dampers = [(c, par, d) for c, par, _, d, _ in self._joints if d]  # child, parent, damping
         self.bottle = None
         if self.target_spec is not None:
             self._add_target(self.target_spec, self.target_center)
@@ -148,35 +152,59 @@ class PymunkBody(Body):
             if any(abs(a) > 1e-12 for a in (j.rpy[0], j.rpy[2])):
                 raise InputError(source, f"bones[{i}].joint.rpy", "the pymunk engine is planar: expected rotation about y only")
 
+    def _pose(self) -> np.ndarray:
+        """The bones' R, p, v, w in one flat array (body.cpaths.kinematics_views' layout), from one
+        pass over the bodies' getters; a bone's R is _roty(-angle) with numpy's cos and sin, as
+        _roty takes them, and the step's forces reuse those (`_trig`, until moved())."""
+        bodies = self.bodies
+        a = -np.array([b.angle for b in bodies])
+        self._trig = cos, sin = np.cos(a).tolist(), np.sin(a).tolist()
+        R, p, v, w = [], [], [], []
+        for b, c, s in zip(bodies, cos, sin):
+            R += (c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+            x, y = b.position
+            p += (x, 0.0, y)
+            x, y = b.velocity_at_local_point((0.0, 0.0))
+            v += (x, 0.0, y)
+            w += (0.0, -b.angular_velocity, 0.0)
+        return np.array(R + p + v + w)
+
     def kinematics(self):
-        n = len(self.bodies)
-        R, p, v, w = np.zeros((n, 3, 3)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
-        for i, b in enumerate(self.bodies):
-            R[i] = _roty(-b.angle)
-            p[i] = (b.position.x, 0.0, b.position.y)
-            vel = b.velocity_at_local_point((0.0, 0.0))
-            v[i] = (vel.x, 0.0, vel.y)
-            w[i] = (0.0, -b.angular_velocity, 0.0)
-        return R, p, v, w
+        return kinematics_views(self._pose(), len(self.bodies))
+
+    def _now(self) -> np.ndarray:
+        """The path kernel's buffer at the present pose, from the flat pose without four arrays' checks."""
+        if self._buf is None:
+            self._buf = self.paths.kernel.buffer_at(self._pose())
+        return self._buf
+
+    def moved(self) -> None:
+        super().moved()
+        self._trig = None
 
     def _apply_and_advance(self, force, torque, h):
-        for i, b in enumerate(self.bodies):
-            if b.body_type != pymunk.Body.DYNAMIC:
-                continue
+        bodies = self.bodies
+        force, torque = force.tolist(), torque.tolist()
+        if self._trig is None:  # not read at this pose yet
+            self._pose()
+        cos, sin = self._trig
+        tq = {}  # body -> its torque, summed here in the order pymunk's += summed it
+        for i in self._dynamic:
             # A force F at the origin plus torque τ about it: pymunk applies forces at the centre of
             # gravity, so move F there and correct the torque.
+            b, c, s = bodies[i], cos[i], sin[i]
             fx, fz = force[i][0], force[i][2]
-            b.apply_force_at_local_point((fx * np.cos(-b.angle) - fz * np.sin(-b.angle),
-                                          fx * np.sin(-b.angle) + fz * np.cos(-b.angle)), (0.0, 0.0))
-            b.torque += -torque[i][1]
-        for child, par, sign, damping, _ in self._joints:
-            if damping:
-                c, pa = self.bodies[child], self.bodies[par]
-                t = -damping * (c.angular_velocity - pa.angular_velocity)
-                c.torque += t
-                if pa.body_type == pymunk.Body.DYNAMIC:
-                    pa.torque -= t
+            b.apply_force_at_local_point((fx * c - fz * s, fx * s + fz * c), (0.0, 0.0))
+            tq[i] = b.torque + -torque[i][1]
+        for child, par, damping in self._dampers:
+            t = -damping * (bodies[child].angular_velocity - bodies[par].angular_velocity)
+            tq[child] += t
+            if par in tq:
+                tq[par] -= t
+        for i, t in tq.items():
+            bodies[i].torque = t
         self.space.step(h)
+        self._trig = None
 
     def reset(self):
         self._build()
