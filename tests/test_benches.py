@@ -11,8 +11,11 @@ from pathlib import Path
 
 import pytest
 
+from tests.cosim.conftest import short_learning
+
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
+SMALL = "{small}"  # a bench's argument: the planar learning scenario at test size (conftest.short_learning)
 
 BENCHES = [
     ("master_overhead.py", ["--steps", "20", "--repeat", "1", "--muscles", "4"],
@@ -21,10 +24,10 @@ BENCHES = [
      ["rtf_in_process", "rtf_split", "rtf_split_free", "breakdown_us", "before"]),
     ("bus_latency.py", ["--steps", "30", "--repeat", "1", "--gap-us", "0"],
      ["query_shared_us", "pubsub_shared_us", "query_free_us", "pubsub_free_us"]),
-    ("learning_throughput.py", ["--scenario", str(SCENARIOS / "reach_learning_2d.yaml"), "--presentations", "1",
+    ("learning_throughput.py", ["--scenario", SMALL, "--presentations", "1",
                                 "--repeat", "1"], ["trials_per_s", "speedup", "busy", "steal", "projection"]),
     ("soak.py", ["--trials", "64", "--sample-s", "0.2"], ["learner", "worker0", "exit_codes", "trials"]),
-    ("learning_study.py", ["--scenario", str(SCENARIOS / "reach_learning_2d.yaml"), "--presentations", "6", "--seeds", "0",
+    ("learning_study.py", ["--scenario", SMALL, "--presentations", "6", "--seeds", "0",
                            "--jobs", "1", "--variant", "final:", "--variant", "paper:preset=paper,new_sar_weight=0.5"],
      ["scenario", "presentations", "variants"]),
     ("env_overhead.py", ["--bodies", "planar", "--episodes", "1", "--repeat", "1"], ["episodes", "bodies"]),
@@ -37,7 +40,10 @@ BENCHES = [
 
 @pytest.mark.parametrize("script,args,keys", BENCHES, ids=[b[0] for b in BENCHES])
 def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
-    out = tmp_path / "bench.json"
+    out, small = tmp_path / "bench.json", tmp_path / "scenario" / "reach_learning_2d.yaml"
+    if SMALL in args:
+        small.parent.mkdir()
+        args = [str(short_learning(small.parent, name=small.name)) if a == SMALL else a for a in args]
     r = subprocess.run([sys.executable, str(ROOT / "bench" / script), *args, "--json", str(out)],
                        capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
@@ -65,7 +71,7 @@ def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
     if script == "baselines.py":
         assert set(data["methods"]) == {"learner", "cma"} and all(r["trials"] == 40 for r in data["runs"])
         assert all(len(v["strike_touch"]) == 10 for v in data["methods"].values())
-    assert not list(SCENARIOS.glob(".*.yaml"))  # no variant file left beside the scenarios
+    assert not list(SCENARIOS.glob(".*.yaml")) and not list(small.parent.glob(".*.yaml"))  # no variant file left beside the scenarios
 
 
 def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_path):
@@ -75,7 +81,7 @@ def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_pat
     from cosim.learning_setup import LearningSetup
     from cosim.scenario import load_scenario
 
-    scenario = SCENARIOS / "reach_learning_2d.yaml"
+    scenario = short_learning(tmp_path)
     setup = LearningSetup.from_scenario(load_scenario(scenario))
     learner, play, rng = setup.learner(), setup.player(), setup.target_rng()
     while learner.seeding or learner.presentations < 4:

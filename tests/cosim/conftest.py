@@ -34,6 +34,17 @@ def write_variant(folder: Path, base: str = "single_muscle", name: str = "varian
     return path
 
 
+SEED_VARIATIONS = 2  # short_learning's: 12 seed presentations (10 designed, 2 varied), not the shipped 30
+
+
+def short_learning(folder: Path, presentations: int = 12, name: str = "variant.yaml", **changes) -> Path:
+    """reach_learning_2d at test size: trials of 1.5 s and 2 seed variations (the shipped 30 seed
+    presentations would be most of a short run), then `presentations`; for what a run does
+    (files, resume, determinism, faults), not for what its seeding lets it learn."""
+    changes = {"learning__config__trial_max_s": 1.5, "learning__config__n_seed_variations": SEED_VARIATIONS, **changes}
+    return write_variant(folder, "reach_learning_2d", name, learning__presentations=presentations, duration=1.5, **changes)
+
+
 @pytest.fixture
 def scenario_file(tmp_path):
     """Write a variant of a shipped scenario (dotted keys override) and return its path."""

@@ -5,16 +5,22 @@ import json
 import numpy as np
 import pytest
 
-from tests.cosim.conftest import SCENARIOS, cosim
+from tests.cosim.conftest import SCENARIOS, SEED_VARIATIONS, cosim, short_learning
 
 SCENARIO = SCENARIOS / "reach_learning_2d.yaml"
 BUDGET, MUTANTS, SEED = 24, 4, 3  # 24: one whole population of 14 and a cut one
 
 
 @pytest.fixture(scope="module")
-def result(tmp_path_factory):
+def small(tmp_path_factory):
+    """The planar scenario at test size (conftest.short_learning: fewer seeds, shorter trials)."""
+    return short_learning(tmp_path_factory.mktemp("scenario"))
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory, small):
     out = tmp_path_factory.mktemp("ceiling")
-    code, stdout, err = cosim("ceiling", SCENARIO, "--targets", 2, "--budget", BUDGET, "--mutants", MUTANTS,
+    code, stdout, err = cosim("ceiling", small, "--targets", 2, "--budget", BUDGET, "--mutants", MUTANTS,
                               "--seed", SEED, "--out", out, timeout=300)
     assert code == 0, err
     assert "touch found at" in stdout and str(out / "ceiling.json") in stdout
@@ -29,7 +35,7 @@ def test_json_has_the_keys_and_keeps_the_budget(result):
                 "mutant_strike_touch"):
         assert key in result["summary"]
     n = result["n_seeds"]
-    assert n == 30
+    assert n == 10 + SEED_VARIATIONS  # planar_arm.seeds.yaml's designed ones and their variations
     for t in result["targets"]:
         assert t["cma_trials"] == BUDGET and t["trials"] == n + BUDGET == len(t["rewards"])
         assert t["mutants"]["n"] == MUTANTS
@@ -50,12 +56,12 @@ def test_best_is_the_best_trial_and_at_least_the_best_seed(result):
             assert first is not None and first <= t["best"]["trial"]
 
 
-def test_best_action_replays_to_its_reward(result):
+def test_best_action_replays_to_its_reward(result, small):
     from cosim.learning_setup import LearningSetup
     from cosim.scenario import load_scenario
     from learner.action import Action
 
-    setup = LearningSetup.from_scenario(load_scenario(SCENARIO))
+    setup = LearningSetup.from_scenario(load_scenario(small))
     play = setup.player()
     try:
         for t in result["targets"]:
@@ -65,11 +71,11 @@ def test_best_action_replays_to_its_reward(result):
         play.runner.close()
 
 
-def test_deterministic_for_a_seed_whatever_the_workers_and_targets(result):
+def test_deterministic_for_a_seed_whatever_the_workers_and_targets(result, small):
     from cosim.ceiling import ceiling
     from cosim.scenario import load_scenario
 
-    again = ceiling(load_scenario(SCENARIO), 1, BUDGET, seed=SEED, workers=2, n_mutants=MUTANTS)
+    again = ceiling(load_scenario(small), 1, BUDGET, seed=SEED, workers=2, n_mutants=MUTANTS)
     assert again["targets"][0] == result["targets"][0]
 
 

@@ -12,6 +12,7 @@ import pytest
 from cosim.launch import run_learning
 from cosim.master import run
 from cosim.scenario import load_scenario
+from tests.cosim.conftest import short_learning
 
 #: Keys that measure the machine, not the simulation.
 WALL = {"wall_time_s", "real_time_factor", "loop_wall_time_s", "participant_wall_time_s", "trials_per_s", "wall_s"}
@@ -57,31 +58,27 @@ def test_scripted_run_repeats_with_another_seed(scenario_file, tmp_path):
     assert a["metrics"] != c["metrics"], a["metrics"]  # the bottle is elsewhere: the hand's distances differ
 
 
-def test_learning_run_repeats_exactly(scenario_file, tmp_path):
-    """A short learning run (30 seed presentations, then 4) on one worker, twice: the same trials,
+def test_learning_run_repeats_exactly(tmp_path):
+    """A short learning run (its seed presentations, then 4) on one worker, twice: the same trials,
     store and summary, bit for bit."""
-    path = scenario_file("reach_learning_2d", learning__presentations=4, duration=1.5,
-                         learning__config={"trial_max_s": 1.5})
-    sc = load_scenario(path)
+    sc = load_scenario(short_learning(tmp_path, 4))
     for out in ("a", "b"):
         s = run_learning(sc, tmp_path / out, workers=1, progress=False)
         assert s["status"] == "completed" and s["presentations"] == 4
     A, B = tmp_path / "a", tmp_path / "b"
     assert strip(json.loads((A / "summary.json").read_text())) == strip(json.loads((B / "summary.json").read_text()))
     ta, tb = lines(A / "trials.jsonl"), lines(B / "trials.jsonl")
-    assert len(ta) == len(tb) > 30
+    assert len(ta) == len(tb) == s["trials"] > 2 * s["seed_presentations"]  # the learning ones too
     for ra, rb in zip(ta, tb):
         assert strip(ra) == strip(rb), (ra.get("presentation"), ra.get("kind"))
     assert (A / "store.json").read_bytes() == (B / "store.json").read_bytes()
 
 
-def test_a_batch_gives_the_same_run_on_one_worker_or_two(scenario_file, tmp_path):
+def test_a_batch_gives_the_same_run_on_one_worker_or_two(tmp_path):
     """learning.batch 2 on one worker and on two: the same trials, store and summary (the worker
     names aside). With two, trials end in any order and each reappraisal starts as soon as its
     first trial is back; the learner's records must not depend on that."""
-    path = scenario_file("reach_learning_2d", learning__presentations=6, learning__batch=2, duration=1.5,
-                         learning__config={"trial_max_s": 1.5})
-    sc = load_scenario(path)
+    sc = load_scenario(short_learning(tmp_path, 6, learning__batch=2))
     for n in (1, 2):
         s = run_learning(sc, tmp_path / str(n), workers=n, progress=False)
         assert s["status"] == "completed" and s["presentations"] == 6
@@ -89,7 +86,7 @@ def test_a_batch_gives_the_same_run_on_one_worker_or_two(scenario_file, tmp_path
     A, B = tmp_path / "1", tmp_path / "2"
     assert no_worker(json.loads((A / "summary.json").read_text())) == no_worker(json.loads((B / "summary.json").read_text()))
     ta, tb = lines(A / "trials.jsonl"), lines(B / "trials.jsonl")
-    assert len(ta) == len(tb) > 30 and {r["worker"] for r in tb} == {"worker/0", "worker/1"}
+    assert len(ta) == len(tb) == s["trials"] > 2 * s["seed_presentations"] and {r["worker"] for r in tb} == {"worker/0", "worker/1"}
     assert [no_worker(r) for r in ta] == [no_worker(r) for r in tb]
     assert (A / "store.json").read_bytes() == (B / "store.json").read_bytes()
 

@@ -18,17 +18,23 @@ from cosim.analysis import OUTCOME_KEYS
 from cosim.experiment import aggregate_stages, curve_band, make_plan, phase_scenario
 from cosim.scenario import load_scenario
 
-from .conftest import SCENARIOS, cosim
+from .conftest import SCENARIOS, cosim, short_learning
 
 SCENARIO = SCENARIOS / "reach_learning_2d.yaml"
-ARGS = [SCENARIO, "--runs", 2, "--presentations", 6, "--phase2-presentations", 6, "--workers", 1, "--no-progress"]
 RUNS = ("seed0", "seed1")
 
 
 @pytest.fixture(scope="module")
-def experiment(tmp_path_factory):
+def args(tmp_path_factory):
+    """The experiment's arguments, on the planar scenario at test size (conftest.short_learning)."""
+    path = short_learning(tmp_path_factory.mktemp("scenario"), name="reach_learning_2d.yaml")
+    return [path, "--runs", 2, "--presentations", 6, "--phase2-presentations", 6, "--workers", 1, "--no-progress"]
+
+
+@pytest.fixture(scope="module")
+def experiment(tmp_path_factory, args):
     out = tmp_path_factory.mktemp("experiment") / "exp"
-    code, stdout, stderr = cosim("experiment", *ARGS, "--out", out, "--parallel", 1, timeout=600)  # one run at a time
+    code, stdout, stderr = cosim("experiment", *args, "--out", out, "--parallel", 1, timeout=600)  # one run at a time
     assert code == 0, stderr
     return out, stdout, stderr
 
@@ -75,11 +81,11 @@ def test_experiment_writes_every_promised_file(experiment):
     assert "Phase 1" in report and "Phase 2" in report and "Kaiser" in report and report.count("| seed1 |") == 2
 
 
-def test_resume_of_a_finished_experiment_skips_every_run(experiment, tmp_path):
+def test_resume_of_a_finished_experiment_skips_every_run(experiment, args, tmp_path):
     out = tmp_path / "exp"
     shutil.copytree(experiment[0], out)
     before = {p: p.stat().st_mtime_ns for p in out.glob("phase*/*/*")}
-    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--parallel", 1, timeout=300)
+    code, _, stderr = cosim("experiment", *args, "--out", out, "--resume", "--parallel", 1, timeout=300)
     assert code == 0, stderr
     assert stderr.count("completed, skipped") == 4 and "cosim worker" not in stderr  # no pool was needed
     assert {p: p.stat().st_mtime_ns for p in out.glob("phase*/*/*")} == before
@@ -88,25 +94,25 @@ def test_resume_of_a_finished_experiment_skips_every_run(experiment, tmp_path):
     assert new == old  # skipped, not rerun: no pool, no file touched (no wall-clock bound: it flakes under load)
 
 
-def test_resume_with_other_options_is_refused(experiment, tmp_path):
+def test_resume_with_other_options_is_refused(experiment, args, tmp_path):
     out = tmp_path / "exp"
     shutil.copytree(experiment[0], out)
-    other = [SCENARIO, "--runs", 2, "--presentations", 6, "--phase2-presentations", 7, "--workers", 1]
+    other = [args[0], "--runs", 2, "--presentations", 6, "--phase2-presentations", 7, "--workers", 1]
     code, _, stderr = cosim("experiment", *other, "--out", out, "--resume")
     assert code == 2 and "plan.phase2_presentations" in stderr, stderr
 
 
-def test_resume_with_another_synergy_criterion_is_refused(experiment, tmp_path):
+def test_resume_with_another_synergy_criterion_is_refused(experiment, args, tmp_path):
     out = tmp_path / "exp"
     shutil.copytree(experiment[0], out)
-    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--criterion", "vaf")
+    code, _, stderr = cosim("experiment", *args, "--out", out, "--resume", "--criterion", "vaf")
     assert code == 2 and "plan.synergy_criterion" in stderr, stderr
 
 
-def test_resume_with_another_synergy_basis_is_refused(experiment, tmp_path):
+def test_resume_with_another_synergy_basis_is_refused(experiment, args, tmp_path):
     out = tmp_path / "exp"
     shutil.copytree(experiment[0], out)
-    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--basis", "store")
+    code, _, stderr = cosim("experiment", *args, "--out", out, "--resume", "--basis", "store")
     assert code == 2 and "plan.synergy_basis" in stderr, stderr
 
 
@@ -194,12 +200,12 @@ def _trials(path):
     return [{k: r.get(k) for k in keep} for r in map(json.loads, path.read_text().splitlines())]
 
 
-def test_killed_and_resumed_it_ends_where_the_uninterrupted_one_ends(experiment, tmp_path):
+def test_killed_and_resumed_it_ends_where_the_uninterrupted_one_ends(experiment, args, tmp_path):
     """Played 2 seeds at a time (the default: their trials interleave on the one worker, the synergy
     analysis of one overlaps the other's run), killed in both phase-1 runs and resumed, every run
     ends as the fixture's, played one after the other, uninterrupted."""
     out = tmp_path / "exp"
-    p = subprocess.Popen([sys.executable, "-m", "cosim", "experiment", *map(str, ARGS), "--out", str(out)],
+    p = subprocess.Popen([sys.executable, "-m", "cosim", "experiment", *map(str, args), "--out", str(out)],
                          stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                          start_new_session=True)
     trials = out / "phase1" / "seed0" / "trials.jsonl"
@@ -213,7 +219,7 @@ def test_killed_and_resumed_it_ends_where_the_uninterrupted_one_ends(experiment,
     p.wait()
     for run in RUNS:  # both under way when killed
         assert (out / "phase1" / run / "trials.jsonl").read_text() and not (out / "phase1" / run / "summary.json").exists()
-    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", timeout=600)
+    code, _, stderr = cosim("experiment", *args, "--out", out, "--resume", timeout=600)
     assert code == 0, stderr
     for phase in ("phase1", "phase2"):
         for run in RUNS:

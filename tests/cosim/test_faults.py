@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from cosim.scenario import load_scenario
-from tests.cosim.conftest import Child, wait_listening
+from tests.cosim.conftest import Child, short_learning, wait_listening
 
 
 def _children(pid: int) -> list[int]:
@@ -93,26 +93,23 @@ class LocalPool:
         return {**r, "worker": "local/bad" if runner is self.bad else "local/good"}
 
 
-def test_a_trial_whose_physics_blows_up_is_recorded_and_the_run_goes_on(scenario_file, tmp_path):
+def test_a_trial_whose_physics_blows_up_is_recorded_and_the_run_goes_on(tmp_path):
     from cosim.learner_proc import LearningRun
+    from cosim.learning_setup import LearningSetup
     from cosim.trial import TrialRunner
 
-    def short(**changes):
-        return load_scenario(scenario_file("reach_learning_2d", learning__presentations=2, duration=1.5,
-                                           learning__config={"trial_max_s": 1.5}, **changes))
-
-    sc = short()
-    bad = TrialRunner(short(name="bad.yaml", muscles__parameters={"gearbox": {"N": 53, "eta": 0.6},
-                                                                  "cable": {"k": 5000, "c": 20},
-                                                                  "motor": {"h_int": 0.003}}))
-    pool = LocalPool(TrialRunner(sc), bad, bad_trials=[3, 31])  # a seed trial and the first learning proposal
+    sc = load_scenario(short_learning(tmp_path, 2))
+    bad = TrialRunner(load_scenario(short_learning(tmp_path, 2, name="bad.yaml", muscles__parameters={
+        "gearbox": {"N": 53, "eta": 0.6}, "cable": {"k": 5000, "c": 20}, "motor": {"h_int": 0.003}})))
+    first = 2 * len(LearningSetup.from_scenario(sc).played_seeds())  # two trials a seed presentation
+    pool = LocalPool(TrialRunner(sc), bad, bad_trials=[3, first])  # a seed trial and the first learning proposal
     pool.lost, pool.reissued, pool.late = ["cosim/k/worker/9"], 4, 2  # an earlier run's, on a shared pool (cosim experiment)
     s = LearningRun(sc, tmp_path, pool, progress=False).run()
     assert s["status"] == "completed" and s["presentations"] == 2
     assert (s["workers_lost"], s["trials_reissued"], s["late_replies"]) == ([], 0, 0)  # this run's own share
     rows = [json.loads(x) for x in (tmp_path / "trials.jsonl").read_text().splitlines()]
     failed = [k for k, r in enumerate(rows) if r["failed"]]
-    assert failed == [3, 31] and s["failed_trials"] == 2 and s["trials"] == len(rows) == pool.count
+    assert failed == [3, first] and s["failed_trials"] == 2 and s["trials"] == len(rows) == pool.count
     for k in failed:
         r = rows[k]
         assert r["worker"] == "local/bad" and "fmi2DoStep" in r["reason"] and ".motor" in r["reason"], r
@@ -123,7 +120,7 @@ def test_a_trial_whose_physics_blows_up_is_recorded_and_the_run_goes_on(scenario
     assert json.loads((tmp_path / "store.json").read_text())  # the store is written and valid JSON
 
 
-def test_a_runner_rebuilt_after_a_failed_trial_runs_like_a_fresh_one(scenario_file):
+def test_a_runner_rebuilt_after_a_failed_trial_runs_like_a_fresh_one(tmp_path):
     """A trial that fails half way (an FMU error status at step 200, the arm in motion) is
     recorded as failed and the runner is rebuilt: its next trial is a fresh runner's, bit for bit
     (nothing of the failed trial's state is left in the body or the FMUs)."""
@@ -132,8 +129,7 @@ def test_a_runner_rebuilt_after_a_failed_trial_runs_like_a_fresh_one(scenario_fi
     from cosim.trial import TrialRunner
     from learner.loop import Learner
 
-    sc = load_scenario(scenario_file("reach_learning_2d", learning__presentations=2, duration=1.5,
-                                     learning__config={"trial_max_s": 1.5}))
+    sc = load_scenario(short_learning(tmp_path, 2))
     runner, fresh = TrialRunner(sc), TrialRunner(sc)
     action, _ = Learner(sc.learning.config, len(runner.muscles), 0, motor_names=runner.muscles).propose([0.4, 0.0, 1.0])
     target = target_zone(sc)[0]
@@ -154,13 +150,12 @@ def test_a_runner_rebuilt_after_a_failed_trial_runs_like_a_fresh_one(scenario_fi
     assert again == first
 
 
-def test_workers_exit_by_themselves_when_the_learner_is_killed(scenario_file, tmp_path, endpoint):
+def test_workers_exit_by_themselves_when_the_learner_is_killed(tmp_path, endpoint):
     """SIGKILL the learner mid-run: each worker notices the silence and exits (code 1, one line saying
     the master went silent) by its --timeout (8 s), not the default (60 s): a generous deadline
     of 8 + 30 s tells the two apart on a loaded machine. The workers start once the learner
     listens, so their silence before its first hello is short whatever the load."""
-    path = scenario_file("reach_learning_2d", learning__presentations=200, duration=1.5,
-                         learning__config={"trial_max_s": 1.5})
+    path = short_learning(tmp_path, 200)
     key = "faults-learner-killed"
     py = [sys.executable, "-m", "cosim"]
     learner = subprocess.Popen(py + ["learner", str(path), "--out", str(tmp_path), "--listen", endpoint, "--key", key,
@@ -198,15 +193,13 @@ def test_workers_exit_by_themselves_when_the_learner_is_killed(scenario_file, tm
 
 
 @pytest.mark.parametrize("every_s", [0.0, 1e9])
-def test_checkpoints_are_rate_limited_and_the_last_presentation_is_always_checkpointed(scenario_file, tmp_path,
-                                                                                        monkeypatch, every_s):
+def test_checkpoints_are_rate_limited_and_the_last_presentation_is_always_checkpointed(tmp_path, monkeypatch, every_s):
     """Every presentation checkpointed at CHECKPOINT_EVERY_S 0; only the first and the last when it
     is never due; either way the last checkpoint is the run's end."""
     from cosim import learner_proc
     from cosim.trial import TrialRunner
 
-    sc = load_scenario(scenario_file("reach_learning_2d", learning__presentations=3, duration=1.5,
-                                     learning__config={"trial_max_s": 1.5}))
+    sc = load_scenario(short_learning(tmp_path, 3))
     writes = []
     real = learner_proc.atomic_write_text
     monkeypatch.setattr(learner_proc, "atomic_write_text", lambda path, text: (writes.append(text), real(path, text)))

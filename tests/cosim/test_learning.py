@@ -12,15 +12,9 @@ import pytest
 
 from cosim.launch import run_learning
 from cosim.scenario import load_scenario
-from tests.cosim.conftest import ROOT, SCENARIOS
+from tests.cosim.conftest import ROOT, SCENARIOS, short_learning
 
 PHYSICS = ("dartpy", "pymunk", "fmus", "fmpy")
-
-
-def short(scenario_file, presentations=12, **changes):  # noqa: D103
-    """The 2D learning scenario, shortened (trials of 1.5 s)."""
-    changes.setdefault("learning__config", {"trial_max_s": 1.5})
-    return scenario_file("reach_learning_2d", learning__presentations=presentations, duration=1.5, **changes)
 
 
 def test_learner_process_never_imports_the_physics():
@@ -33,11 +27,11 @@ def test_learner_process_never_imports_the_physics():
     assert out.stdout.strip() == "[]"
 
 
-def test_trial_is_deterministic_and_failures_are_reported(scenario_file):
+def test_trial_is_deterministic_and_failures_are_reported(tmp_path):
     from cosim.trial import TrialRunner
     from learner.loop import Learner
 
-    sc = load_scenario(short(scenario_file))
+    sc = load_scenario(short_learning(tmp_path))
     runner = TrialRunner(sc)
     names = runner.muscles
     lrn = Learner(sc.learning.config, len(names), 0, motor_names=names)
@@ -47,7 +41,7 @@ def test_trial_is_deterministic_and_failures_are_reported(scenario_file):
     target = target_zone(sc)[0]
     a, b = runner.run(target, action), runner.run(target, action)
     assert not a["failed"] and a["distances"] == b["distances"] and a["hand_positions"] == b["hand_positions"]
-    bad = TrialRunner(load_scenario(short(scenario_file, muscles__parameters={"motor": {"h_int": 0.003}})))
+    bad = TrialRunner(load_scenario(short_learning(tmp_path, muscles__parameters={"motor": {"h_int": 0.003}})))
     r = bad.run(target, action)
     assert r["failed"] and ".motor" in r["reason"] and "fmi2DoStep" in r["reason"]
     assert runner.run(target, action)["distances"] == a["distances"]
@@ -111,12 +105,12 @@ def _wait_checkpoint(out, done, timeout=120, worker=None):
 
 
 @pytest.mark.parametrize("window", [1, 3])
-def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path, window, endpoint):
+def test_sigkilled_learner_resumes_to_the_same_store(tmp_path, window, endpoint):
     """Killed mid-run and resumed, the run reaches the store of an uninterrupted one; with
     learning.batch 3 the checkpoint holds presentations under way, which resume restarts. How
     many are under way when the kill lands depends on how far the run got by then (two until
     the last ones are planned): that is computed, not assumed."""
-    path = short(scenario_file, presentations=12, learning__batch=window)
+    path = short_learning(tmp_path, 12, learning__batch=window)
     full = tmp_path / "full"
     s = run_learning(load_scenario(path), full, workers=1, progress=False)
     goal = s["seed_presentations"] + s["presentations"]
@@ -125,7 +119,7 @@ def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path, wi
     w, lp = _worker(path, ep, key, 0), None
     try:
         lp = _learner(path, out, ep, key)
-        _wait_checkpoint(out, 34)  # in the middle: 30 seed presentations, then learning
+        _wait_checkpoint(out, s["seed_presentations"] + 4)  # in the middle: the seed presentations, then learning
         lp.send_signal(signal.SIGKILL)
         lp.wait()
         killed_at = json.loads((out / "checkpoint.json").read_text())
@@ -144,12 +138,12 @@ def test_sigkilled_learner_resumes_to_the_same_store(scenario_file, tmp_path, wi
     assert (full / "trials.jsonl").read_text().count("\n") == (out / "trials.jsonl").read_text().count("\n")
 
 
-def test_a_killed_worker_has_its_trial_reissued(scenario_file, tmp_path, endpoint):
+def test_a_killed_worker_has_its_trial_reissued(tmp_path, endpoint):
     """Two workers, both waited for (so both are in use: four presentations under way); once
     worker 0 has served trials it is SIGKILLed. Its trial in flight (or the next one it is
     given) goes to worker 1, worker 0 is lost once and never asked again, and the run completes
     with every trial answered."""
-    path = short(scenario_file, presentations=6)
+    path = short_learning(tmp_path, 6)
     key = f"kill-worker-{uuid.uuid4().hex[:8]}"
     workers = [_worker(path, endpoint, key, i) for i in range(2)]
     lp = None
