@@ -91,8 +91,8 @@ def test_run_synergies_with_seeds_also_expresses_them(tmp_path):
                         "designed", f"s{i}") for i, w in enumerate(other)]
     run = make_run(tmp_path / "run", lambda i: 0.5, n=10, store=store)
     k = 3
-    plain = run_synergies(run, "nmf", tmp_path / "plain", n_iter=20, k=k + 3)
-    both = run_synergies(run, "nmf", tmp_path / "both", n_iter=20, k=k + 3, seeds=seeds)
+    plain = run_synergies(run, "nmf", tmp_path / "plain", n_iter=20, k=k + 3, k_max_curve=k + 3)  # k given: the curve
+    both = run_synergies(run, "nmf", tmp_path / "both", n_iter=20, k=k + 3, k_max_curve=k + 3, seeds=seeds)  # is not the point
     assert both["n_patterns"] == plain["n_patterns"] + 2 * len(seeds)
     from learner.synergies import SynergyBasis
 
@@ -147,7 +147,7 @@ def test_compare_runs(tmp_path):
 
 
 def test_cli_synergies_compare_and_exit_2(tmp_path):
-    _, store = synergy_store(n_sars=60)
+    _, store = synergy_store(n=12, n_sars=60)  # 12 motors: the CLI's fits of every k up to n stay short
     a = make_run(tmp_path / "a", lambda i: min(0.6, i / 500), seed=1, store=store)
     b = make_run(tmp_path / "b", lambda i: min(0.8, i / 250), seed=2)
     code, out, err = cosim("synergies", a, "--method", "fa", "--out", tmp_path / "syn")
