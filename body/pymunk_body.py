@@ -198,7 +198,8 @@ class PymunkBody(Body):
             tq[i] = b.torque + -torque[i][1]
         for child, par, damping in self._dampers:
             t = -damping * (bodies[child].angular_velocity - bodies[par].angular_velocity)
-            tq[child] += t
+            if child in tq:  # a static or kinematic bone takes no torque
+                tq[child] += t
             if par in tq:
                 tq[par] -= t
         for i, t in tq.items():

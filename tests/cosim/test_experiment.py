@@ -143,18 +143,18 @@ def test_resume_reuses_only_synergies_made_with_the_same_options(experiment, tmp
     assert not _analysed_so(given, "nmf", "kaiser", "store+seeds")
 
 
-def test_resume_with_another_k_is_refused_and_a_k_beyond_the_muscles_is_bad_input(experiment, tmp_path):
+def test_resume_with_another_k_is_refused_and_a_k_beyond_the_muscles_is_bad_input(experiment, args, tmp_path):
     out = tmp_path / "exp"
     shutil.copytree(experiment[0], out)
-    code, _, stderr = cosim("experiment", *ARGS, "--out", out, "--resume", "--k", 3)
+    code, _, stderr = cosim("experiment", *args, "--out", out, "--resume", "--k", 3)
     assert code == 2 and "plan.synergy_k" in stderr, stderr
     fresh = tmp_path / "fresh"
-    code, _, stderr = cosim("experiment", *ARGS, "--out", fresh, "--k", 99)
+    code, _, stderr = cosim("experiment", *args, "--out", fresh, "--k", 99)
     assert code == 2 and len(stderr.strip().splitlines()) == 1 and "--k" in stderr and "reach_learning_2d.yaml" in stderr, stderr
     assert not fresh.exists()  # refused before anything is written
 
 
-def test_the_k_given_is_every_phase1_runs_basis(experiment, tmp_path, monkeypatch):
+def test_the_k_given_is_every_phase1_runs_basis(experiment, args, tmp_path, monkeypatch):
     """--k reaches the analysis: the phase-1 runs of a copied folder (no experiment.json) are
     factored anew into k synergies (stopped before phase 2 plays)."""
     import cosim.analysis
@@ -173,7 +173,7 @@ def test_the_k_given_is_every_phase1_runs_basis(experiment, tmp_path, monkeypatc
 
     monkeypatch.setattr(cosim.analysis, "run_synergies", analysed)
     with pytest.raises(Stop):
-        run_experiment(load_scenario(SCENARIO), out, 2, workers=1, resume=True, presentations=6, phase2_presentations=6,
+        run_experiment(load_scenario(args[0]), out, 2, workers=1, resume=True, presentations=6, phase2_presentations=6,
                        k=2, progress=False, parallel=1, log=lambda s: None)
     assert len(made) == 1 and made[0]["k"] == 2 and made[0]["k_given"]
     d = json.loads((out / "phase1" / RUNS[0] / "synergies.json").read_text())
