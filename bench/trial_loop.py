@@ -4,9 +4,8 @@ The scenario's seed actions in turn, at targets drawn as a learning run draws th
 after one warm-up trial. Prints ms per trial, µs per physics step and a digest of the results
 (sha256 of their JSON, wall times left out): two checkouts that give the same digest ran the very
 same trials, so a speed change that must not change the physics can be checked and timed at once,
-e.g. with `farm-bench --vs 'env PYTHONPATH=OLD python bench/trial_loop.py' -- python
-bench/trial_loop.py`. `--json FILE` writes trials, steps, wall_s, ms_per_trial, us_per_step,
-contacts and digest.
+e.g. by running it in both checkouts in turn, several times each, under `/usr/bin/time -v`.
+`--json FILE` writes trials, steps, wall_s, ms_per_trial, us_per_step, contacts and digest.
 """
 
 from __future__ import annotations
