@@ -142,8 +142,9 @@ def test_a_killed_worker_has_its_trial_reissued(tmp_path, endpoint):
     """Two workers, both waited for (so both are in use: four presentations under way); once
     worker 0 has served trials it is SIGKILLed. Its trial in flight (or the next one it is
     given) goes to worker 1, worker 0 is lost once and never asked again, and the run completes
-    with every trial answered."""
-    path = short_learning(tmp_path, 6)
+    with every trial answered. 24 presentations after the 12 seed ones (the 36 this test always
+    played): with fewer, on an idle machine, the run can end before worker 0 is found lost."""
+    path = short_learning(tmp_path, 24)
     key = f"kill-worker-{uuid.uuid4().hex[:8]}"
     workers = [_worker(path, endpoint, key, i) for i in range(2)]
     lp = None
@@ -155,7 +156,7 @@ def test_a_killed_worker_has_its_trial_reissued(tmp_path, endpoint):
     finally:
         _stop(*workers, lp)
     s = json.loads((tmp_path / "summary.json").read_text())
-    assert s["status"] == "completed" and s["presentations"] == 6
+    assert s["status"] == "completed" and s["presentations"] == 24
     assert s["workers_lost"] == [f"cosim/{key}/worker/0"] and s["trials_reissued"] >= 1, s
     rows = [json.loads(x) for x in (tmp_path / "trials.jsonl").read_text().splitlines()]
     assert s["trials"] == len(rows) and s["failed_trials"] == 0
