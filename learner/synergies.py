@@ -184,13 +184,16 @@ def parallel_analysis(X: np.ndarray, n_iter: int = 200, percentile: float = 95.0
 
 
 def replay_criterion(X: np.ndarray, groups: dict[str, np.ndarray], threshold: float = REPLAY_VAF,
-                     seed: int = 0) -> dict[str, Any]:
+                     seed: int = 0, fits: dict[int, tuple[np.ndarray, np.ndarray]] | None = None) -> dict[str, Any]:
     """The smallest k whose NMF basis, driven as phase 2 drives it (`SynergyBasis`: bounded
     activations, clipped weights), replays every group of rows of X (the store's patterns, the
-    seeds') at VAF >= threshold; the number of motors if none does (`reached` False)."""
+    seeds') at VAF >= threshold; the number of motors if none does (`reached` False). `fits`, if
+    given, receives each k's `fit_nmf` (the final basis of an analysis is one of them)."""
     X = np.asarray(X, dtype=float)
+    fits = {} if fits is None else fits
     for k in range(1, X.shape[1] + 1):
-        basis = SynergyBasis(normalise_rows(fit_nmf(X, k, seed)[0]))
+        fits[k] = fit_nmf(X, k, seed)
+        basis = SynergyBasis(normalise_rows(fits[k][0]))
         vaf = {name: basis.vaf(X[rows]) for name, rows in groups.items()}
         if min(vaf.values()) >= threshold:
             break
@@ -483,9 +486,10 @@ def analyse_patterns(
         raise ValueError(f"{len(muscles)} muscle names for {n} motors")
     k_max = min(k_max_curve or n, n)
     ncurve = {"name": "nmf_vaf", "k": list(range(1, k_max + 1)), "value": nmf_curve(X, k_max, seed)}
+    fits: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # NMF fits by k, the replay criterion's: not fitted twice
     criteria = {"kaiser": kaiser(X), "parallel": parallel_analysis(X, n_iter=n_iter, percentile=percentile, seed=seed),
                 "vaf": vaf_criterion(ncurve["value"], vaf_threshold, vaf_gain),
-                "replay": replay_criterion(X, pattern_groups(index, X.shape[0]), seed=seed)}
+                "replay": replay_criterion(X, pattern_groups(index, X.shape[0]), seed=seed, fits=fits)}
     # fa counts factors, its basis adds the mean pattern as a row
     k_used = int(k) if k is not None else max(1, criteria[criterion]["k"]) + (1 if method == "fa" else 0)
     crit = dict(criteria[criterion], criterion=criterion, k_given=k is not None)
@@ -495,7 +499,7 @@ def analyse_patterns(
         kc = min(k_max_curve or n_var, n_var)
         curve = {"name": "fa_common_variance_share", "k": list(range(1, kc + 1)), "value": fa_curve(X, k_max_curve, seed) if n_var else []}
     else:
-        S, share = fit_nmf(X, k_used, seed)
+        S, share = fits[k_used] if k_used in fits else fit_nmf(X, k_used, seed)
         curve = ncurve
     crit["k_used"] = int(S.shape[0])
     S = normalise_rows(S)
