@@ -267,25 +267,29 @@ def synergies(run_dir, method, criterion, out, k, seed) -> None:
 @click.option("--k", "k", type=click.IntRange(min=1), default=None,
               help="Synergies in every phase-1 run's basis (overrides the criterion); the number of motors makes it "
                    "full rank, the null for phase 2's 'faster and better'.")
+@click.option("--null", is_flag=True,
+              help="Also play each seed's phase 2 over a full-rank basis (as many synergies as muscles: no reduction), "
+                   "the control for phase 2's 'faster and better', in DIR/null/ (one more run per seed; with --resume "
+                   "it is added to a finished experiment).")
 @click.option("--parallel", type=click.IntRange(min=1), default=None,
               help="Seeds played at once (default 2) on the shared workers (each its phase 1, synergies, phase 2): one run's "
               "pauses are filled by the other's trials. The runs' results do not depend on it.")
 @click.option("--no-progress", is_flag=True, help="No progress bar.")
 def experiment(scenario, out, runs, seed, workers, resume, presentations, phase2_presentations, listen, key,
-               criterion, basis, k, parallel, no_progress) -> None:
+               criterion, basis, k, null, parallel, no_progress) -> None:
     """The paper's protocol: RUNS phase-1 runs of a learning SCENARIO on seeds S.., the synergies of each, RUNS
     phase-2 runs over them; figure 8 of each phase (mean ± s.d.), learning curves, experiment.json, report.md."""
-    from cosim.experiment import CRITERION, PARALLEL, run_experiment
+    from cosim.experiment import CRITERION, PARALLEL, phases, run_experiment
 
     sc = _scenario(scenario, None)  # checked whole (the workers' view); the runs need its schema only
     sc.learning_spec("for an experiment")
     r = run_experiment(_scenario(scenario, None, physics=False), Path(out), runs, seed=seed, workers=workers,
                        resume=resume, presentations=presentations, phase2_presentations=phase2_presentations,
-                       criterion=criterion or CRITERION, basis=basis, k=k, listen=listen, run_key=key, progress=not no_progress,
+                       criterion=criterion or CRITERION, basis=basis, k=k, null=null, listen=listen, run_key=key, progress=not no_progress,
                        parallel=parallel or PARALLEL, log=_log_beside_bars(not no_progress))
-    f1, f2 = r["phase1"]["figure8"][-1]["strike_touch"], r["phase2"]["figure8"][-1]["strike_touch"]
-    click.echo(f"{sc.name}: {runs} + {runs} runs; last stage strike+touch phase 1 {f1['mean']:.0%} ± {f1['sd']:.0%}, "
-               f"phase 2 {f2['mean']:.0%} ± {f2['sd']:.0%} -> {Path(out) / 'report.md'}")
+    last = {ph: r[ph]["figure8"][-1]["strike_touch"] for ph in phases(r["plan"])}
+    rates = ", ".join(f"{ph} {f['mean']:.0%} ± {f['sd']:.0%}" for ph, f in last.items())
+    click.echo(f"{sc.name}: {len(last)} × {runs} runs; last stage strike+touch {rates} -> {Path(out) / 'report.md'}")
 
 
 @cli.command()

@@ -12,6 +12,8 @@ run's stored co-activations into synergies, ran it four times more over those sy
                             over it; `cosim experiment --help`)
     DIR/phase2/seed<S+i>/   the same scenario and seed with `learning.synergies` set to
                             phase1/seed<S+i>/synergies.json (built in memory, no YAML written)
+    DIR/null/seed<S+i>/     with `null`: phase 2 again over a full-rank basis of the same patterns
+                            (phase1/seed<S+i>/full_rank/synergies.json, k = the body's muscles)
     DIR/figure8_phase1.png, figure8_phase2.png   the five outcomes at six stages, mean ± s.d.
     DIR/learning_curves.png  strike+touch and reward (moving means) of both phases, mean ± s.d.
     DIR/experiment.json     the plan, each run's figures, the aggregates, the synergy table
@@ -44,6 +46,13 @@ experiment being resumed (experiment.json's `plan`).
 of motors (36 on the torso) the basis is full rank: phase 2 is then phase 1 in other coordinates,
 the null against which "faster and better" is a claim about the synergies. On the torso it is
 not: over a full-rank basis phase 2 reaches phase 1's final in 3 runs of 4 too (bench/README.md).
+
+`null`: each seed's phase 2 is played a second time, over a full-rank basis (NMF of the same
+patterns into as many synergies as muscles: phase 1 in other coordinates, which reduces nothing),
+and report.md sets its figures beside phase 2's. It is the control a claim that the synergies
+make phase 2 faster and better needs: on the torso that null reaches phase 1's final in 3 runs
+of 4 as well (bench/README.md). It adds one run per seed and changes no other run, so
+`--resume --null` adds it to a finished experiment; a resume keeps it once it is there.
 
 `basis`: "store" factors each phase-1 run's final store, as the paper did; "store+seeds" (the
 default) adds the co-activations of the seeds the run started from, so the basis can also express
@@ -78,6 +87,8 @@ BASES = ("store", "store+seeds")  # what phase 1's synergies are factored from (
 BASIS = "store+seeds"  # torso, 4 runs: meets "faster and better" where "store" misses (module docstring)
 LEGACY_BASIS = "store"  # what a plan written before the option existed used
 PHASES = ("phase1", "phase2")
+NULL = "null"  # phase 2 over a full-rank basis (module docstring)
+FULL_RANK = "full_rank"  # the folder of the null's basis, in its phase-1 run's
 PARALLEL = 2  # seeds' lanes played at once on the pool (module docstring)
 STAGES = 6
 
@@ -85,7 +96,8 @@ STAGES = 6
 # --- the plan -----------------------------------------------------------------------------------
 def make_plan(scenario, runs: int, seed: int | None = None, presentations: int | None = None,
               phase2_presentations: int | None = None, workers: int | None = None, method: str = "nmf",
-              criterion: str = CRITERION, basis: str = BASIS, parallel: int = PARALLEL, k: int | None = None) -> dict:
+              criterion: str = CRITERION, basis: str = BASIS, parallel: int = PARALLEL, k: int | None = None,
+              null: bool = False) -> dict:
     """What the experiment is (what a resume must agree with) and how it is served (workers,
     runs at once: a resume may change them)."""
     spec = scenario.learning
@@ -97,7 +109,7 @@ def make_plan(scenario, runs: int, seed: int | None = None, presentations: int |
             "phase2_presentations": int(phase2_presentations or p1), "synergy_method": method,
             "synergy_criterion": criterion, "synergy_basis": basis, "synergy_k": None if k is None else int(k),
             "batch": spec.batch or (1 if n_workers == 1 else 2 * n_workers), "workers": n_workers,
-            "parallel": int(parallel)}
+            "parallel": int(parallel), "null": bool(null)}
 
 
 def run_name(seed: int) -> str:
@@ -126,6 +138,7 @@ def _check_plan(out: Path, plan: dict) -> None:
         if old.get(key, LEGACY_BASIS if key == "synergy_basis" else None) != plan[key]:
             raise InputError(path, f"plan.{key}", f"{old.get(key)!r} to resume with the same options (given "
                              f"{plan[key]!r}); start anew without --resume or in another folder")
+    plan["null"] = bool(plan.get("null")) or bool(old.get("null"))  # added by a resume, kept by the next
 
 
 def _analysed_so(path: Path, method: str, criterion: str, basis: str, k: int | None = None) -> bool:
@@ -205,26 +218,24 @@ class WorkerPool:
 def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | None = None,
                    workers: int | None = None, resume: bool = False, presentations: int | None = None,
                    phase2_presentations: int | None = None, method: str = "nmf", criterion: str = CRITERION,
-                   basis: str = BASIS, k: int | None = None, listen: str | None = None,
+                   basis: str = BASIS, k: int | None = None, null: bool = False, listen: str | None = None,
                    run_key: str | None = None, progress: bool = True, parallel: int = PARALLEL,
                    log: Callable[[str], None] = print) -> dict:
     """The whole protocol (module docstring); returns experiment.json's content."""
     from cosim.analysis import run_synergies, synergies_line
     from cosim.learner_proc import LearningRun
+    from cosim.learning_setup import muscle_names
 
     scenario.learning_spec("for an experiment")
     if basis not in BASES:
         raise ValueError(f"basis must be one of {BASES}, got {basis!r}")
-    if k is not None:
-        from cosim.learning_setup import muscle_names
-
-        n = len(muscle_names(scenario))
-        if not 1 <= k <= n:
-            raise InputError(scenario.source, "--k", f"1 to {n} synergies (the body's muscles), got {k}")
+    n_muscles = len(muscle_names(scenario))
+    if k is not None and not 1 <= k <= n_muscles:
+        raise InputError(scenario.source, "--k", f"1 to {n_muscles} synergies (the body's muscles), got {k}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     plan = make_plan(scenario, runs, seed, presentations, phase2_presentations, workers, method, criterion, basis,
-                     parallel, k)
+                     parallel, k, null)
     if resume:
         _check_plan(out, plan)
     atomic_write_json(out / "experiment.json", {"format": FORMAT, "version": VERSION, "status": "running", "plan": plan},
@@ -254,9 +265,10 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
             raise
         run.end()
 
-    def analyse(run_dir: Path, sc) -> None:
-        if resume and (run_dir / "synergies.rrd").is_file() and _analysed_so(run_dir / "synergies.json", method,
-                                                                           criterion, basis, k):
+    def analyse(run_dir: Path, sc, to: Path, k: int | None) -> None:
+        """run_dir's synergies into `to` (its own folder, or the null's full-rank basis)."""
+        if resume and (to / "synergies.rrd").is_file() and _analysed_so(to / "synergies.json", method, criterion,
+                                                                      basis, k):
             return  # written last: the analysis is whole (and seeded: the same again)
         seeds = None
         if basis == "store+seeds":
@@ -264,21 +276,29 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
 
             seeds = LearningSetup.from_scenario(sc).played_seeds()
         with served.kept_alive() if served is not None else contextlib.nullcontext():
-            r = run_synergies(run_dir, method, criterion=criterion, seeds=seeds, k=k)
-        log(f"experiment: {run_dir.name}: {synergies_line(r)}")
+            r = run_synergies(run_dir, method, to, criterion=criterion, seeds=seeds, k=k)
+        log(f"experiment: {run_dir.name}{'' if to == run_dir else f' ({to.name})'}: {synergies_line(r)}")
 
-    def lane(i: int, s: int, position: int):
-        """Seed s's phase 1, its synergies (in a thread, while the other lanes' trials run), its phase 2."""
-        d1, sc1 = out / "phase1" / run_name(s), phase_scenario(scenario, s, plan["presentations"])
-        yield from play(sc1, d1, f"phase 1, run {i + 1}/{runs}, seed {s}", position)
+    def analysed(*a):
+        """`analyse` in a thread, while the other lanes' trials run (None until it is done)."""
         with ThreadPoolExecutor(max_workers=1, thread_name_prefix="synergies") as ex:
-            job = ex.submit(analyse, d1, sc1)
+            job = ex.submit(analyse, *a)
             while not job.done():
                 yield None
             job.result()
+
+    def lane(i: int, s: int, position: int):
+        """Seed s's phase 1, its synergies, its phase 2 (and the null's basis and run)."""
+        d1, sc1 = out / "phase1" / run_name(s), phase_scenario(scenario, s, plan["presentations"])
+        yield from play(sc1, d1, f"phase 1, run {i + 1}/{runs}, seed {s}", position)
+        yield from analysed(d1, sc1, d1, k)
         syn = d1 / "synergies.json"
         yield from play(phase_scenario(scenario, s, plan["phase2_presentations"], syn), out / "phase2" / run_name(s),
                         f"phase 2, run {i + 1}/{runs}, seed {s}", position)
+        if plan["null"]:
+            yield from analysed(d1, sc1, d1 / FULL_RANK, n_muscles)
+            yield from play(phase_scenario(scenario, s, plan["phase2_presentations"], d1 / FULL_RANK / "synergies.json"),
+                            out / NULL / run_name(s), f"null (phase 2, full rank), run {i + 1}/{runs}, seed {s}", position)
 
     waiting = [(i, s) for i, s in enumerate(plan["seeds"])]
     lanes: dict[int, Any] = {}  # tqdm position -> its lane
@@ -358,7 +378,7 @@ def summarise(out: Path, plan: dict) -> dict:
     res: dict[str, Any] = {"format": FORMAT, "version": VERSION, "status": "completed", "plan": plan,
                            "curve_window": window}
     curves = {}
-    for phase in PHASES:
+    for phase in phases(plan):
         rows, stage_lists, cs = [], [], []
         for s in plan["seeds"]:
             d = out / phase / run_name(s)
@@ -377,16 +397,22 @@ def summarise(out: Path, plan: dict) -> dict:
     # the runs' own wall times, each summed over its resumes: with one run at a time the experiment's
     # cost however often it was killed and resumed (the synergy analyses excepted); with `parallel`
     # runs at once, up to that many times the cost
-    res["runs_wall_time_s"] = float(sum(r["wall_time_s"] or 0.0 for ph in PHASES for r in res[ph]["runs"]))
-    # phase 2 against phase 1, run by run: presentations to reach phase 1's final strike+touch rate
-    reach = []
-    for s, c1, c2 in zip(plan["seeds"], curves["phase1"], curves["phase2"]):
-        rate = _last(c1["contact_ma"])
-        n2 = presentations_to_reach(c2, rate) if rate is not None else None
-        reach.append({"run": run_name(s), "phase1_final_rate": rate, "phase2_presentations_to_reach": n2,
-                      "phase1_presentations": plan["presentations"]})
-    res["phase2_reaches_phase1"] = reach
+    res["runs_wall_time_s"] = float(sum(r["wall_time_s"] or 0.0 for ph in phases(plan) for r in res[ph]["runs"]))
+    # phase 2 (and the null) against phase 1, run by run: presentations to reach phase 1's final strike+touch rate
+    for phase in phases(plan)[1:]:
+        reach = []
+        for s, c1, c2 in zip(plan["seeds"], curves["phase1"], curves[phase]):
+            rate = _last(c1["contact_ma"])
+            n2 = presentations_to_reach(c2, rate) if rate is not None else None
+            reach.append({"run": run_name(s), "phase1_final_rate": rate, f"{phase}_presentations_to_reach": n2,
+                          "phase1_presentations": plan["presentations"]})
+        res[f"{phase}_reaches_phase1"] = reach
     return res
+
+
+def phases(plan: dict) -> tuple[str, ...]:
+    """The arms the plan plays: phase 1, phase 2, and the null if asked for."""
+    return PHASES + ((NULL,) if plan.get("null") else ())
 
 
 def _last(x: np.ndarray) -> float | None:
@@ -406,10 +432,13 @@ def synergy_table(out: Path, plan: dict) -> list[dict[str, Any]]:
 
 
 # --- outputs ------------------------------------------------------------------------------------
+LABELS = {"phase1": "phase 1 (muscles)", "phase2": "phase 2 (synergies)", NULL: "the null (phase 2, full rank)"}
+
+
 def write_outputs(out: Path, res: dict) -> None:
-    for phase, label in zip(PHASES, ("phase 1 (muscles)", "phase 2 (synergies)")):
+    for phase in phases(res["plan"]):
         plot_figure8(res[phase]["figure8"], out / f"figure8_{phase}.png",
-                     f"{res['plan']['scenario']}, {label}: mean ± s.d. of {res['plan']['runs']} runs")
+                     f"{res['plan']['scenario']}, {LABELS[phase]}: mean ± s.d. of {res['plan']['runs']} runs")
     plot_learning_curves(res, out / "learning_curves.png")
     atomic_write_text(out / "report.md", report_md(res))
     atomic_write_json(out / "experiment.json", res, end="\n", indent=1)
@@ -441,13 +470,13 @@ def plot_learning_curves(res: dict, path: Path) -> None:
 
     fig = Figure(figsize=(10, 3.8))
     axes = fig.subplots(1, 2)
-    for phase, color in zip(PHASES, ("C0", "C1")):
+    for phase, color in zip(phases(res["plan"]), ("C0", "C1", "C2")):
         band = res[phase]["learning_curve"]
         x = np.array(band["presentation"])
         for ax, key in zip(axes, ("contact_ma", "reward_ma")):
             m = np.array([np.nan if v is None else v for v in band[key]["mean"]])
             sd = np.array([np.nan if v is None else v for v in band[key]["sd"]])
-            ax.plot(x, m, color=color, label=f"{phase} (mean of {band['runs']})")
+            ax.plot(x, m, color=color, label=f"{LABELS[phase]} (mean of {band['runs']})")
             ax.fill_between(x, m - sd, m + sd, color=color, alpha=0.25, lw=0)
     w = res["curve_window"]
     axes[0].set(xlabel="learning presentation", ylabel=f"strike + touch, moving mean of {w}", ylim=(0, 1))
@@ -470,7 +499,9 @@ def report_md(res: dict) -> str:
              f"{p['synergy_method'].upper()} synergies ({picked}); {p['batch']} presentation(s) under way, {p['workers']} local "
              f"worker(s). Mean ± s.d. (sample, across runs) of the share of trials (%), first trials of the learning "
              f"presentations in {STAGES} equal stages.", ""]
-    for phase, label in zip(PHASES, ("Phase 1 (muscles)", "Phase 2 (synergies)")):
+    arms = phases(p)
+    for phase in arms:
+        label = LABELS[phase][0].upper() + LABELS[phase][1:]
         lines += [f"## {label}: figure 8 (`figure8_{phase}.png`)", "",
                   "| stage | " + " | ".join(o.replace("_", " ") for o in OUTCOME_KEYS) + " | strike+touch |",
                   "|---" * (len(OUTCOME_KEYS) + 2) + "|"]
@@ -485,12 +516,20 @@ def report_md(res: dict) -> str:
         lines.append(f"| {r['run']} | {r['method']} | {r['k']} | {r['k_by']['vaf']} | {r['k_by']['kaiser']} | "
                      f"{r['k_by']['parallel']} | {r['k_by'].get('replay', '-')} | {r['vaf']:.3f} | {vc} |")
     lines += ["", f"## Phase 2 against phase 1 (`learning_curves.png`, moving mean of {res['curve_window']})", "",
-              "| run | phase 1 final strike+touch | phase 2 presentations to reach it |", "|---|---|---|"]
-    for r in res["phase2_reaches_phase1"]:
+              "| run | phase 1 final strike+touch | " + " | ".join(f"{LABELS[a]}: presentations to reach it" for a in arms[1:])
+              + " |", "|---" * (1 + len(arms)) + "|"]
+    for i, r in enumerate(res["phase2_reaches_phase1"]):
         rate = "-" if r["phase1_final_rate"] is None else f"{100 * r['phase1_final_rate']:.1f} %"
-        n2 = "never" if r["phase2_presentations_to_reach"] is None else f"{r['phase2_presentations_to_reach']} of {p['phase2_presentations']}"
-        lines.append(f"| {r['run']} | {rate} | {n2} |")
-    lines += ["", f"Runs: `phase1/<run>/`, `phase2/<run>/` (each an ordinary learning run); all figures in "
+        cells = []
+        for a in arms[1:]:
+            n2 = res[f"{a}_reaches_phase1"][i][f"{a}_presentations_to_reach"]
+            cells.append("never" if n2 is None else f"{n2} of {p['phase2_presentations']}")
+        lines.append(f"| {r['run']} | {rate} | " + " | ".join(cells) + " |")
+    if p.get("null"):
+        lines += ["", "The null plays phase 2 over a full-rank basis (as many synergies as muscles: phase 1 in other "
+                  "coordinates, no reduction). Where it is as fast and as good as phase 2, the synergies are not what "
+                  "made phase 2 so."]
+    lines += ["", f"Runs: {', '.join(f'`{a}/<run>/`' for a in arms)} (each an ordinary learning run); all figures in "
               f"`experiment.json`. Wall time {res.get('wall_time_s', 0):.0f} s in this invocation (after a "
               f"`--resume`: since the resume); the runs' own, over every resume: {res.get('runs_wall_time_s', 0):.0f} s "
               f"({p.get('parallel', 1)} at a time).", ""]

@@ -62,6 +62,7 @@ def test_experiment_writes_every_promised_file(experiment):
     e = json.loads((out / "experiment.json").read_text())
     assert e["status"] == "completed" and e["plan"]["seeds"] == [0, 1] and e["plan"]["phase2_presentations"] == 6
     assert e["plan"]["synergy_criterion"] == "kaiser"
+    assert e["plan"]["null"] is False and "null" not in e and not (out / "null").exists()  # only when asked for
     for phase in ("phase1", "phase2"):
         assert [r["run"] for r in e[phase]["runs"]] == list(RUNS)
         fig8 = e[phase]["figure8"]
@@ -179,6 +180,40 @@ def test_the_k_given_is_every_phase1_runs_basis(experiment, args, tmp_path, monk
     d = json.loads((out / "phase1" / RUNS[0] / "synergies.json").read_text())
     assert d["k"] == 2 and len(d["synergies"]) == 2 and d["criterion"]["k_given"] is True
     assert json.loads((out / "experiment.json").read_text())["plan"]["synergy_k"] == 2
+
+
+def test_resume_with_null_adds_a_full_rank_phase2_and_touches_no_other_run(experiment, args, tmp_path):
+    """--null on a finished experiment: each seed's phase 2 again over a basis of as many synergies as
+    muscles, in null/<run>/, beside a report of all three arms; a later resume keeps it."""
+    from cosim.learning_setup import muscle_names
+
+    out = tmp_path / "exp"
+    shutil.copytree(experiment[0], out)
+    before = {p: p.read_bytes() for p in out.glob("phase*/*/*") if p.is_file()}
+    code, stdout, stderr = cosim("experiment", *args, "--out", out, "--resume", "--null", "--parallel", 1, timeout=300)
+    assert code == 0, stderr
+    assert stderr.count("completed, skipped") == 4 and "null" in stdout
+    assert {p: p.read_bytes() for p in before} == before  # phase 1, its synergies and phase 2 as they were
+    n = len(muscle_names(load_scenario(args[0])))
+    for run in RUNS:
+        basis = json.loads((out / "phase1" / run / "full_rank" / "synergies.json").read_text())
+        assert basis["k"] == n == len(basis["synergies"]) and basis["criterion"]["k_given"] is True
+        s = json.loads((out / "null" / run / "summary.json").read_text())
+        assert s["status"] == "completed" and s["learner"] == "synergies" and s["presentations"] == 6
+        reduced = json.loads((out / "null" / run / "store_synergies.json").read_text())
+        assert len(reduced["sars"][0]["action"]["stages"][0]["weights"]) == n  # it drives the full-rank basis
+    old, e = (json.loads((d / "experiment.json").read_text()) for d in (experiment[0], out))
+    assert e["plan"]["null"] is True and not old["plan"]["null"]
+    for key in ("phase1", "phase2", "synergies", "phase2_reaches_phase1"):
+        assert e[key] == old[key]
+    assert len(e["null"]["figure8"]) == 6 and [r["run"] for r in e["null_reaches_phase1"]] == list(RUNS)
+    assert (out / "figure8_null.png").stat().st_size > 100
+    report = (out / "report.md").read_text()
+    assert "## The null (phase 2, full rank): figure 8" in report and "`null/<run>/`" in report
+    assert report.count("| seed1 |") == 2  # the synergy table and the reach table, now with the null's column
+    code, _, stderr = cosim("experiment", *args, "--out", out, "--resume", "--parallel", 1, timeout=300)
+    assert code == 0 and stderr.count("completed, skipped") == 6, stderr  # kept without --null
+    assert json.loads((out / "experiment.json").read_text())["plan"]["null"] is True
 
 
 def test_a_plan_from_before_the_basis_option_resumes_as_store(tmp_path):
