@@ -1,9 +1,9 @@
 """Soak: a long learning run, watching the processes' memory.
 
 Runs the learner and its trial workers as processes (as `cosim run` does), about N trials in all
-(every presentation is two trials, a proposal and its reappraisal: the scenario's 30 seed
-presentations, then enough learning presentations) or `--presentations` learning presentations,
-and samples the resident set size (VmRSS from /proc/<pid>/status) of each every --sample-s seconds
+(every presentation is two trials, a proposal and its reappraisal: one seed presentation per
+seed action the scenario plays, 30 in the shipped ones, then enough learning presentations) or
+`--presentations` learning presentations, and samples the resident set size (VmRSS from /proc/<pid>/status) of each every --sample-s seconds
 together with the number of trials written so far. Reports, per process, the RSS at the reference
 point (once 10 % of the trials are done, or after `--after` presentations) and at the end of the
 trials, their ratio (growth), and the peak (which includes the learner's figures at exit); plus
@@ -31,7 +31,6 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-SEED_PRESENTATIONS = 30  # planar_arm.seeds.yaml: 10 designed + 20 variations
 TRIALS_PER_PRESENTATION = 2  # a proposal and its reappraisal
 
 
@@ -66,6 +65,14 @@ def scenario_for(src: Path, presentations: int, workers: int, trial_max_s: float
     path = out / "soak_scenario.yaml"
     path.write_text(yaml.safe_dump(data))
     return path
+
+
+def seed_presentations(path: Path) -> int:
+    """How many seed presentations the scenario's runs play before learning (one per seed action)."""
+    from cosim.learning_setup import LearningSetup
+    from cosim.scenario import load_scenario
+
+    return len(LearningSetup.from_scenario(load_scenario(path)).played_seeds())
 
 
 class LineCounter:
@@ -164,7 +171,7 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=None, help="Folder for the run (default: a temporary one).")
     ap.add_argument("--json", type=Path, default=None, help="Also write the figures to this JSON file.")
     a = ap.parse_args()
-    presentations = a.presentations or max(1, math.ceil(a.trials / TRIALS_PER_PRESENTATION) - SEED_PRESENTATIONS)
+    presentations = a.presentations or max(1, math.ceil(a.trials / TRIALS_PER_PRESENTATION) - seed_presentations(a.scenario))
     args = (presentations, a.workers, a.scenario, a.trial_max_s, a.sample_s)
     if a.out is None:
         with tempfile.TemporaryDirectory(prefix="soak-") as d:
