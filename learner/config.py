@@ -307,7 +307,7 @@ class LearnerConfig(BaseModel):
     )
 
     # --- bookkeeping --------------------------------------------------------------------------
-    presentations_per_stage: int = Field(1000, ge=1, description="Presentations per reporting stage of outcome statistics (paper: six stages of 1000).")
+    presentations_per_stage: int = Field(1000, ge=1, description="Presentations per reporting stage of outcome statistics (paper: six stages over its 1000 presentations, which it curtailed there because learning had plateaued near 800).")
     failures_kept: int = Field(1000, ge=0, description="Most recent failed-trial records kept in the learner state.")
 
     @model_validator(mode="after")
