@@ -217,15 +217,6 @@ class DartBody(Body):
         self._now()
         return self._finite
 
-    def path_state(self):
-        if self._state is None:
-            if self.paths.kernel is None:
-                self._kin = self.kinematics()
-                self._state = self.paths.evaluate(*self._kin)
-            else:
-                self._state = self.paths.from_buffer(self._now())
-        return self._state
-
     def step(self, tension, h):
         k = self.paths.kernel
         if k is None or not self.joint_forces:
