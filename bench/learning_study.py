@@ -94,7 +94,7 @@ def run_one(args: tuple[str, str, dict, int, int]) -> dict:
             "coverage": diag["coverage"], "distinct_actions": diag["distinct_actions"],
             "weight_pairwise_rms": diag["weight_pairwise_rms"], "origin": diag["origin"], "nmf_k90": k90,
             "seeds_nmf_k90": seeds_k90,
-           "outcomes": outcomes}  # every learning presentation's first-trial outcome: any window can be recomputed
+            "outcomes": outcomes}  # each learning presentation's first-trial outcome: any window can be recomputed
     st = " ".join(f"{x['strike_touch'] * 100:3.0f}" for x in stages)
     print(f"  {name} seed {seed}: strike+touch {st} touch6 {stages[-1]['touch'] * 100:.0f} "
           f"(reappraisals touch {row['reappraisal_touch'] * 100:.0f} %) coverage {row['coverage']:.2f} "

@@ -3,11 +3,12 @@
 Runs the learner and its trial workers as processes (as `cosim run` does), about N trials in all
 (every presentation is two trials, a proposal and its reappraisal: one seed presentation per
 seed action the scenario plays, 30 in the shipped ones, then enough learning presentations) or
-`--presentations` learning presentations, and samples the resident set size (VmRSS from /proc/<pid>/status) of each every --sample-s seconds
-together with the number of trials written so far. Reports, per process, the RSS at the reference
-point (once 10 % of the trials are done, or after `--after` presentations) and at the end of the
-trials, their ratio (growth), and the peak (which includes the learner's figures at exit); plus
-trials, failed trials, trials per second and exit codes.
+`--presentations` learning presentations, and samples the resident set size (VmRSS from
+/proc/<pid>/status) of each every --sample-s seconds together with the number of trials written
+so far. Reports, per process, the RSS at the reference point (once 10 % of the trials are done,
+or after `--after` presentations) and at the end of the trials, their ratio (growth), and the peak
+(which includes the learner's figures at exit); plus trials, failed trials, trials per second and
+exit codes.
 
     python bench/soak.py                      # the 2D scenario, 2000 trials, one worker
     python bench/soak.py --trials 100 --json soak.json
