@@ -45,6 +45,12 @@ def short_learning(folder: Path, presentations: int = 12, name: str = "variant.y
     return write_variant(folder, "reach_learning_2d", name, learning__presentations=presentations, duration=1.5, **changes)
 
 
+@pytest.fixture(scope="module")
+def small_planar(tmp_path_factory) -> Path:
+    """reach_learning_2d at test size (`short_learning`), under its own file name, once per module."""
+    return short_learning(tmp_path_factory.mktemp("scenario"), name="reach_learning_2d.yaml")
+
+
 @pytest.fixture
 def scenario_file(tmp_path):
     """Write a variant of a shipped scenario (dotted keys override) and return its path."""

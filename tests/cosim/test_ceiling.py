@@ -5,22 +5,16 @@ import json
 import numpy as np
 import pytest
 
-from tests.cosim.conftest import SCENARIOS, SEED_VARIATIONS, cosim, short_learning
+from tests.cosim.conftest import SCENARIOS, SEED_VARIATIONS, cosim
 
 SCENARIO = SCENARIOS / "reach_learning_2d.yaml"
 BUDGET, MUTANTS, SEED = 24, 4, 3  # 24: one whole population of 14 and a cut one
 
 
 @pytest.fixture(scope="module")
-def small(tmp_path_factory):
-    """The planar scenario at test size (conftest.short_learning: fewer seeds, shorter trials)."""
-    return short_learning(tmp_path_factory.mktemp("scenario"))
-
-
-@pytest.fixture(scope="module")
-def result(tmp_path_factory, small):
+def result(tmp_path_factory, small_planar):
     out = tmp_path_factory.mktemp("ceiling")
-    code, stdout, err = cosim("ceiling", small, "--targets", 2, "--budget", BUDGET, "--mutants", MUTANTS,
+    code, stdout, err = cosim("ceiling", small_planar, "--targets", 2, "--budget", BUDGET, "--mutants", MUTANTS,
                               "--seed", SEED, "--out", out, timeout=300)
     assert code == 0, err
     assert "touch found at" in stdout and str(out / "ceiling.json") in stdout
@@ -56,12 +50,12 @@ def test_best_is_the_best_trial_and_at_least_the_best_seed(result):
             assert first is not None and first <= t["best"]["trial"]
 
 
-def test_best_action_replays_to_its_reward(result, small):
+def test_best_action_replays_to_its_reward(result, small_planar):
     from cosim.learning_setup import LearningSetup
     from cosim.scenario import load_scenario
     from learner.action import Action
 
-    setup = LearningSetup.from_scenario(load_scenario(small))
+    setup = LearningSetup.from_scenario(load_scenario(small_planar))
     play = setup.player()
     try:
         for t in result["targets"]:
@@ -71,11 +65,11 @@ def test_best_action_replays_to_its_reward(result, small):
         play.runner.close()
 
 
-def test_deterministic_for_a_seed_whatever_the_workers_and_targets(result, small):
+def test_deterministic_for_a_seed_whatever_the_workers_and_targets(result, small_planar):
     from cosim.ceiling import ceiling
     from cosim.scenario import load_scenario
 
-    again = ceiling(load_scenario(small), 1, BUDGET, seed=SEED, workers=2, n_mutants=MUTANTS)
+    again = ceiling(load_scenario(small_planar), 1, BUDGET, seed=SEED, workers=2, n_mutants=MUTANTS)
     assert again["targets"][0] == result["targets"][0]
 
 

@@ -18,17 +18,16 @@ from cosim.analysis import OUTCOME_KEYS
 from cosim.experiment import aggregate_stages, curve_band, make_plan, phase_scenario
 from cosim.scenario import load_scenario
 
-from .conftest import SCENARIOS, cosim, short_learning
+from .conftest import SCENARIOS, cosim
 
 SCENARIO = SCENARIOS / "reach_learning_2d.yaml"
 RUNS = ("seed0", "seed1")
 
 
 @pytest.fixture(scope="module")
-def args(tmp_path_factory):
+def args(small_planar):
     """The experiment's arguments, on the planar scenario at test size (conftest.short_learning)."""
-    path = short_learning(tmp_path_factory.mktemp("scenario"), name="reach_learning_2d.yaml")
-    return [path, "--runs", 2, "--presentations", 6, "--phase2-presentations", 6, "--workers", 1, "--no-progress"]
+    return [small_planar, "--runs", 2, "--presentations", 6, "--phase2-presentations", 6, "--workers", 1, "--no-progress"]
 
 
 @pytest.fixture(scope="module")

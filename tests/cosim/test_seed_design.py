@@ -6,35 +6,28 @@ import numpy as np
 import pytest
 import yaml
 
-from tests.cosim.conftest import SCENARIOS, cosim, short_learning, write_variant
+from tests.cosim.conftest import SCENARIOS, cosim, write_variant
 
-PLANAR = SCENARIOS / "reach_learning_2d.yaml"
 BUDGET, SEED = 14, 5  # one population of the planar arm's CMA-ES
 
 
 @pytest.fixture(scope="module")
-def small(tmp_path_factory):
-    """The planar scenario at test size (conftest.short_learning: fewer seeds, shorter trials), by its name."""
-    return short_learning(tmp_path_factory.mktemp("scenario"), name=PLANAR.name)
-
-
-@pytest.fixture(scope="module")
-def designed(tmp_path_factory, small):
+def designed(tmp_path_factory, small_planar):
     out = tmp_path_factory.mktemp("design") / "planar.tuned.seeds.yaml"
-    code, stdout, err = cosim("design-seeds", small, "--targets", 2, "--budget", BUDGET, "--seed", SEED, "--out", out,
+    code, stdout, err = cosim("design-seeds", small_planar, "--targets", 2, "--budget", BUDGET, "--seed", SEED, "--out", out,
                               timeout=300)
     assert code == 0, err
     return out, json.loads(out.with_suffix(".ceiling.json").read_text())
 
 
-def test_the_file_is_a_seed_file_whose_actions_are_the_best_ones(designed, small):
+def test_the_file_is_a_seed_file_whose_actions_are_the_best_ones(designed, small_planar):
     from cosim.learning_setup import LearningSetup, load_seed_templates
     from cosim.scenario import load_scenario
     from learner.action import Action
     from learner.seeds import designed_action
 
     path, result = designed
-    setup = LearningSetup.from_scenario(load_scenario(small))
+    setup = LearningSetup.from_scenario(load_scenario(small_planar))
     tpls = load_seed_templates(path)
     assert [t.name for t in tpls] == ["tuned_0", "tuned_1"]
     assert "cosim design-seeds reach_learning_2d.yaml --targets 2 --budget 14 --seed 5 --sigma0 0.1" in path.read_text()
@@ -53,13 +46,13 @@ def test_a_scenario_runs_on_the_designed_seeds(designed, tmp_path):
     assert [s.origin for s in seeds].count("designed") == 2 and len(seeds) == 2 + 20
 
 
-def test_held_muscles_keep_the_start_seeds_weights(small):
+def test_held_muscles_keep_the_start_seeds_weights(small_planar):
     from cosim.ceiling import ceiling, held_entries
     from cosim.learning_setup import LearningSetup
     from cosim.scenario import load_scenario
     from learner.action import Action
 
-    sc = load_scenario(small)
+    sc = load_scenario(small_planar)
     setup = LearningSetup.from_scenario(sc)
     held = setup.names[:2]
     mask = held_entries(setup, held)
