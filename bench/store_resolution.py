@@ -15,6 +15,8 @@ at which the highest-Q SAR of the m nearest touches: whether what the store know
 could make that pick. With `--gain-scales F ...` it also plays the blend at each fresh target with
 every stage's gain scaled by F (`learner.seeds.vary`): whether the learned blends arrive
 systematically too fast (or too slow) for a touch, which a uniform scale would mend.
+At home it also notes which part of the body first meets the bottle or its static base (a
+`TrialRunner.watch` on every physics step): a touch is often a hand stopped by the base first.
 Nothing is learned or stored, so the run is not changed.
 
     python bench/store_resolution.py RUN_DIR --scenario scenarios/reach_learning.yaml --targets 150 --json out.json
@@ -27,6 +29,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +37,24 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from learner.reward import CONTACT  # noqa: E402 (after the path insert)
+
+TARGET_PARTS = {"target", "target_base"}  # the bottle and its base, as the bodies name them
+
+
+class FirstMeeting:
+    """A `TrialRunner.watch`: the first body part to meet the bottle or its base, which of the two,
+    and the step (the pymunk body lists the bottle's contacts only)."""
+
+    def __init__(self, runner):
+        self.runner, self.first = runner, None  # the runner's body, which a failed trial rebuilds
+
+    def __call__(self, n: int) -> None:
+        if self.first is None:
+            for pair in map(set, self.runner.body.contacts()):
+                part, hit = pair - TARGET_PARTS, pair & TARGET_PARTS
+                if part and hit:
+                    self.first = (part.pop(), "base" if "target_base" in hit else "bottle", n)
+                    return
 
 
 def probe(run_dir: Path, scenario: Path, n: int, seed: int, oracle: int = 0,
@@ -71,9 +92,12 @@ def probe(run_dir: Path, scenario: Path, n: int, seed: int, oracle: int = 0,
                                     for f in gain_scales}})
     home = []
     for sar in learner.store:
+        meet = play.runner.watch = FirstMeeting(play.runner)
         r = play(np.asarray(sar.target), sar.action)
         _, o = setup.score(r, learner.zonal.mean)
-        home.append({"id": sar.id, "outcome": o, "contact_speed_m_s": r.contact_speed})
+        home.append({"id": sar.id, "outcome": o, "contact_speed_m_s": r.contact_speed,
+                     "first_met": None if meet.first is None else list(meet.first[:2])})
+    play.runner.watch = None
     return rows, home
 
 
@@ -86,8 +110,12 @@ def at_home(home: list[dict]) -> dict:
     """Touch and strike+touch shares (%) of the stored SARs at their own targets, and the median contact speed."""
     speeds = [h["contact_speed_m_s"] for h in home if h["contact_speed_m_s"] is not None]
     outcomes = [h["outcome"] for h in home]
+    first = Counter(" meets the ".join(h["first_met"]) for h in home if h.get("first_met"))
+    touches = [h for h in home if h["outcome"] == "touch"]
     return {"n": len(home), "touch": _pct(outcomes, ("touch",)), "strike_touch": _pct(outcomes, CONTACT),
-            "median_contact_speed_m_s": float(np.median(speeds)) if speeds else None}
+            "median_contact_speed_m_s": float(np.median(speeds)) if speeds else None,
+            "first_met": dict(first.most_common()),
+            "touches_after_the_base": sum(1 for h in touches if h.get("first_met") and h["first_met"][1] == "base")}
 
 
 def oracle_touch(rows: list[dict]) -> list[float]:
@@ -148,6 +176,9 @@ def main() -> None:
     v = h["median_contact_speed_m_s"]
     print(f"  at home (the {h['n']} stored SARs at their own targets): {h['touch']:5.1f} / {h['strike_touch']:5.1f}, "
           f"median contact speed {'-' if v is None else f'{v:.3f} m/s'}")
+    n_touch = round(h["touch"] * h["n"] / 100)
+    print("  at home, first to meet the bottle or its base: " + ", ".join(f"{k} {c}" for k, c in h["first_met"].items())
+          + f"; {h['touches_after_the_base']} of the {n_touch} touches came after a meeting with the base")
     best, by_q = (oracle_touch(rows), q_pick_touch(rows)) if a.oracle > 1 else ([], [])
     if best:
         print("  touch by the best of the m nearest stored SARs alone, m = 1.." + str(len(best)) + ": "

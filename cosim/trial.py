@@ -24,7 +24,8 @@ from cosim.fmu_host import FmuHost
 class TrialRunner:
     """Plays trials on one body and FMU host. `run` plays a learner's action, `play` any per-step
     voltages; `start`, `advance` and `done` are the same loop a tick at a time, for a caller that
-    picks the voltages as it goes (cosim.envs)."""
+    picks the voltages as it goes (cosim.envs). `watch`, if set, is called with the step count
+    after every physics step: an observer that reads the body between steps (a bench's probe)."""
 
     def __init__(self, scenario):
         self.sc = scenario
@@ -33,6 +34,7 @@ class TrialRunner:
         self.tick_s = self.cfg.control_tick_s
         self.max_steps = int(round(self.cfg.trial_max_s / self.h))
         self.supply = scenario.drive.supply_V
+        self.watch = None  # called with the step count after every physics step, if set (an observer)
         self._build()
 
     def _build(self) -> None:
@@ -98,13 +100,15 @@ class TrialRunner:
         b, M, h = self.body, len(self.muscles), self.h
         end = self.tick_end()
         volts = np.broadcast_to(np.clip(volts, -1.0, 1.0) * self.supply, (end - self.n, M))
-        L, v = self.L, self.v
+        L, v, watch = self.L, self.v, self.watch
         for i, n in enumerate(range(self.n, end)):
             T = self.fmu.tensions(n, volts[i], L, v)
             b.step(T, h)
             if not b.finite():
                 raise RunError(f"body ({b.engine}): non-finite state at t={(n + 1) * h:.3f} s")
             L, v = b.muscle_state()
+            if watch is not None:
+                watch(n + 1)
         self.L, self.v, self.tension, self.n = L, v, T, end
         self.ticks += 1
         ts = b.task_state()

@@ -121,3 +121,23 @@ def test_a_torso_trial_does_not_depend_on_the_trial_before():
     assert fresh[0] is not None and fresh[0]["speed_m_s"] < 0.1  # a touch: the slow contact is the sensitive case
     assert after == fresh
     assert again == fresh
+
+
+def test_a_watch_sees_every_physics_step_and_changes_nothing(tmp_path):
+    """TrialRunner.watch (an observer, e.g. bench/store_resolution.py's first-meeting probe) is
+    called once per physics step, in order, and the trial is the one played without it."""
+    from cosim.learning_setup import LearningSetup
+    from cosim.trial import TrialRunner
+
+    setup = LearningSetup.from_scenario(load_scenario(short_learning(tmp_path)))
+    target, action = setup.sample_target(setup.target_rng()), setup.played_seeds()[0].action
+    runner = TrialRunner(setup.scenario)
+    try:
+        plain = runner.run(target, action)
+        seen = []
+        runner.watch = seen.append
+        watched = runner.run(target, action)
+    finally:
+        runner.close()
+    assert seen == list(range(1, plain["steps"] + 1)) and plain["steps"] > 100
+    assert strip(watched) == strip(plain)
