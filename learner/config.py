@@ -111,6 +111,21 @@ class LearnerConfig(BaseModel):
         ),
     )
 
+    mutation_line: float = Field(
+        0.0,
+        ge=0,
+        description=(
+            "Scale sigma of a step along the line between the blend's two main contributors, added "
+            "to the creep: sigma n (A_b - A_a), one n ~ N(0,1) clipped to [-1, 1] (paper: none, 0; the "
+            "iso+line operator of quality-diversity search). Hypothesis: the difference of two SARs "
+            "serving neighbouring targets moves the hand between them, so mutants land at new rest "
+            "points near the stored ones and the store refines where touches are decided. Measured "
+            "(bench/learning_study.py, 4 seeds) at 0.2: planar arm (300 presentations) stage 1 -> 6 "
+            "strike+touch 54 -> 64 +- 7 % (0.5: 64 +- 10 %) against 52 -> 68 +- 6 %; torso (600) "
+            "69 -> 87 +- 2 %, touch 15.8 +- 0.8 % against 72 -> 88 +- 1 % and 18.0 +- 3.2 %: no gain, "
+            "so it stays off."
+        ),
+    )
     mutate_first: bool = Field(
         False,
         description=(

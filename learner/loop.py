@@ -53,7 +53,8 @@ trial's reward; a sharper zone-wide kernel psi(p^16 Q); counting only SARs of va
 local kernel's neighbours (it widens the kernel to the few rewarded SARs and the store collapses
 again: toy arm from random seeds 26 -> 30 %). Options measured and left off (their fields give
 the figures): relabelling to anywhere the hand went (goal babbling), placing the bottle a contact
-gap beyond the hand, mutating before the first trial, never pruning the seeds.
+gap beyond the hand, mutating before the first trial, never pruning the seeds, a step along the
+line between the blend's two contributors (`mutation_line`).
 
 The state is plain JSON data (`state_dict` / `from_state`), including the Generator's state, so a
 learner killed between presentations resumes bit-exactly from its last saved state.
@@ -73,7 +74,7 @@ from common.files import atomic_write_json
 from .action import Action
 from .config import LearnerConfig
 from .diagnostics import effective_contributors, store_diagnostics
-from .mutation import mutate
+from .mutation import line_step, mutate
 from .policy import blend, weights
 from .reward import OUTCOMES, Reward, RunningMean, ZonalMean, score_trial, strike_reward
 from .seeds import SeedAction, build_seed_actions, random_templates
@@ -425,6 +426,9 @@ class Learner:
             return Plan(target, action, [], action, self.gap.mean)
         action, contributions = self._blend(target)
         mutated = mutate(action, self.rng, self.cfg)
+        if self.cfg.mutation_line > 0 and len(contributions) >= 2:
+            a, b = (self.store.get(i).action for i, _ in sorted(contributions, key=lambda c: -c[1])[:2])
+            mutated = line_step(mutated, a, b, self.cfg.mutation_line, self.rng, self.cfg)
         return Plan(target, mutated if self.cfg.mutate_first else action, contributions, mutated, self.gap.mean)
 
     def first_trial(self, plan: Plan) -> tuple[np.ndarray, Action]:

@@ -5,6 +5,11 @@ legal range instead: a weight can then grow from zero or change sign, which rela
 
 Multiplicative creep keeps signs (a weight never flips from winding to unwinding by mutation) and
 scales with each parameter's own size, so T, g, w and v all move by at most k of their value.
+`mutation_line` (an option) adds a step along the line between the blend's two main contributors,
+as the iso+line operator of quality-diversity search (Vassiliades & Mouret 2018): the difference of
+two stored actions that serve neighbouring targets is the direction that moves the hand between
+those targets, which an isotropic creep over every parameter rarely follows.
+
 The Generator is passed in so that a run is reproducible and resumable from its saved state.
 """
 
@@ -31,4 +36,12 @@ def mutate(action: Action, rng: np.random.Generator, cfg: LearnerConfig, k: floa
         vec = vec + k * (hi - lo) / 2 * np.clip(rng.standard_normal(vec.size), -1.0, 1.0)
     else:
         vec = vec * mutation_factors(vec.size, k, rng)
+    return Action.from_vector(vec, action.n_motors, action.n_stages, action.n_waypoints, cfg)
+
+
+def line_step(action: Action, a: Action, b: Action, sigma: float, rng: np.random.Generator, cfg: LearnerConfig) -> Action:
+    """The action moved by sigma n (b - a), n ~ N(0, 1) clipped to [-1, 1] (one draw for the whole
+    vector, so the step stays on the line through a and b), then brought back into range."""
+    n = float(np.clip(rng.standard_normal(), -1.0, 1.0))
+    vec = action.to_vector() + sigma * n * (b.to_vector() - a.to_vector())
     return Action.from_vector(vec, action.n_motors, action.n_stages, action.n_waypoints, cfg)

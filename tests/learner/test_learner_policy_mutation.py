@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from learner import Action, LearnerConfig, Stage
-from learner.mutation import mutate, mutation_factors
+from learner.mutation import line_step, mutate, mutation_factors
 from learner.policy import blend, credited_value, proximity, psi, weights
 from learner.store import SARStore
 
@@ -86,6 +86,18 @@ def test_mutation_keeps_values_legal():
             assert np.all((s.times > 0) & (s.times < 1)) and np.all(np.diff(s.times) >= 0)
             assert CFG.duration_min_s <= s.duration <= CFG.duration_max_s
             assert CFG.gain_min <= s.gain <= CFG.gain_max
+
+
+def test_line_step_moves_along_the_line_between_two_actions():
+    a, b, c = _action(1.0), _action(2.0), _action(1.5)
+    steps = [line_step(c, a, b, 0.2, np.random.default_rng(s), CFG).to_vector() - c.to_vector() for s in range(50)]
+    d = b.to_vector() - a.to_vector()
+    for s in steps:
+        t = s @ d / (d @ d)
+        np.testing.assert_allclose(s, t * d, atol=1e-12)  # on the line, nothing off it
+        assert abs(t) <= 0.2 + 1e-12  # sigma n, n clipped to [-1, 1]
+    assert max(abs(s @ d) for s in steps) / (d @ d) > 0.1 and len({round(float(s @ d), 12) for s in steps}) > 25
+    assert line_step(c, a, a, 0.2, np.random.default_rng(0), CFG) == c  # no line, no step
 
 
 def test_additive_mutation_grows_zero_weights_and_flips_signs_relative_never_does():
