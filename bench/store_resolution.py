@@ -13,8 +13,9 @@ that picked the right stored action, without blending, could reach from this sto
 share of the shortfall, against the store content's); beside it, from the same plays, the share
 at which the highest-Q SAR of the m nearest touches: whether what the store knows of its SARs
 could make that pick. With `--gain-scales F ...` it also plays the blend at each fresh target with
-every stage's gain scaled by F (`learner.seeds.vary`): whether the learned blends arrive
-systematically too fast (or too slow) for a touch, which a uniform scale would mend.
+every stage's gain scaled by F (`learner.seeds.vary`), and with `--stretches F ...` with every
+stage's duration scaled by F (the same waveforms, played slower or faster): whether the learned
+blends arrive systematically too fast (or too slow) for a touch, which a uniform scale would mend.
 At home it also notes which part of the body first meets the bottle or its static base (a
 `TrialRunner.watch` on every physics step): a touch is often a hand stopped by the base first.
 Nothing is learned or stored, so the run is not changed.
@@ -22,6 +23,7 @@ Nothing is learned or stored, so the run is not changed.
     python bench/store_resolution.py RUN_DIR --scenario scenarios/reach_learning.yaml --targets 150 --json out.json
     python bench/store_resolution.py RUN_DIR --targets 60 --oracle 10
     python bench/store_resolution.py RUN_DIR --targets 60 --gain-scales 0.8 0.9 1.1
+    python bench/store_resolution.py RUN_DIR --targets 60 --stretches 0.9 1.1 1.2
 """
 
 from __future__ import annotations
@@ -58,10 +60,10 @@ class FirstMeeting:
 
 
 def probe(run_dir: Path, scenario: Path, n: int, seed: int, oracle: int = 0,
-          gain_scales: tuple[float, ...] = ()) -> tuple[list[dict], list[dict]]:
+          gain_scales: tuple[float, ...] = (), stretches: tuple[float, ...] = ()) -> tuple[list[dict], list[dict]]:
     """One row per fresh target (the nearest stored target's distance, both plays' outcomes,
     with `oracle` M the outcomes of the M nearest stored SARs alone, nearest first, and the blend's
-    outcome at each gain scale), and one per stored SAR played at its own target (its outcome and
+    outcome at each gain scale and duration stretch), and one per stored SAR played at its own target (its outcome and
     contact speed)."""
     from cosim.learning_setup import LearningSetup
     from cosim.scenario import load_scenario
@@ -89,7 +91,9 @@ def probe(run_dir: Path, scenario: Path, n: int, seed: int, oracle: int = 0,
         rows.append({"target": t.tolist(), "nearest_m": float(d.min()), "blend": o_blend, "nearest": o_nearest,
                      "nearest_alone": alone, "nearest_q": q[nearest].tolist(),
                      "blend_gain": {str(f): setup.score(play(t, vary(blend, f, 1.0, learner.cfg)), learner.zonal.mean)[1]
-                                    for f in gain_scales}})
+                                    for f in gain_scales},
+                     "blend_stretch": {str(f): setup.score(play(t, vary(blend, 1.0, f, learner.cfg)), learner.zonal.mean)[1]
+                                       for f in stretches}})
     home = []
     for sar in learner.store:
         meet = play.runner.watch = FirstMeeting(play.runner)
@@ -132,11 +136,12 @@ def q_pick_touch(rows: list[dict]) -> list[float]:
     return [_pct([r["nearest_alone"][int(np.argmax(r["nearest_q"][:k]))] for r in rows], ("touch",)) for k in range(1, m + 1)]
 
 
-def by_gain(rows: list[dict]) -> dict[str, list[float]]:
-    """Touch and strike+touch shares (%) of the blend at each gain scale, 1 the unscaled blend."""
+def by_scale(rows: list[dict], key: str = "blend_gain") -> dict[str, list[float]]:
+    """Touch and strike+touch shares (%) of the blend at each scale of `key` (the gain's,
+    "blend_gain", or the durations', "blend_stretch"), 1 the unscaled blend."""
     out = {}
-    for f in sorted({float(f) for r in rows for f in r["blend_gain"]} | {1.0}):
-        outcomes = [r["blend"] if f == 1.0 else r["blend_gain"][str(f)] for r in rows]
+    for f in sorted({float(f) for r in rows for f in r.get(key, {})} | {1.0}):
+        outcomes = [r["blend"] if f == 1.0 else r[key][str(f)] for r in rows]
         out[str(f)] = [_pct(outcomes, ("touch",)), _pct(outcomes, CONTACT)]
     return out
 
@@ -164,9 +169,12 @@ def main() -> None:
     ap.add_argument("--oracle", type=int, default=0, metavar="M", help="Also play the M nearest stored SARs alone at each target.")
     ap.add_argument("--gain-scales", type=float, nargs="+", default=[], metavar="F",
                     help="Also play the blend with every stage's gain x F at each target.")
+    ap.add_argument("--stretches", type=float, nargs="+", default=[], metavar="F",
+                    help="Also play the blend with every stage's duration x F at each target.")
     ap.add_argument("--json", type=Path)
     a = ap.parse_args()
-    rows, home = probe(a.run_dir, a.scenario, a.targets, a.seed, a.oracle, tuple(f for f in a.gain_scales if f != 1.0))
+    rows, home = probe(a.run_dir, a.scenario, a.targets, a.seed, a.oracle, tuple(f for f in a.gain_scales if f != 1.0),
+                       tuple(f for f in a.stretches if f != 1.0))
     table, h = terciles(rows), at_home(home)
     print(f"{a.run_dir}: {a.targets} fresh targets; touch / strike+touch (%) by the nearest stored target's distance")
     for t in table:
@@ -185,13 +193,16 @@ def main() -> None:
               + " ".join(f"{x:.0f}" for x in best) + " %")
         print("  touch by the highest-Q of the m nearest, m = 1.." + str(len(by_q)) + ":            "
               + " ".join(f"{x:.0f}" for x in by_q) + " %")
-    gains = by_gain(rows) if a.gain_scales else {}
-    if gains:
-        print("  the blend with every gain scaled, touch / strike+touch: "
-              + ", ".join(f"x{float(f):g} {t:.0f} / {c:.0f} %" for f, (t, c) in gains.items()))
+    gains = by_scale(rows, "blend_gain") if a.gain_scales else {}
+    stretched = by_scale(rows, "blend_stretch") if a.stretches else {}
+    for what, scaled in (("gain", gains), ("duration", stretched)):
+        if scaled:
+            print(f"  the blend with every {what} scaled, touch / strike+touch: "
+                  + ", ".join(f"x{float(f):g} {t:.0f} / {c:.0f} %" for f, (t, c) in scaled.items()))
     if a.json:
         a.json.write_text(json.dumps({"run_dir": str(a.run_dir), "targets": a.targets, "terciles": table, "rows": rows,
-                                      "at_home": h, "home": home, "oracle_touch": best, "q_pick_touch": by_q, "by_gain": gains}, indent=1))
+                                      "at_home": h, "home": home, "oracle_touch": best, "q_pick_touch": by_q, "by_gain": gains,
+                                      "by_stretch": stretched}, indent=1))
 
 
 if __name__ == "__main__":

@@ -92,7 +92,8 @@ def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_pat
     (run / "checkpoint.json").write_text(json.dumps({"learner": state}))
     out = tmp_path / "res.json"
     r = subprocess.run([sys.executable, str(ROOT / "bench" / "store_resolution.py"), str(run), "--scenario", str(scenario),
-                        "--targets", "6", "--oracle", "3", "--gain-scales", "0.9", "--json", str(out)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+                        "--targets", "6", "--oracle", "3", "--gain-scales", "0.9", "--stretches", "1.1", "--json", str(out)],
+                       capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     data = json.loads(out.read_text())
     assert sum(t["n"] for t in data["terciles"]) == 6 and len(data["rows"]) == 6
@@ -120,6 +121,9 @@ def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_pat
     assert set(data["by_gain"]) == {"0.9", "1.0"} and all(row["blend_gain"]["0.9"] in OUTCOMES for row in data["rows"])
     blend_touch = 100.0 * sum(row["blend"] == "touch" for row in data["rows"]) / 6
     assert data["by_gain"]["1.0"][0] == pytest.approx(blend_touch)
+    # the stretch: the same, over the durations
+    assert set(data["by_stretch"]) == {"1.1", "1.0"} and all(row["blend_stretch"]["1.1"] in OUTCOMES for row in data["rows"])
+    assert data["by_stretch"]["1.0"] == data["by_gain"]["1.0"]
 
 
 def test_the_oracle_and_the_highest_q_pick_count_what_they_say(monkeypatch):
