@@ -190,6 +190,29 @@ def test_mutate_first_plays_the_stored_mutant_in_both_trials(first):
     assert L.store.get(rec2.sar_id).action == plan.mutated
 
 
+def test_mutation_line_steps_the_mutant_along_its_two_main_contributors():
+    """With `mutation_line`, the planned mutant is the creep of the blend plus sigma n (A_b - A_a),
+    a and b the two largest contributors, drawn after the creep from the same Generator."""
+    from learner.mutation import line_step, mutate
+
+    L = Learner(toy_config(mutation_line=0.3), N_MOTORS, seed=0)
+    arm, rng = ToyArm(L.cfg), np.random.default_rng(1)
+    for _ in range(30):
+        L.run_presentation(sample_target(rng), arm)
+    t = sample_target(rng)
+    g = np.random.Generator(np.random.PCG64(0))
+    g.bit_generator.state = L.rng.bit_generator.state
+    plan = L.plan(t)
+    (ia, _), (ib, _) = sorted(plan.contributions, key=lambda c: -c[1])[:2]
+    a, b = L.store.get(ia).action, L.store.get(ib).action
+    assert a != b
+    creep = mutate(plan.action, g, L.cfg)
+    expected = line_step(creep, a, b, 0.3, g, L.cfg)
+    np.testing.assert_allclose(plan.mutated.to_vector(), expected.to_vector(), rtol=0, atol=1e-12)
+    assert plan.mutated != creep  # the line step moved it
+    assert g.bit_generator.state == L.rng.bit_generator.state  # the creep's draws and one more
+
+
 def test_failed_trials_earn_nothing_and_are_logged():
     L = Learner(CFG, N_MOTORS, seed=0)
     arm, rng = ToyArm(CFG), np.random.default_rng(2)
