@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from tests.cosim.conftest import short_learning
@@ -136,3 +137,36 @@ def test_the_oracle_and_the_highest_q_pick_count_what_they_say(monkeypatch):
             {"nearest_alone": ["strike", "strike", "touch"], "nearest_q": [5.0, 1.0, 4.0]}]
     assert oracle_touch(rows) == [0.0, 50.0, 100.0]
     assert q_pick_touch(rows) == [0.0, 50.0, 0.0]
+
+
+def test_zone_regions_splits_outcomes_and_the_store_by_band(tmp_path):
+    """A constructed run: strikes at the top of the zone and misses at its bottom in every stage,
+    three stored targets of four at the top; the bands count them so, and the zone's own share of
+    a band is the ball's (the cap above 0.4 R: 0.6^2 * 2.4 / 4 = 21.6 %)."""
+    C, R = np.array([0.35, 0.0, 1.0]), 0.15  # reach_learning.yaml's zone
+    run = tmp_path / "run"
+    run.mkdir()
+    top, bottom = C + [0, 0.02, 0.9 * R], C + [0, -0.02, -0.9 * R]
+    recs = [{"kind": "proposal", "phase": "seeding", "target": bottom.tolist(), "outcome": "strike"}]
+    for _ in range(6):
+        recs += [{"kind": "proposal", "phase": "learning", "target": top.tolist(), "outcome": "strike"},
+                 {"kind": "reappraisal", "phase": "learning", "target": bottom.tolist(), "outcome": "touch"},
+                 {"kind": "proposal", "phase": "learning", "target": bottom.tolist(), "outcome": "none"}]
+    (run / "trials.jsonl").write_text("".join(json.dumps(r) + "\n" for r in recs))
+    (run / "store.json").write_text(json.dumps({"sars": [{"target": t.tolist()} for t in (top, top, top, C)]}))
+    out = tmp_path / "r.json"
+    r = subprocess.run([sys.executable, str(ROOT / "bench" / "zone_regions.py"), str(run), "--scenario",
+                        str(SCENARIOS / "reach_learning.yaml"), "--json", str(out)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = {(x["axis"], x["band"]): x for x in json.loads(out.read_text())["regions"]}
+    hi, lo, mid = rows[("height z", ">= 0.4")], rows[("height z", "< -0.4")], rows[("height z", "-0.4 .. 0.4")]
+    assert [s["n"] for s in hi["stages"]] == [1] * 6 and all(s["strike_touch"] == 100.0 for s in hi["stages"])
+    assert [s["n"] for s in lo["stages"]] == [1] * 6 and all(s["strike_touch"] == 0.0 for s in lo["stages"])
+    assert all(s["n"] == 0 and s["strike_touch"] is None for s in mid["stages"])
+    assert hi["stored_share"] == 75.0 and mid["stored_share"] == 25.0 and lo["stored_share"] == 0.0
+    assert hi["zone_share"] == pytest.approx(21.6, abs=1.0) and mid["zone_share"] == pytest.approx(56.8, abs=1.5)
+    lat = rows[("lateral |y|", "|y| < 0.4")]
+    assert [s["n"] for s in lat["stages"]] == [2] * 6  # |y| = 0.13 R on both sides
+    bad = subprocess.run([sys.executable, str(ROOT / "bench" / "zone_regions.py"), str(tmp_path), "--scenario",
+                          str(SCENARIOS / "reach_learning.yaml")], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "trials.jsonl" in bad.stderr and "Traceback" not in bad.stderr
