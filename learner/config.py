@@ -292,7 +292,9 @@ class LearnerConfig(BaseModel):
             "15.7), strike+touch 87.0 +- 5.7 against 88.6 +- 2.5, and one phase-2 run needs 705 "
             "presentations (over the 60 %). The stores touch more at home in every run (44, 60, 64, "
             "53 % against 37, 47, 61, 42: the mechanism holds), but their blends at 60 fresh targets "
-            "do not (22 +- 7 % against 27 +- 7). Not a clear gain, so the paper's 'mutant' stays."
+            "do not (22 +- 7 % against 27 +- 7). In process (1000 presentations, seeds 4-7): touch "
+            "25.5 +- 6.9 % against 22.4 +- 6.1; over those and the experiment's 8 seeds, paired, +3.3 "
+            "points (s.e. 2.0, higher on 6 of 8). Not a clear gain, so the paper's 'mutant' stays."
         ),
     )
     reappraisal_target: Literal["linger", "closest", "reward", "touch"] = Field(
@@ -317,7 +319,14 @@ class LearnerConfig(BaseModel):
             "on the way or stops short but does not make "
             "the reward rise; see learner.loop. Torso (600 presentations, 4 seeds, bench/learning_study.py): "
             "'reward' gives stage 1 -> 6 strike+touch 73 -> 86 +- 3 % and stage-6 touch 15 +- 5 %, "
-            "against 72 -> 87 +- 3 % and 20 +- 5 % with 'linger': it does not raise touch."
+            "against 72 -> 87 +- 3 % and 20 +- 5 % with 'linger': it does not raise touch. 'closest' (the "
+            "stored targets stay near the presented ones, against linger's drift out of the zone's "
+            "top and the band nearest the body, bench/zone_regions.py), torso, 1000 presentations, "
+            "seeds 4-7: 64 +- 10 -> 87 +- 2 %, touch 20.3 +- 3.1 % (15, 21, 22, 23), each seed's "
+            "stage 6 within 0-3 points of its best, against 74 +- 6 -> 87 +- 3 %, 22.4 +- 6.1 % (16, "
+            "25, 18, 31) and the mean 4 points below its stage 3 with 'linger'; planar arm (300, 4 "
+            "seeds) 47 +- 6 -> 61 +- 14 % against 52 -> 68 +- 6 %: it stops the torso's late erosion "
+            "but starts lower and touches no more, so 'linger' stays."
         ),
     )
 
