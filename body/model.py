@@ -179,6 +179,8 @@ draws in the zone's x-z disc and keeps the target in the plane y = 0."""
     mass: Positive = 0.2
     radius: Positive = 0.035
     height: Positive = 0.20
+    #: 1.5 cm beyond the bottle on every side; the paper's base is "minimal": a 7 cm one adds
+    #: 8-11 points of strike+touch on the torso and no touch (bench/README.md).
     base_size: tuple[Positive, Positive, Positive] = (0.10, 0.10, 0.02)
 
     def place(self, seed: int, planar: bool = False) -> "np.ndarray":
