@@ -294,7 +294,9 @@ class LearnerConfig(BaseModel):
             "53 % against 37, 47, 61, 42: the mechanism holds), but their blends at 60 fresh targets "
             "do not (22 +- 7 % against 27 +- 7). In process (1000 presentations, seeds 4-7): touch "
             "25.5 +- 6.9 % against 22.4 +- 6.1; over those and the experiment's 8 seeds, paired, +3.3 "
-            "points (s.e. 2.0, higher on 6 of 8). Not a clear gain, so the paper's 'mutant' stays."
+            "points (s.e. 2.0, higher on 6 of 8). Planar arm (300, 4 seeds): touch 7.5 +- 1.7 % against "
+            "4.0, strike+touch 56 -> 64 +- 8 % against 52 -> 68 +- 6. Not a clear gain, so the "
+            "paper's 'mutant' stays."
         ),
     )
     reappraisal_target: Literal["linger", "closest", "reward", "touch"] = Field(
