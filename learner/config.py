@@ -328,7 +328,10 @@ class LearnerConfig(BaseModel):
             "stage 6 within 0-3 points of its best, against 74 +- 6 -> 87 +- 3 %, 22.4 +- 6.1 % (16, "
             "25, 18, 31) and the mean 4 points below its stage 3 with 'linger'; planar arm (300, 4 "
             "seeds) 47 +- 6 -> 61 +- 14 % against 52 -> 68 +- 6 %: it stops the torso's late erosion "
-            "but starts lower and touches no more, so 'linger' stays."
+            "but starts lower and touches no more, so 'linger' stays. With `reappraisal_keeps: better` "
+            "too: seeds 4-7 touch 29.1 +- 5.5 % (23, 25, 37, 31), but the whole experiment on seeds "
+            "0-3 21.1 +- 8.2 % against 20.2 +- 11.1, strike+touch 85.4 +- 4.4 against 88.6 +- 2.5 "
+            "(bench/README.md): the pair is no better than 'better' alone."
         ),
     )
 
