@@ -4,8 +4,8 @@ The store's coverage figure (`learner.diagnostics`: the stored targets' mean dis
 centre against a uniform sample's) sees a store drawn towards the centre or the rim, not one that
 leaves a side of the zone: a store can keep its mean radius and lose the part of the zone nearest
 the body. This reads finished run folders (their `trials.jsonl` and `store.json`, as `cosim run`
-and `cosim experiment` write them) and splits the zone into bands along each axis (the outer
-fifths of the ball against the middle, in units of its radius): per band, strike+touch and touch
+and `cosim experiment` write them) and splits the zone into bands along each axis (beyond 0.4 zone
+radii, about a fifth of the ball each, against the middle): per band, strike+touch and touch
 of the first trials of the learning presentations by stage, over all the runs given, and the
 share of the stored targets that lie in the band against the share of the zone's volume it holds.
 No physics is played.
@@ -44,16 +44,14 @@ def coordinate(points: np.ndarray, axis: int, center: np.ndarray, radius: float)
 
 
 def load_run(run_dir: Path) -> tuple[np.ndarray, list[str], np.ndarray]:
-    """(targets, outcomes) of the learning presentations' first trials, in order, and the stored targets."""
-    targets, outcomes = [], []
-    for line in (run_dir / "trials.jsonl").read_text(encoding="utf-8").splitlines():
-        r = json.loads(line)
-        if r.get("kind") == "proposal" and r.get("phase") == "learning":
-            targets.append(r["target"])
-            outcomes.append(r["outcome"])
-    store = json.loads((run_dir / "store.json").read_text(encoding="utf-8"))
+    """(targets, outcomes) of the learning presentations' first trials, in order, and the stored
+    targets, read as `cosim analyse` reads a run (checked; a bad folder is an InputError)."""
+    from cosim.analysis import read_json, read_trials, store_path
+
+    first = [r for r in read_trials(run_dir) if r["kind"] == "proposal" and r.get("phase") == "learning"]
+    store = read_json(store_path(run_dir))
     stored = np.array([s["target"] for s in (store["sars"] if isinstance(store, dict) else store)], dtype=float)
-    return np.array(targets, dtype=float).reshape(-1, 3), outcomes, stored
+    return np.array([r["target"] for r in first], dtype=float).reshape(-1, 3), [r["outcome"] for r in first], stored
 
 
 def regions(runs: list[tuple[np.ndarray, list[str], np.ndarray]], center, radius: float, planar: bool,
@@ -94,15 +92,17 @@ def main() -> None:
     ap.add_argument("--scenario", type=Path, default=Path("scenarios/reach_learning.yaml"))
     ap.add_argument("--json", type=Path)
     a = ap.parse_args()
-    for d in a.run_dirs:
-        if not (d / "trials.jsonl").is_file() or not (d / "store.json").is_file():
-            print(f"zone_regions: {d}: expected a finished run's folder with trials.jsonl and store.json", file=sys.stderr)
-            raise SystemExit(2)
+    from cosim.errors import InputError
     from cosim.learning_setup import LearningSetup
     from cosim.scenario import load_scenario
 
+    try:
+        runs = [load_run(d) for d in a.run_dirs]
+    except InputError as e:
+        print(f"zone_regions: {e}", file=sys.stderr)
+        raise SystemExit(2)
     setup = LearningSetup.from_scenario(load_scenario(a.scenario))
-    rows = regions([load_run(d) for d in a.run_dirs], setup.zone_center, setup.zone_radius, setup.planar)
+    rows = regions(runs, setup.zone_center, setup.zone_radius, setup.planar)
     print(f"{len(a.run_dirs)} run(s); strike+touch (touch) % of first trials by stage, per band of the zone (in zone radii)")
     for r in rows:
         cells = " ".join("  -  " if st["n"] == 0 else f"{st['strike_touch']:3.0f} ({st['touch']:2.0f})" for st in r["stages"])

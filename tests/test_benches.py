@@ -147,11 +147,11 @@ def test_zone_regions_splits_outcomes_and_the_store_by_band(tmp_path):
     run = tmp_path / "run"
     run.mkdir()
     top, bottom = C + [0, 0.02, 0.9 * R], C + [0, -0.02, -0.9 * R]
-    recs = [{"kind": "proposal", "phase": "seeding", "target": bottom.tolist(), "outcome": "strike"}]
-    for _ in range(6):
-        recs += [{"kind": "proposal", "phase": "learning", "target": top.tolist(), "outcome": "strike"},
-                 {"kind": "reappraisal", "phase": "learning", "target": bottom.tolist(), "outcome": "touch"},
-                 {"kind": "proposal", "phase": "learning", "target": bottom.tolist(), "outcome": "none"}]
+    recs = [{"kind": "proposal", "phase": "seeding", "presentation": 0, "target": bottom.tolist(), "outcome": "strike", "reward": 30.0}]
+    for i in range(6):  # rows as trials.jsonl holds them (cosim.analysis.read_trials checks these fields)
+        recs += [{"kind": "proposal", "phase": "learning", "presentation": 2 * i, "target": top.tolist(), "outcome": "strike", "reward": 30.0},
+                 {"kind": "reappraisal", "phase": "learning", "presentation": 2 * i, "target": bottom.tolist(), "outcome": "touch", "reward": 60.0},
+                 {"kind": "proposal", "phase": "learning", "presentation": 2 * i + 1, "target": bottom.tolist(), "outcome": "none", "reward": 0.0}]
     (run / "trials.jsonl").write_text("".join(json.dumps(r) + "\n" for r in recs))
     (run / "store.json").write_text(json.dumps({"sars": [{"target": t.tolist()} for t in (top, top, top, C)]}))
     out = tmp_path / "r.json"
