@@ -111,14 +111,15 @@ def _pct(outcomes: list[str], kinds: tuple[str, ...]) -> float:
 
 
 def at_home(home: list[dict]) -> dict:
-    """Touch and strike+touch shares (%) of the stored SARs at their own targets, and the median contact speed."""
+    """Touch and strike+touch shares (%) of the stored SARs at their own targets, the touches
+    counted, and the median contact speed."""
     speeds = [h["contact_speed_m_s"] for h in home if h["contact_speed_m_s"] is not None]
     outcomes = [h["outcome"] for h in home]
     first = Counter(" meets the ".join(h["first_met"]) for h in home if h.get("first_met"))
     touches = [h for h in home if h["outcome"] == "touch"]
     return {"n": len(home), "touch": _pct(outcomes, ("touch",)), "strike_touch": _pct(outcomes, CONTACT),
             "median_contact_speed_m_s": float(np.median(speeds)) if speeds else None,
-            "first_met": dict(first.most_common()),
+            "first_met": dict(first.most_common()), "touches": len(touches),
             "touches_after_the_base": sum(1 for h in touches if h.get("first_met") and h["first_met"][1] == "base")}
 
 
@@ -184,9 +185,8 @@ def main() -> None:
     v = h["median_contact_speed_m_s"]
     print(f"  at home (the {h['n']} stored SARs at their own targets): {h['touch']:5.1f} / {h['strike_touch']:5.1f}, "
           f"median contact speed {'-' if v is None else f'{v:.3f} m/s'}")
-    n_touch = round(h["touch"] * h["n"] / 100)
     print("  at home, first to meet the bottle or its base: " + ", ".join(f"{k} {c}" for k, c in h["first_met"].items())
-          + f"; {h['touches_after_the_base']} of the {n_touch} touches came after a meeting with the base")
+          + f"; {h['touches_after_the_base']} of the {h['touches']} touches came after a meeting with the base")
     best, by_q = (oracle_touch(rows), q_pick_touch(rows)) if a.oracle > 1 else ([], [])
     if best:
         print("  touch by the best of the m nearest stored SARs alone, m = 1.." + str(len(best)) + ": "

@@ -105,6 +105,7 @@ def test_store_resolution_reads_a_frozen_learner_and_leaves_it_unchanged(tmp_pat
     assert all(h["outcome"] in OUTCOMES for h in data["home"])
     home = data["at_home"]
     assert home["n"] == len(data["home"]) and 0.0 <= home["touch"] <= home["strike_touch"] <= 100.0
+    assert home["touches"] == sum(h["outcome"] == "touch" for h in data["home"]) >= home["touches_after_the_base"]
     # a contact at home means some part met the bottle (the planar body lists the bottle's contacts only)
     assert any(h["outcome"] in ("touch", "strike") for h in data["home"])
     assert all(h["first_met"] is not None and h["first_met"][1] == "bottle" for h in data["home"] if h["outcome"] in ("touch", "strike"))
