@@ -63,6 +63,7 @@ def regions(runs: list[tuple[np.ndarray, list[str], np.ndarray]], center, radius
 
     rng = np.random.default_rng(seed)
     uniform = np.array([sample_target(rng, center, radius, planar) for _ in range(20000)])
+    spans = [np.array_split(np.arange(len(outcomes)), STAGES) for _, outcomes, _ in runs]  # each run's six stages
     out = []
     for axis_name, axis in AXES.items():
         if planar and axis == 1:
@@ -71,8 +72,8 @@ def regions(runs: list[tuple[np.ndarray, list[str], np.ndarray]], center, radius
             row = {"axis": axis_name, "band": band, "stages": []}
             for s in range(STAGES):
                 picked = []
-                for targets, outcomes, _ in runs:
-                    span = np.array_split(np.arange(len(outcomes)), STAGES)[s]
+                for (targets, outcomes, _), stages in zip(runs, spans):
+                    span = stages[s]
                     x = coordinate(targets[span], axis, center, radius) if span.size else np.zeros(0)
                     picked += [outcomes[i] for i, xi in zip(span, x) if lo <= xi < hi]
                 row["stages"].append({"n": len(picked),
@@ -98,10 +99,10 @@ def main() -> None:
 
     try:
         runs = [load_run(d) for d in a.run_dirs]
+        setup = LearningSetup.from_scenario(load_scenario(a.scenario))
     except InputError as e:
         print(f"zone_regions: {e}", file=sys.stderr)
         raise SystemExit(2)
-    setup = LearningSetup.from_scenario(load_scenario(a.scenario))
     rows = regions(runs, setup.zone_center, setup.zone_radius, setup.planar)
     print(f"{len(a.run_dirs)} run(s); strike+touch (touch) % of first trials by stage, per band of the zone (in zone radii)")
     for r in rows:

@@ -171,3 +171,6 @@ def test_zone_regions_splits_outcomes_and_the_store_by_band(tmp_path):
     bad = subprocess.run([sys.executable, str(ROOT / "bench" / "zone_regions.py"), str(tmp_path), "--scenario",
                           str(SCENARIOS / "reach_learning.yaml")], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "trials.jsonl" in bad.stderr and "Traceback" not in bad.stderr
+    no_scenario = subprocess.run([sys.executable, str(ROOT / "bench" / "zone_regions.py"), str(run), "--scenario",
+                                  str(tmp_path / "missing.yaml")], capture_output=True, text=True, timeout=120)
+    assert no_scenario.returncode == 2 and "missing.yaml" in no_scenario.stderr and "Traceback" not in no_scenario.stderr
