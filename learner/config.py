@@ -296,7 +296,11 @@ class LearnerConfig(BaseModel):
             "25.5 +- 6.9 % against 22.4 +- 6.1; over those and the experiment's 8 seeds, paired, +3.3 "
             "points (s.e. 2.0, higher on 6 of 8). Planar arm (300, 4 seeds): touch 7.5 +- 1.7 % against "
             "4.0, strike+touch 56 -> 64 +- 8 % against 52 -> 68 +- 6. Not a clear gain, so the "
-            "paper's 'mutant' stays."
+            "paper's 'mutant' stays. With the tuned seeds (scenarios/reach_learning_tuned.yaml, which "
+            "sets it): the whole experiment's phase-1 touch 29.5 +- 5.5 % against 24.1 +- 8.4, "
+            "strike+touch 89.0 against 91.0, no run more than 1.3 points below its best; in process "
+            "over 8 seeds +2.6 points (s.e. 2.3), but five runs end 5-7 points below their best "
+            "there."
         ),
     )
     reappraisal_target: Literal["linger", "closest", "reward", "touch"] = Field(

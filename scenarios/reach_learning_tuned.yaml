@@ -1,8 +1,11 @@
 # reach_learning.yaml with designed seeds tuned by trials (torso.tuned.seeds.yaml: `cosim design-seeds`
-# from torso.seeds.yaml, sigma0 0.2) in place of the hand-designed ones; everything else the same.
-# Its stores keep 5-7 NMF synergies for 90 % VAF (the hand-designed seeds' keep 2), touch 24 %,
-# and phase 2 plays best over the VAF criterion's basis (bench/README.md, twelfth session):
+# from torso.seeds.yaml, sigma0 0.2) in place of the hand-designed ones, and the better of blend and
+# mutant stored (`reappraisal_keeps: better`); everything else the same. Over the paper's protocol
+# (cosim experiment, 4 runs) its phase 1 ends at 89 % strike+touch and 30 % touch in stage 6, its
+# stores need 5.0 NMF synergies for 90 % VAF (4-6), and no run ends more than 1.3 points below its
+# best; but phase 2 over its synergies is not better than phase 1 (85 % at best, VAF criterion's basis):
 #   cosim experiment scenarios/reach_learning_tuned.yaml --runs 4 --out DIR --workers 2 --criterion vaf
+# (bench/README.md, eighteenth session; the earlier tables there were measured without `better`).
 name: reach_learning_tuned
 step: 0.003
 duration: 3.0          # one trial at most (learning.config.trial_max_s)
@@ -36,5 +39,9 @@ learning:
   seeds: torso.tuned.seeds.yaml
   trial_timeout_s: 120
   replays: 6
+  config:
+    # touch 29.5 +- 5.5 % against 24.1 +- 8.4 without it (the whole experiment, seeds 0-3); in
+    # process over 8 seeds +2.6 points (s.e. 2.3) at the cost of a late erosion there (bench/README.md)
+    reappraisal_keeps: better
 bus:
   timeout_s: 60
