@@ -46,11 +46,10 @@ def coordinate(points: np.ndarray, axis: int, center: np.ndarray, radius: float)
 def load_run(run_dir: Path) -> tuple[np.ndarray, list[str], np.ndarray]:
     """(targets, outcomes) of the learning presentations' first trials, in order, and the stored
     targets, read as `cosim analyse` reads a run (checked; a bad folder is an InputError)."""
-    from cosim.analysis import read_json, read_trials, store_path
+    from cosim.analysis import load_store, read_trials
 
     first = [r for r in read_trials(run_dir) if r["kind"] == "proposal" and r.get("phase") == "learning"]
-    store = read_json(store_path(run_dir))
-    stored = np.array([s["target"] for s in (store["sars"] if isinstance(store, dict) else store)], dtype=float)
+    stored = np.array([s.target for s in load_store(run_dir)[1]], dtype=float)
     return np.array([r["target"] for r in first], dtype=float).reshape(-1, 3), [r["outcome"] for r in first], stored
 
 

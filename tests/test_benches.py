@@ -154,7 +154,13 @@ def test_zone_regions_splits_outcomes_and_the_store_by_band(tmp_path):
                  {"kind": "reappraisal", "phase": "learning", "presentation": 2 * i, "target": bottom.tolist(), "outcome": "touch", "reward": 60.0},
                  {"kind": "proposal", "phase": "learning", "presentation": 2 * i + 1, "target": bottom.tolist(), "outcome": "none", "reward": 0.0}]
     (run / "trials.jsonl").write_text("".join(json.dumps(r) + "\n" for r in recs))
-    (run / "store.json").write_text(json.dumps({"sars": [{"target": t.tolist()} for t in (top, top, top, C)]}))
+    from learner.action import Action, Stage
+    from learner.store import SARStore
+
+    store = SARStore(4)  # a store as SARStore.save writes it (cosim.analysis.load_store checks it)
+    for t in (top, top, top, C):
+        store.add(t, Action(tuple(Stage.make([0.1] * 36, 1.0, 1.0, [0.5] * 4, [0.1, 0.3, 0.6, 0.9]) for _ in range(2))), 30.0)
+    store.save(run / "store.json")
     out = tmp_path / "r.json"
     r = subprocess.run([sys.executable, str(ROOT / "bench" / "zone_regions.py"), str(run), "--scenario",
                         str(SCENARIOS / "reach_learning.yaml"), "--json", str(out)], capture_output=True, text=True, timeout=120)
