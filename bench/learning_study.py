@@ -2,11 +2,16 @@
 
 Each variant is a set of overrides of the scenario's learner config (`key=value`, YAML values;
 `seeds=random` swaps the designed seed co-activations for random ones, `preset=paper` applies a
-`learning.preset` under the variant's other overrides). Every (variant, seed) is
-one whole learning run, played in-process with `LearningSetup.player`, so a study of the planar
-arm takes minutes. Printed and written as JSON: strike+touch and touch per stage (six equal
-stages of the learning presentations, first trials), mean and s.d. over the seeds, and the final
-store's diagnostics (coverage, distinct actions, NMF synergies for 90 % VAF).
+`learning.preset` under the variant's other overrides, `synergies=PATH` plays phase 2 over a
+basis, `{seed}` in PATH standing for the run's seed). Every (variant, seed) is one whole learning
+run as `cosim run` plays it (`cosim.learner_proc.LearningRun`: the same window of presentations
+under way, the same mirrored first trials) on in-process physics (`cosim.local_pool.LocalPool`),
+so a run here is that seed's `cosim run` or `cosim experiment` run trial for trial, and a study
+of the planar arm takes minutes. `--window 1` is the paper's sequential loop; `--out DIR` keeps
+each run's folder (trials.jsonl, store.json, summary.json) for the other benches. Printed and
+written as JSON: strike+touch and touch per stage (six equal stages of the learning
+presentations, first trials), mean and s.d. over the seeds, and the final store's diagnostics
+(coverage, distinct actions, NMF synergies for 90 % VAF).
 
     python bench/learning_study.py --scenario scenarios/reach_learning_2d.yaml --presentations 300 \\
         --seeds 0 1 2 3 --variant paper: --variant local:proximity_neighbours=4 --json study.json
@@ -17,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -38,41 +44,53 @@ def parse_variant(text: str) -> tuple[str, dict]:
     return name, over
 
 
-def variant_scenario(path: str, over: dict, seed: int, presentations: int):
+def variant_scenario(path: str, over: dict, seed: int, presentations: int, window: int | None = None):
+    from cosim.errors import InputError
     from cosim.scenario import load_scenario
     from learner.config import LearnerConfig
 
     sc = load_scenario(Path(path))
     over = dict(over)
     learning = {"presentations": presentations}
+    if window is not None:
+        learning["batch"] = window
     if "seeds" in over:
         learning["seeds"] = over.pop("seeds")
+    if "synergies" in over:  # phase 2 over a basis; `{seed}` in the path is the run's seed
+        syn = Path(str(over.pop("synergies")).format(seed=seed)).resolve()
+        if not syn.is_file():
+            raise InputError(syn, "synergies", "expected an existing synergy file (cosim synergies)")
+        learning["synergies"] = syn
     if "preset" in over:  # a preset's fields (learner.config.PRESETS) under the variant's own
         over = LearnerConfig.with_preset(over.pop("preset"), over)
     learning["config"] = LearnerConfig.model_validate({**sc.learning.config.model_dump(), **over})
     return sc.model_copy(update={"seed": seed, "learning": sc.learning.model_copy(update=learning)})
 
 
-def run_one(args: tuple[str, str, dict, int, int]) -> dict:
-    path, name, over, seed, presentations = args
-    from cosim.learning_setup import LearningSetup
+def run_one(args: tuple[str, str, dict, int, int, int | None, Path | None]) -> dict:
+    """One whole learning run, as `cosim run` plays it (LearningRun) on in-process physics."""
+    path, name, over, seed, presentations, window, out = args
+    from cosim.learner_proc import LearningRun
+    from cosim.local_pool import LocalPool
+    from cosim.scenario import load_scenario
+    from cosim.trial import TrialRunner
     from learner.synergies import coactivation_patterns, seed_patterns
 
-    from cosim.scenario import load_scenario
-
-    sc = variant_scenario(path, over, seed, presentations)
+    sc = variant_scenario(path, over, seed, presentations, window)
     base = load_scenario(Path(path)).learning.config.model_dump()
     changed = {k: v for k, v in sc.learning.config.model_dump().items() if base[k] != v}  # what the run changed
-    setup = LearningSetup.from_scenario(sc)
-    learner, play, rng = setup.learner(), setup.player(), setup.target_rng()
     t0 = time.perf_counter()
-    n_seeds = len(learner.pending_seeds)
-    seed_outcomes = []
-    for i in range(n_seeds + presentations):
-        recs = learner.run_presentation(setup.canonical(setup.sample_target(rng))[0], play)
-        if i < n_seeds:
-            seed_outcomes.append(recs[0].outcome)
-    play.runner.close()
+    with tempfile.TemporaryDirectory() as tmp:
+        run_dir = Path(tmp) if out is None else out / name / f"seed{seed}"
+        pool = LocalPool(TrialRunner(sc))
+        run = LearningRun(sc, run_dir, pool, progress=False, workers=sc.learning.workers)
+        try:
+            summary = run.run()
+        finally:
+            pool.close()
+        rows = [json.loads(x) for x in (run_dir / "trials.jsonl").read_text().splitlines()]
+    learner, setup = run.learner, run.setup
+    seed_outcomes = [r["outcome"] for r in rows if r["phase"] == "seeding" and r["kind"] == "proposal"]
     outcomes = [o for o, _ in learner.history]
     rewards = [r for _, r in learner.history]
     stages = []
@@ -88,13 +106,14 @@ def run_one(args: tuple[str, str, dict, int, int]) -> dict:
     diag = learner.diagnostics()
     re = {o: sum(st["reappraisal"][o] for k, st in learner.stats.items() if k != "seeding") for o in ("strike", "touch")}
     n_re = sum(sum(st["reappraisal"].values()) for k, st in learner.stats.items() if k != "seeding")
-    row = {"variant": name, "seed": seed, "config": changed, "stages": stages, "wall_s": time.perf_counter() - t0,
+    row = {"variant": name, "seed": seed, "config": changed, "window": summary["presentations_under_way"],
+           "stages": stages, "wall_s": time.perf_counter() - t0,
            "reappraisal_touch": re["touch"] / max(1, n_re), "reappraisal_strike": re["strike"] / max(1, n_re),
-            "seeds_strike_touch": sum(x in ("strike", "touch") for x in seed_outcomes) / max(1, n_seeds),
-            "coverage": diag["coverage"], "distinct_actions": diag["distinct_actions"],
-            "weight_pairwise_rms": diag["weight_pairwise_rms"], "origin": diag["origin"], "nmf_k90": k90,
-            "seeds_nmf_k90": seeds_k90,
-            "outcomes": outcomes}  # each learning presentation's first-trial outcome: any window can be recomputed
+           "seeds_strike_touch": sum(x in ("strike", "touch") for x in seed_outcomes) / max(1, len(seed_outcomes)),
+           "coverage": diag["coverage"], "distinct_actions": diag["distinct_actions"],
+           "weight_pairwise_rms": diag["weight_pairwise_rms"], "origin": diag["origin"], "nmf_k90": k90,
+           "seeds_nmf_k90": seeds_k90,
+           "outcomes": outcomes}  # each learning presentation's first-trial outcome: any window can be recomputed
     st = " ".join(f"{x['strike_touch'] * 100:3.0f}" for x in stages)
     print(f"  {name} seed {seed}: strike+touch {st} touch6 {stages[-1]['touch'] * 100:.0f} "
           f"(reappraisals touch {row['reappraisal_touch'] * 100:.0f} %) coverage {row['coverage']:.2f} "
@@ -131,11 +150,26 @@ def main() -> None:
     ap.add_argument("--presentations", type=int, default=300)
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
     ap.add_argument("--variant", action="append", default=None, help="name:key=value,... (repeatable)")
+    ap.add_argument("--window", type=int, default=None,
+                    help="presentations under way (learning.batch; default: what cosim run gives the scenario's workers)")
+    ap.add_argument("--out", type=Path, default=None, help="keep each run's folder at OUT/<variant>/seed<S>/")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--json", type=Path)
     a = ap.parse_args()
     variants = [parse_variant(v) for v in (a.variant or ["scenario:"])]
-    jobs = [(a.scenario, n, o, s, a.presentations) for n, o in variants for s in a.seeds]
+    jobs = [(a.scenario, n, o, s, a.presentations, a.window, a.out) for n, o in variants for s in a.seeds]
+    from pydantic import ValidationError
+
+    from cosim.errors import InputError
+
+    for job in jobs:  # every run's scenario builds, before any run starts
+        try:
+            variant_scenario(job[0], *job[2:6])
+        except (InputError, ValidationError) as e:
+            why = str(e) if isinstance(e, InputError) else "config.{}: {}".format(
+                ".".join(map(str, e.errors()[0]["loc"])), e.errors()[0]["msg"])
+            print(f"learning_study: variant {job[1]!r}: {why}", file=sys.stderr)
+            raise SystemExit(2)
     with ProcessPoolExecutor(a.jobs) as ex:
         runs = list(ex.map(run_one, jobs))
     result = {"scenario": a.scenario, "presentations": a.presentations, "variants": {}}

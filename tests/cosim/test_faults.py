@@ -15,7 +15,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cosim.local_pool import LocalPool
 from cosim.scenario import load_scenario
+from learner.action import Action
 from tests.cosim.conftest import Child, short_learning, wait_listening
 
 
@@ -59,38 +61,20 @@ def test_killed_split_participant_is_reported_quickly(role, scenario_file, tmp_p
     assert s["status"] == "failed" and s["steps"] > 0 and f"participant '{role}'" in s["error"]
 
 
-class LocalPool:
-    """The Pool's interface over TrialRunners in this process; chosen trials (by their running number)
-    go to a runner whose motor integrator is unstable (internal step 3 ms): its RK4 blows up to a
-    non-finite state, deterministically, and doStep fails."""
+class FaultyPool(LocalPool):
+    """A LocalPool whose chosen trials (by their running number) go to a runner whose motor
+    integrator is unstable (internal step 3 ms): its RK4 blows up to a non-finite state,
+    deterministically, and doStep fails."""
 
     def __init__(self, good, bad, bad_trials):
-        from learner.action import Action
+        super().__init__(good, name="local/good")
+        self.bad, self.bad_trials = bad, set(bad_trials)
 
-        self.Action, self.good, self.bad, self.bad_trials = Action, good, bad, set(bad_trials)
-        self.lost, self.reissued, self.late, self.count, self.queued, self.results = [], 0, 0, 0, [], {}
-
-    def submit(self, job, follow=None):
-        self.queued.append((job, follow))
-        return len(self.queued) - 1
-
-    def ready(self, ticket):  # a ticket's trials run when the learner first asks for them
-        if ticket not in self.results:
-            job, follow = self.queued[ticket]
-            first = self._run(job)
-            nxt = follow(first) if follow is not None else None
-            self.results[ticket] = (first, None if nxt is None else self._run(nxt))
-        return True
-
-    def collect(self, ticket):
-        self.ready(ticket)
-        return self.results.pop(ticket)
-
-    def _run(self, job):
-        runner = self.bad if self.count in self.bad_trials else self.good
-        self.count += 1
-        r = runner.run(job["target"], self.Action.from_dict(job["action"]))
-        return {**r, "worker": "local/bad" if runner is self.bad else "local/good"}
+    def play(self, job):
+        if self.trials not in self.bad_trials:
+            return super().play(job)
+        self.trials += 1
+        return {**self.bad.run(job["target"], Action.from_dict(job["action"])), "worker": "local/bad"}
 
 
 def test_a_trial_whose_physics_blows_up_is_recorded_and_the_run_goes_on(tmp_path):
@@ -102,14 +86,14 @@ def test_a_trial_whose_physics_blows_up_is_recorded_and_the_run_goes_on(tmp_path
     bad = TrialRunner(load_scenario(short_learning(tmp_path, 2, name="bad.yaml", muscles__parameters={
         "gearbox": {"N": 53, "eta": 0.6}, "cable": {"k": 5000, "c": 20}, "motor": {"h_int": 0.003}})))
     first = 2 * len(LearningSetup.from_scenario(sc).played_seeds())  # two trials a seed presentation
-    pool = LocalPool(TrialRunner(sc), bad, bad_trials=[3, first])  # a seed trial and the first learning proposal
+    pool = FaultyPool(TrialRunner(sc), bad, bad_trials=[3, first])  # a seed trial and the first learning proposal
     pool.lost, pool.reissued, pool.late = ["cosim/k/worker/9"], 4, 2  # an earlier run's, on a shared pool (cosim experiment)
     s = LearningRun(sc, tmp_path, pool, progress=False).run()
     assert s["status"] == "completed" and s["presentations"] == 2
     assert (s["workers_lost"], s["trials_reissued"], s["late_replies"]) == ([], 0, 0)  # this run's own share
     rows = [json.loads(x) for x in (tmp_path / "trials.jsonl").read_text().splitlines()]
     failed = [k for k, r in enumerate(rows) if r["failed"]]
-    assert failed == [3, first] and s["failed_trials"] == 2 and s["trials"] == len(rows) == pool.count
+    assert failed == [3, first] and s["failed_trials"] == 2 and s["trials"] == len(rows) == pool.trials
     for k in failed:
         r = rows[k]
         assert r["worker"] == "local/bad" and "fmi2DoStep" in r["reason"] and ".motor" in r["reason"], r
@@ -205,7 +189,7 @@ def test_checkpoints_are_rate_limited_and_the_last_presentation_is_always_checkp
     monkeypatch.setattr(learner_proc, "atomic_write_text", lambda path, text: (writes.append(text), real(path, text)))
     monkeypatch.setattr(learner_proc, "CHECKPOINT_EVERY_S", every_s)
     runner = TrialRunner(sc)
-    s = learner_proc.LearningRun(sc, tmp_path, LocalPool(runner, runner, bad_trials=[]), progress=False).run()
+    s = learner_proc.LearningRun(sc, tmp_path, LocalPool(runner), progress=False).run()
     goal = s["seed_presentations"] + s["presentations"]
     done = [json.loads(t)["presentations_done"] for t in writes]
     assert done == (list(range(1, goal + 1)) if every_s == 0.0 else [1, goal])
