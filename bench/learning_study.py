@@ -64,6 +64,8 @@ def variant_scenario(path: str, over: dict, seed: int, presentations: int, windo
     if "preset" in over:  # a preset's fields (learner.config.PRESETS) under the variant's own
         over = LearnerConfig.with_preset(over.pop("preset"), over)
     learning["config"] = LearnerConfig.model_validate({**sc.learning.config.model_dump(), **over})
+    # the variant's fields win over the scenario's phase-2 rule too
+    learning["synergy_config"] = {k: v for k, v in sc.learning.synergy_config.items() if k not in over}
     return sc.model_copy(update={"seed": seed, "learning": sc.learning.model_copy(update=learning)})
 
 
@@ -78,7 +80,7 @@ def run_one(args: tuple[str, str, dict, int, int, int | None, Path | None]) -> d
 
     sc = variant_scenario(path, over, seed, presentations, window)
     base = load_scenario(Path(path)).learning.config.model_dump()
-    changed = {k: v for k, v in sc.learning.config.model_dump().items() if base[k] != v}  # what the run changed
+    changed = {k: v for k, v in sc.learning.learner_config().model_dump().items() if base[k] != v}  # what the run changed
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) if out is None else out / name / f"seed{seed}"

@@ -91,7 +91,7 @@ class LearningSetup:
         # may only pair an action with a target inside it (else the learner would "serve" the
         # hand's resting place with a bottle put where the hand already is).
         planar = scenario.body.engine == "pymunk"
-        cfg = scenario.learning.config.model_copy(update={"target_zone_diameter_m": 2 * r, "zone_planar": planar,
+        cfg = scenario.learning.learner_config().model_copy(update={"target_zone_diameter_m": 2 * r, "zone_planar": planar,
                                                           "target_zone_center_m": tuple(float(x) for x in c)})
         mirror = (Mirror.for_body(names, c[1])
                   if scenario.learning.nearest_hand == "mirror" and not planar else None)

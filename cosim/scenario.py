@@ -8,14 +8,14 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
 from body.model import Target
 from cosim import yamlio
 from cosim.errors import InputError
-from learner.config import PRESETS, LearnerConfig
+from learner.config import PRESETS, RULE_FIELDS, LearnerConfig
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -178,6 +178,10 @@ class LearningSpec(Strict):
     trial_timeout_s: Positive = 120.0
     replays: Annotated[int, Field(ge=0)] = 6
     synergies: Path | None = None  # drive a phase-2 run through these synergies (cosim synergies)
+    # the learning rule of a run over synergies (phase 2) where it differs from phase 1's: fields
+    # of learner.config.RULE_FIELDS set over `config` whenever `synergies` is given (cosim
+    # experiment's phase 2 too); the action, the trial and the reward stay phase 1's
+    synergy_config: dict[str, Any] = Field(default_factory=dict)
     # The nearest hand: `mirror` learns one repertoire for both arms (learner.mirror) on a body with
     # _l/_r muscle pairs; `as_is` plays every action as stored, whichever hand is nearer.
     nearest_hand: Literal["mirror", "as_is"] = "mirror"
@@ -190,6 +194,30 @@ class LearningSpec(Strict):
             if isinstance(cfg, dict):
                 data = {**data, "config": LearnerConfig.with_preset(data["preset"], cfg)}
         return data
+
+    @field_validator("synergy_config")
+    @classmethod
+    def _rule_fields(cls, v: dict) -> dict:
+        bad = sorted(set(v) - set(RULE_FIELDS))
+        if bad:
+            raise ValueError(f"expected fields of the learning rule ({', '.join(RULE_FIELDS)}), got {bad[0]!r}")
+        return v
+
+    @model_validator(mode="after")
+    def _synergy_config_valid(self) -> "LearningSpec":
+        try:
+            self.learner_config(synergies=True)
+        except ValueError as e:  # a ValidationError of LearnerConfig: its first complaint
+            first = e.errors()[0] if hasattr(e, "errors") else None
+            raise ValueError(f"synergy_config.{first['loc'][0]}: {first['msg']}" if first and first["loc"] else str(e)) from None
+        return self
+
+    def learner_config(self, synergies: bool | None = None) -> LearnerConfig:
+        """The learner's config: `config`, with `synergy_config` over it where the learner drives
+        synergies (`synergies` given; or as `synergies` says, True or False)."""
+        if not (self.synergies is not None if synergies is None else synergies) or not self.synergy_config:
+            return self.config
+        return LearnerConfig.model_validate({**self.config.model_dump(), **self.synergy_config})
 
     @field_validator("seeds", "synergies", mode="before")
     @classmethod

@@ -23,6 +23,13 @@ PRESETS: dict[str, dict] = {
     "babbling": {"reappraisal_region": "anywhere", "mutation": "additive"},
 }
 
+# The learning rule's own fields (how it blends, explores, stores and relabels), apart from what
+# defines an action, a trial, its reward and the zone: the ones a phase may set on its own
+# (`learning.synergy_config`, phase 2) while its trials stay the trials, scored alike, of phase 1.
+RULE_FIELDS = ("store_max", "mutation_k", "mutation", "mutation_line", "mutate_first", "proximity_neighbours",
+               "replacement", "keep_seeds", "replacement_neighbours", "new_sar_weight", "reappraisal_region",
+               "reappraisal_keeps", "reappraisal_target")
+
 
 class LearnerConfig(BaseModel):
     """Constants of the paper's learner. The physics step is not here: the caller passes it."""

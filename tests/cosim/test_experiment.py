@@ -18,7 +18,7 @@ from cosim.analysis import OUTCOME_KEYS
 from cosim.experiment import aggregate_stages, curve_band, make_plan, phase_scenario
 from cosim.scenario import load_scenario
 
-from .conftest import SCENARIOS, cosim
+from .conftest import SCENARIOS, cosim, write_variant
 
 SCENARIO = SCENARIOS / "reach_learning_2d.yaml"
 RUNS = ("seed0", "seed1")
@@ -305,3 +305,29 @@ def test_phase_scenarios_are_built_in_memory(tmp_path):
     assert p2.source == sc.source and p2.learning.seeds == sc.learning.seeds
     assert sc.learning.synergies is None and sc.learning.presentations == 120  # the original is untouched
     assert phase_scenario(p2, 7, 9).learning.synergies is None  # phase 1 is on the muscles
+
+
+def test_phase2_plays_the_scenarios_synergy_config_and_phase1_does_not(experiment, tmp_path):
+    """`learning.synergy_config` sets the learning rule where the learner drives synergies: the
+    experiment's phase 2 (built in memory) and a run given `learning.synergies`; never phase 1."""
+    from cosim.learning_setup import LearningSetup
+
+    out, _, _ = experiment
+    sc = load_scenario(write_variant(tmp_path, "reach_learning_2d", learning__synergy_config={"reappraisal_keeps": "better"}))
+    assert sc.learning.config.reappraisal_keeps == "mutant"  # phase 1's (the default)
+    p1 = LearningSetup.from_scenario(phase_scenario(sc, 0, 6))
+    p2 = LearningSetup.from_scenario(phase_scenario(sc, 0, 6, out / "phase1" / "seed0" / "synergies.json"))
+    assert p1.cfg.reappraisal_keeps == p1.learner().cfg.reappraisal_keeps == "mutant"
+    assert p2.cfg.reappraisal_keeps == p2.learner().cfg.reappraisal_keeps == "better"
+    assert p2.cfg.model_copy(update={"reappraisal_keeps": "mutant"}) == p1.cfg  # nothing else differs
+
+
+@pytest.mark.parametrize("given,expected", [
+    ({"kappa": 60}, "learning.synergy_config: expected fields of the learning rule"),  # the reward is phase 1's
+    ({"reappraisal_keeps": "often"}, "learning.synergy_config.reappraisal_keeps: Input should be"),
+])
+def test_a_synergy_config_outside_the_learning_rule_is_bad_input(given, expected, tmp_path):
+    path = write_variant(tmp_path, "reach_learning_2d", learning__synergy_config=given)
+    code, _, err = cosim("experiment", path, "--out", tmp_path / "o")
+    assert code == 2 and len(err.strip().splitlines()) == 1 and str(path) in err and expected in err, err
+    assert not (tmp_path / "o").exists()
