@@ -214,7 +214,7 @@ class LearningSpec(Strict):
 
     def learner_config(self, synergies: bool | None = None) -> LearnerConfig:
         """The learner's config: `config`, with `synergy_config` over it where the learner drives
-        synergies (`synergies` given; or as `synergies` says, True or False)."""
+        synergies (by default where this spec names a basis; `synergies` True or False says so)."""
         if not (self.synergies is not None if synergies is None else synergies) or not self.synergy_config:
             return self.config
         return LearnerConfig.model_validate({**self.config.model_dump(), **self.synergy_config})

@@ -112,6 +112,16 @@ def test_the_babbling_preset_relabels_anywhere_with_additive_creep_in_a_scenario
     assert set(PRESETS["babbling"]) <= set(LearnerConfig.model_fields)
 
 
+def test_the_rule_fields_a_phase_may_set_apart_are_fields_and_leave_the_trial_alone():
+    """learning.synergy_config may set only these: none defines the action, the trial or its reward."""
+    from learner.config import RULE_FIELDS
+
+    assert set(RULE_FIELDS) <= set(LearnerConfig.model_fields) and len(set(RULE_FIELDS)) == len(RULE_FIELDS)
+    trial_side = {"n_stages", "n_waypoints", "control_tick_s", "trial_max_s", "filter_cutoff_hz", "duration_min_s",
+                  "duration_max_s", "gain_min", "gain_max", "kappa", "v_fast", "strike_speed_min", "zonal_radius_m"}
+    assert not trial_side & set(RULE_FIELDS)
+
+
 def test_diagnostics_see_a_collapsed_store_and_a_spread_one():
     rng = np.random.default_rng(3)
     spread = _full_store(rng)
