@@ -234,12 +234,24 @@ def fmus_check(fmu_file, json_out) -> None:
 @click.option("--out", "out", type=click.Path(file_okay=False), default=None, help="Output folder (default: RUN_DIR).")
 @click.option("--k", "k", type=click.IntRange(min=1), default=None, help="Synergies in the basis (overrides the criterion).")
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed of the shuffles and fits.")
-def synergies(run_dir, method, criterion, out, k, seed) -> None:
+@click.option("--seeds-of", "seeds_of", type=click.Path(dir_okay=False), default=None,
+              help="The run's scenario: factor the seed co-activations the run started from with its store, as "
+                   "cosim experiment does (its default basis, store+seeds).")
+def synergies(run_dir, method, criterion, out, k, seed, seeds_of) -> None:
     """Synergies of RUN_DIR's final SAR store: synergies.json (the basis phase 2 drives; k by Kaiser's
     criterion, parallel analysis and the NMF VAF curve), two PNGs and synergies.rrd."""
-    from cosim.analysis import run_synergies, synergies_line
+    from cosim.analysis import read_summary, run_synergies, synergies_line
 
-    r = run_synergies(run_dir, method, out, seed=seed, k=k, criterion=criterion)
+    seeds = None
+    if seeds_of is not None:  # the seeds as the run built them: its scenario at the run's own seed
+        from cosim.learning_setup import LearningSetup
+
+        summary = read_summary(Path(run_dir), require=("seed", "muscles"))
+        setup = LearningSetup.from_scenario(_scenario(seeds_of, int(summary["seed"]), physics=False))
+        if setup.names != summary["muscles"]:
+            raise InputError(seeds_of, "body", f"expected the scenario of {run_dir} (its muscles: {len(summary['muscles'])})")
+        seeds = setup.played_seeds()
+    r = run_synergies(run_dir, method, out, seed=seed, k=k, criterion=criterion, seeds=seeds)
     click.echo(f"{synergies_line(r)} -> {Path(r['out']) / 'synergies.json'}")
 
 

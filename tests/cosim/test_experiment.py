@@ -331,3 +331,18 @@ def test_a_synergy_config_outside_the_learning_rule_is_bad_input(given, expected
     code, _, err = cosim("experiment", path, "--out", tmp_path / "o")
     assert code == 2 and len(err.strip().splitlines()) == 1 and str(path) in err and expected in err, err
     assert not (tmp_path / "o").exists()
+
+
+def test_cosim_synergies_with_the_runs_scenario_rebuilds_the_experiments_basis(experiment, small_planar, tmp_path):
+    """`--seeds-of SCENARIO` factors the seeds the run started from with its store: the basis phase 2
+    drove (store+seeds, Kaiser's count), from the command line; without it, the store alone."""
+    out, _, _ = experiment
+    run = out / "phase1" / "seed1"
+    code, _, err = cosim("synergies", run, "--seeds-of", small_planar, "--criterion", "kaiser", "--out", tmp_path / "cli")
+    assert code == 0, err
+    made, used = (json.loads((d / "synergies.json").read_text()) for d in (tmp_path / "cli", run))
+    assert made["synergies"] == used["synergies"] and made["seed_patterns"] == used["seed_patterns"]
+    code, _, err = cosim("synergies", run, "--criterion", "kaiser", "--out", tmp_path / "alone")
+    assert code == 0 and not json.loads((tmp_path / "alone" / "synergies.json").read_text())["seed_patterns"]
+    code, _, err = cosim("synergies", run, "--seeds-of", SCENARIOS / "reach_learning.yaml", "--out", tmp_path / "torso")
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "body: expected the scenario of" in err, err
