@@ -20,6 +20,7 @@ presentations, first trials), mean and s.d. over the seeds, and the final store'
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 import tempfile
@@ -82,25 +83,23 @@ def run_one(args: tuple[str, str, dict, int, int, int | None, Path | None]) -> d
     base = load_scenario(Path(path)).learning.config.model_dump()
     changed = {k: v for k, v in sc.learning.learner_config().model_dump().items() if base[k] != v}  # what the run changed
     t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory() as tmp:
-        run_dir = Path(tmp) if out is None else out / name / f"seed{seed}"
+    keep = None if out is None else out / name / f"seed{seed}"
+    with tempfile.TemporaryDirectory() if keep is None else contextlib.nullcontext(keep) as run_dir:
         pool = LocalPool(TrialRunner(sc))
-        run = LearningRun(sc, run_dir, pool, progress=False, workers=sc.learning.workers)
+        run = LearningRun(sc, Path(run_dir), pool, progress=False, workers=sc.learning.workers)
         try:
             summary = run.run()
         finally:
             pool.close()
-        rows = [json.loads(x) for x in (run_dir / "trials.jsonl").read_text().splitlines()]
     learner, setup = run.learner, run.setup
-    seed_outcomes = [r["outcome"] for r in rows if r["phase"] == "seeding" and r["kind"] == "proposal"]
     outcomes = [o for o, _ in learner.history]
     rewards = [r for _, r in learner.history]
-    stages = []
-    for span in np.array_split(np.arange(len(outcomes)), STAGES):
-        o = [outcomes[i] for i in span]
-        stages.append({"strike_touch": sum(x in ("strike", "touch") for x in o) / len(o),
-                       "touch": o.count("touch") / len(o), "none": o.count("none") / len(o),
-                       "reward": float(np.mean([rewards[i] for i in span]))})
+    # the run's figure 8 (learner.report.outcomes_by_stage over learner.history), with each stage's mean reward
+    spans = np.array_split(np.arange(len(rewards)), STAGES)
+    stages = [{"strike_touch": st["strike"] + st["touch"], "touch": st["touch"], "none": st["none"],
+               "reward": float(np.mean([rewards[i] for i in span]))}
+              for st, span in zip(summary["outcomes_by_stage"], spans)]
+    seeded = learner.outcome_fractions("seeding")  # the seed presentations' first trials
     X, _ = coactivation_patterns(getattr(learner, "motor_store", lambda: learner.store)())
     k90 = nmf_k90(X)
     # the same count for the seed co-activations the run started from: how many the store could keep
@@ -111,7 +110,7 @@ def run_one(args: tuple[str, str, dict, int, int, int | None, Path | None]) -> d
     row = {"variant": name, "seed": seed, "config": changed, "window": summary["presentations_under_way"],
            "stages": stages, "wall_s": time.perf_counter() - t0,
            "reappraisal_touch": re["touch"] / max(1, n_re), "reappraisal_strike": re["strike"] / max(1, n_re),
-           "seeds_strike_touch": sum(x in ("strike", "touch") for x in seed_outcomes) / max(1, len(seed_outcomes)),
+           "seeds_strike_touch": seeded["strike"] + seeded["touch"],
            "coverage": diag["coverage"], "distinct_actions": diag["distinct_actions"],
            "weight_pairwise_rms": diag["weight_pairwise_rms"], "origin": diag["origin"], "nmf_k90": k90,
            "seeds_nmf_k90": seeds_k90,
