@@ -268,7 +268,8 @@ def synergies(run_dir, method, criterion, out, k, seed, seeds_of) -> None:
               "e.g. tcp/0.0.0.0:7447 for workers on other machines.")
 @click.option("--key", default=None, help="Bus key (default: generated and printed).")
 @click.option("--criterion", type=click.Choice(CRITERIA), default=None,
-              help="What picks each phase-1 run's k for phase 2 (default: Kaiser's count, the paper's reading: a "
+              help="What picks each phase-1 run's k for phase 2 (default: the scenario's learning.synergy_criterion, else "
+              "Kaiser's count, the paper's reading: a "
               "larger basis than cosim synergies' default, vaf, and phase 2 plays better over it; torso, 4 runs: "
               "stage-6 strike+touch 87 ± 6 % against 80 ± 9 %; replay, the smallest basis that replays the store "
               "and the seeds at VAF 0.97, was no better on tuned seeds: 84 % against 82 % and vaf's 88 %).")
@@ -291,13 +292,13 @@ def experiment(scenario, out, runs, seed, workers, resume, presentations, phase2
                criterion, basis, k, null, parallel, no_progress) -> None:
     """The paper's protocol: RUNS phase-1 runs of a learning SCENARIO on seeds S.., the synergies of each, RUNS
     phase-2 runs over them; figure 8 of each phase (mean ± s.d.), learning curves, experiment.json, report.md."""
-    from cosim.experiment import CRITERION, PARALLEL, phases, run_experiment
+    from cosim.experiment import PARALLEL, phases, run_experiment
 
     sc = _scenario(scenario, None)  # checked whole (the workers' view); the runs need its schema only
     sc.learning_spec("for an experiment")
     r = run_experiment(_scenario(scenario, None, physics=False), Path(out), runs, seed=seed, workers=workers,
                        resume=resume, presentations=presentations, phase2_presentations=phase2_presentations,
-                       criterion=criterion or CRITERION, basis=basis, k=k, null=null, listen=listen, run_key=key, progress=not no_progress,
+                       criterion=criterion, basis=basis, k=k, null=null, listen=listen, run_key=key, progress=not no_progress,
                        parallel=parallel or PARALLEL, log=_log_beside_bars(not no_progress))
     last = {ph: r[ph]["figure8"][-1]["strike_touch"] for ph in phases(r["plan"])}
     rates = ", ".join(f"{ph} {f['mean']:.0%} ± {f['sd']:.0%}" for ph, f in last.items())

@@ -7,9 +7,10 @@ run's stored co-activations into synergies, ran it four times more over those sy
     DIR/phase1/seed<S+i>/   an ordinary learning-run folder (trials.jsonl, summary.json,
                             store.json, figure8.png, learning.rrd, checkpoint.json) on seed S+i,
                             with its synergies (synergies.json, two PNGs, synergies.rrd): NMF,
-                            k by `criterion` (default Kaiser's count, the paper's reading: a
-                            larger basis than the VAF criterion's, and phase 2 plays better
-                            over it; `cosim experiment --help`)
+                            k by `criterion` (default the scenario's learning.synergy_criterion,
+                            else Kaiser's count, the paper's reading: a larger basis than the
+                            VAF criterion's, over which phase 2 of the hand-designed seeds plays
+                            better; `cosim experiment --help`)
     DIR/phase2/seed<S+i>/   the same scenario and seed with `learning.synergies` set to
                             phase1/seed<S+i>/synergies.json (built in memory, no YAML written)
     DIR/null/seed<S+i>/     with `null`: phase 2 again over a full-rank basis of the same patterns
@@ -217,7 +218,7 @@ class WorkerPool:
 # --- the experiment -----------------------------------------------------------------------------
 def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | None = None,
                    workers: int | None = None, resume: bool = False, presentations: int | None = None,
-                   phase2_presentations: int | None = None, method: str = "nmf", criterion: str = CRITERION,
+                   phase2_presentations: int | None = None, method: str = "nmf", criterion: str | None = None,
                    basis: str = BASIS, k: int | None = None, null: bool = False, listen: str | None = None,
                    run_key: str | None = None, progress: bool = True, parallel: int = PARALLEL,
                    log: Callable[[str], None] = print) -> dict:
@@ -226,7 +227,7 @@ def run_experiment(scenario, out_dir: str | Path, runs: int = 4, *, seed: int | 
     from cosim.learner_proc import LearningRun
     from cosim.learning_setup import muscle_names
 
-    scenario.learning_spec("for an experiment")
+    criterion = criterion or scenario.learning_spec("for an experiment").synergy_criterion or CRITERION
     if basis not in BASES:
         raise ValueError(f"basis must be one of {BASES}, got {basis!r}")
     n_muscles = len(muscle_names(scenario))

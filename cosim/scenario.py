@@ -182,6 +182,10 @@ class LearningSpec(Strict):
     # of learner.config.RULE_FIELDS set over `config` whenever `synergies` is given (cosim
     # experiment's phase 2 too); the action, the trial and the reward stay phase 1's
     synergy_config: dict[str, Any] = Field(default_factory=dict)
+    # what picks each phase-1 run's k for phase 2 in `cosim experiment` (learner.synergies.CRITERIA;
+    # its --criterion wins); default Kaiser's count (cosim.experiment.CRITERION). A scenario whose
+    # phase 2 plays better over another basis names it here, so its experiment needs no option
+    synergy_criterion: Literal["vaf", "kaiser", "parallel", "replay"] | None = None
     # The nearest hand: `mirror` learns one repertoire for both arms (learner.mirror) on a body with
     # _l/_r muscle pairs; `as_is` plays every action as stored, whichever hand is nearer.
     nearest_hand: Literal["mirror", "as_is"] = "mirror"

@@ -18,7 +18,7 @@ from cosim.analysis import OUTCOME_KEYS
 from cosim.experiment import aggregate_stages, curve_band, make_plan, phase_scenario
 from cosim.scenario import load_scenario
 
-from .conftest import SCENARIOS, cosim, write_variant
+from .conftest import SCENARIOS, cosim, short_learning, write_variant
 
 SCENARIO = SCENARIOS / "reach_learning_2d.yaml"
 RUNS = ("seed0", "seed1")
@@ -107,6 +107,27 @@ def test_resume_with_another_synergy_criterion_is_refused(experiment, args, tmp_
     shutil.copytree(experiment[0], out)
     code, _, stderr = cosim("experiment", *args, "--out", out, "--resume", "--criterion", "vaf")
     assert code == 2 and "plan.synergy_criterion" in stderr, stderr
+
+
+def test_the_scenario_names_the_synergy_criterion_and_the_option_wins(experiment, tmp_path):
+    """`learning.synergy_criterion` picks phase 2's k when --criterion is not given: a finished
+    Kaiser experiment resumed from a scenario naming vaf is another plan (refused), and with
+    --criterion kaiser it is the same one (every run skipped). A criterion it does not know is
+    a one-line error naming the field."""
+    out = tmp_path / "exp"
+    shutil.copytree(experiment[0], out)
+    (tmp_path / "vaf").mkdir(), (tmp_path / "bad").mkdir()
+    vaf = short_learning(tmp_path / "vaf", name="reach_learning_2d.yaml", learning__synergy_criterion="vaf")
+    rest = ["--runs", 2, "--presentations", 6, "--phase2-presentations", 6, "--workers", 1, "--no-progress", "--out", out,
+            "--resume"]
+    code, _, stderr = cosim("experiment", vaf, *rest)
+    assert code == 2 and "plan.synergy_criterion" in stderr and "'vaf'" in stderr, stderr
+    code, _, stderr = cosim("experiment", vaf, *rest, "--criterion", "kaiser", "--parallel", 1, timeout=300)
+    assert code == 0 and stderr.count("completed, skipped") == 4, stderr
+    bad = short_learning(tmp_path / "bad", name="reach_learning_2d.yaml", learning__synergy_criterion="scree")
+    code, _, stderr = cosim("experiment", bad, *rest)
+    assert code == 2 and "learning.synergy_criterion" in stderr and "Traceback" not in stderr
+    assert len(stderr.strip().splitlines()) == 1, stderr
 
 
 def test_resume_with_another_synergy_basis_is_refused(experiment, args, tmp_path):
