@@ -40,7 +40,7 @@ sys.path.insert(0, str(ROOT))
 from learner.reward import CONTACT  # noqa: E402 (after the path insert)
 
 BODIES = {"planar": ("reach_learning_2d.yaml", "cosim/PlanarReach-v0", "cosim/PlanarReachAction-v0"),
-          "torso": ("reach_learning.yaml", "cosim/TorsoReach-v0", "cosim/TorsoReachAction-v0")}
+          "torso": ("reach_learning_designed.yaml", "cosim/TorsoReach-v0", "cosim/TorsoReachAction-v0")}
 METHODS = ("learner", "cma", "ppo", "ppo_action")
 BINS = 10
 

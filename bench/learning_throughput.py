@@ -30,7 +30,7 @@ from cosim.scenario import load_scenario  # noqa: E402
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--scenario", default=str(ROOT / "scenarios" / "reach_learning.yaml"))
+    ap.add_argument("--scenario", default=str(ROOT / "scenarios" / "reach_learning_designed.yaml"))
     ap.add_argument("--presentations", type=int, default=4, help="learning presentations after the seeds")
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--batch", type=int, default=4, help="presentations under way (learning.batch), for every worker count")

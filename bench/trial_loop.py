@@ -46,7 +46,7 @@ def measure(scenario_path: Path, trials: int) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--scenario", type=Path, default=ROOT / "scenarios" / "reach_learning.yaml")
+    ap.add_argument("--scenario", type=Path, default=ROOT / "scenarios" / "reach_learning_designed.yaml")
     ap.add_argument("--trials", type=int, default=30)
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()

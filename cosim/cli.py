@@ -269,10 +269,11 @@ def synergies(run_dir, method, criterion, out, k, seed, seeds_of) -> None:
 @click.option("--key", default=None, help="Bus key (default: generated and printed).")
 @click.option("--criterion", type=click.Choice(CRITERIA), default=None,
               help="What picks each phase-1 run's k for phase 2 (default: the scenario's learning.synergy_criterion, else "
-              "Kaiser's count, the paper's reading: a "
-              "larger basis than cosim synergies' default, vaf, and phase 2 plays better over it; torso, 4 runs: "
-              "stage-6 strike+touch 87 ± 6 % against 80 ± 9 %; replay, the smallest basis that replays the store "
-              "and the seeds at VAF 0.97, was no better on tuned seeds: 84 % against 82 % and vaf's 88 %).")
+              "Kaiser's count, the paper's reading. From the hand-designed seeds Kaiser's basis is the larger and phase 2 "
+              "plays better over it (torso, 4 runs: stage-6 strike+touch 87 ± 6 % against vaf's 80 ± 9 %); from the "
+              "tuned seeds of reach_learning.yaml vaf's is the larger (k 8-11 against 7-8) and phase 2 ends at 88 % "
+              "over it against 82 %; replay, the smallest basis that replays the store and the seeds at VAF 0.97, "
+              "gave 84 % there).")
 @click.option("--basis", type=click.Choice(["store", "store+seeds"]), default="store+seeds", show_default=True,
               help="What each phase-1 run's synergies are factored from: its final store (the paper), or the store "
               "and the seeds the run started from (the basis then also expresses phase 2's seeds; torso, 4 runs: "

@@ -11,7 +11,7 @@ take no part. Each target's best action becomes one named seed template (learner
 so the file reads like a hand-designed one and both arms' muscles are used.
 
     from cosim.seed_design import design_seeds, write_seeds
-    templates, result = design_seeds(load_scenario("scenarios/reach_learning.yaml"), 10, seed=100)
+    templates, result = design_seeds(load_scenario("scenarios/reach_learning_designed.yaml"), 10, seed=100)
 """
 
 from __future__ import annotations

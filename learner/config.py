@@ -303,14 +303,14 @@ class LearnerConfig(BaseModel):
             "25.5 +- 6.9 % against 22.4 +- 6.1; over those and the experiment's 8 seeds, paired, +3.3 "
             "points (s.e. 2.0, higher on 6 of 8). Planar arm (300, 4 seeds): touch 7.5 +- 1.7 % against "
             "4.0, strike+touch 56 -> 64 +- 8 % against 52 -> 68 +- 6. Not a clear gain, so the "
-            "paper's 'mutant' stays. With the tuned seeds (scenarios/reach_learning_tuned.yaml, which "
-            "sets it): the whole experiment's phase-1 touch 29.5 +- 5.5 % against 24.1 +- 8.4, "
+            "paper's 'mutant' stays the default. With the tuned seeds (scenarios/reach_learning.yaml, "
+            "which sets it): the whole experiment's phase-1 touch 29.5 +- 5.5 % against 24.1 +- 8.4, "
             "strike+touch 89.0 against 91.0, no run more than 1.3 points below its best; in process "
             "over 8 seeds +2.6 points (s.e. 2.3), but five runs end 5-7 points below their best "
             "there (with the sequential loop; the experiment's protocol, seeds 4-7: touch 25.8 +- "
             "2.1 %, strike+touch 88.7 +- 0.6). In phase 2 over those runs' synergies (8 seeds) it "
             "ends 2.2 points (s.e. 1.8) below the mutant, with 4 points more touch: that scenario "
-            "keeps the mutant there (learning.synergy_config)."
+            "stores the mutant there (learning.synergy_config)."
         ),
     )
     reappraisal_target: Literal["linger", "closest", "reward", "touch"] = Field(

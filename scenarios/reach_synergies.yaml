@@ -1,12 +1,13 @@
 # Phase 2 of the paper: the same learner driving the synergies found in a phase-1 run
 # (learning.synergies) as its units instead of the 36 muscles; the seeds are projected onto them.
-# Everything else is reach_learning.yaml's. The whole protocol (4 phase-1 runs, their synergies,
-# 4 phase-2 runs, figure 8 with error bars) is one command:
+# Everything else is reach_learning.yaml's as its phase 2 plays it (the mutant stored: its
+# synergy_config). The whole protocol (4 phase-1 runs, their synergies, 4 phase-2 runs, figure 8
+# with error bars) is one command:
 #   cosim experiment scenarios/reach_learning.yaml --runs 4 --out runs/experiment --workers 2
 # or by hand, one run:
 #   cosim run scenarios/reach_learning.yaml --out runs/reach_learning --workers 2
-#   cosim synergies runs/reach_learning --criterion kaiser   # writes runs/reach_learning/synergies.json
-#                                                   (the experiment's basis; the default k, by VAF, is smaller)
+#   cosim synergies runs/reach_learning --seeds-of scenarios/reach_learning.yaml --criterion vaf
+#                        # runs/reach_learning/synergies.json: the experiment's basis (store+seeds)
 #   cosim run scenarios/reach_synergies.yaml --out runs/reach_synergies --workers 2
 #   cosim compare runs/reach_learning runs/reach_synergies
 name: reach_synergies
@@ -39,7 +40,7 @@ logging:
 learning:
   presentations: 1000
   workers: 2
-  seeds: torso.seeds.yaml
+  seeds: torso.tuned.seeds.yaml
   trial_timeout_s: 120
   replays: 6
   synergies: ../runs/reach_learning/synergies.json   # from `cosim synergies` on phase 1

@@ -1,5 +1,5 @@
-# 10 designed seed actions of scenario 'reach_learning', tuned by trials:
-#   cosim design-seeds reach_learning.yaml --targets 10 --budget 200 --seed 100 --sigma0 0.2
+# 10 designed seed actions of scenario 'reach_learning_designed' (then named reach_learning), tuned by trials:
+#   cosim design-seeds reach_learning_designed.yaml --targets 10 --budget 200 --seed 100 --sigma0 0.2
 # CMA-ES (200 trials per target, sigma0 0.2, from the best seed of torso.seeds.yaml) under the learner's reward at
 # targets drawn on seed 100; the idle arm's weights held. Per seed: target, outcome, reward.
 #   tuned_0_left: +0.314, +0.010, +0.989  touch  62.0

@@ -75,7 +75,7 @@ def test_a_mirrored_target_gets_the_left_arm_twin():
     from cosim.scenario import load_scenario
     from cosim.seed_design import idle_muscles, template
 
-    setup = LearningSetup.from_scenario(load_scenario(SCENARIOS / "reach_learning.yaml"))
+    setup = LearningSetup.from_scenario(load_scenario(SCENARIOS / "reach_learning_designed.yaml"))
     assert idle_muscles(setup) and all(m.endswith("_l") for m in idle_muscles(setup))
     action = setup.played_seeds()[0].action  # a right-arm seed in canonical space
     right = template(setup, {"index": 0, "mirrored": False, "best": {"action": action.to_dict()}})
@@ -105,9 +105,9 @@ def test_the_shipped_tuned_seeds_load_and_use_every_muscle():
     from cosim.scenario import load_scenario
     from learner.seeds import unused_motors
 
-    setup = LearningSetup.from_scenario(load_scenario(SCENARIOS / "reach_learning_tuned.yaml"))
+    setup = LearningSetup.from_scenario(load_scenario(SCENARIOS / "reach_learning.yaml"))
     seeds = setup.played_seeds()
     assert len(seeds) == 30 and all(s.name.startswith("tuned_") for s in seeds[:10])
     assert not unused_motors(load_seed_templates(setup.scenario.learning.seeds), setup.names)
     header = (SCENARIOS.parent / "body" / "models" / "torso.tuned.seeds.yaml").read_text()
-    assert "cosim design-seeds reach_learning.yaml --targets 10 --budget 200 --seed 100 --sigma0 0.2" in header
+    assert "cosim design-seeds reach_learning_designed.yaml --targets 10 --budget 200 --seed 100 --sigma0 0.2" in header
