@@ -164,7 +164,10 @@ class LearningSpec(Strict):
     presentations: Annotated[int, Field(ge=1)] = 1000
     workers: Annotated[int, Field(ge=1, le=64)] = 1
     # presentations under way at once (each planned from the store as it was `batch` records
-    # earlier; 1: the paper's sequential loop); default: 1 on one worker, else twice the workers
+    # earlier; 1: the paper's sequential loop); default: 1 on one worker, else twice the workers.
+    # From the designed seeds the sequential studies and the experiment (4 under way) end alike;
+    # from random seeds, whose store walks to the zone one stepping stone at a time, 1 rises about
+    # three times as far (torso, 4 seeds: +28 against +8.5 points over 1000; bench/README.md)
     batch: Annotated[int, Field(ge=1, le=64)] | None = None
     # `paper`: the strict reading of what the paper states where the defaults depart from it;
     # `babbling`: for seeds that do not reach the zone (`seeds: random`); learner.config.PRESETS.
