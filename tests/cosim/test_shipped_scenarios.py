@@ -29,3 +29,14 @@ def test_reach_synergies_is_the_main_scenarios_phase_2():
     phase2 = LearningSpec.model_validate({k: v for k, v in main["learning"].items() if k != "seeds"}).learner_config(True)
     assert LearnerConfig.model_validate(syn["learning"].get("config") or {}) == phase2
     assert "synergies" in syn["learning"] and not syn["learning"].get("synergy_config")
+
+
+def test_reach_babbling_is_the_main_scenario_from_random_seeds():
+    """Its figures were measured as reach_learning.yaml with `seeds: random`, the babbling preset,
+    the mutant stored and one presentation under way (bench/learning_study.py's variant)."""
+    main, bab = (load_scenario(SCENARIOS / f) for f in ("reach_learning.yaml", "reach_babbling.yaml"))
+    assert bab.model_dump(exclude={"name", "learning"}) == main.model_dump(exclude={"name", "learning"})
+    assert (bab.learning.seeds, bab.learning.batch, bab.learning.presentations) == ("random", 1, main.learning.presentations)
+    measured = LearnerConfig.model_validate({**main.learning.config.model_dump(),
+                                             **LearnerConfig.with_preset("babbling", {"reappraisal_keeps": "mutant"})})
+    assert bab.learning.config == measured and bab.learning.learner_config(True) == measured
