@@ -1,7 +1,10 @@
-# The paper's reaching learner on the planar arm (pymunk): short enough for tests, with the
-# same algorithm, constants and outputs as the torso run. 30 seed presentations (10 designed
-# co-activations from planar_arm.seeds.yaml, 20 variations), then the learning presentations,
-# two trials each (the proposal and its reappraisal), on a pool of trial workers over zenoh.
+# The paper's reaching learner on the planar arm (pymunk), with the same algorithm, constants and
+# outputs as the torso run (tests shorten it). 30 seed presentations (10 designed co-activations
+# from planar_arm.seeds.yaml, 20 variations), then 600 learning presentations, two trials each
+# (the proposal and its reappraisal), on 2 trial workers over zenoh (4 presentations under way).
+# 600, because the arm rises slowly: over seeds 0-3 strike+touch goes 51.2 +- 9.6 -> 77.2 +- 6.2 %
+# from stage 1 to stage 6 (touch 9 %), stage 6 the best stage; a run of 120 presentations was
+# flat (53.8 -> 51.2 %, stage 6 3.8 below the best). `cosim run` takes about 80 s (bench/README.md).
 name: reach_learning_2d
 step: 0.003
 duration: 3.0          # one trial at most (learning.config.trial_max_s)
@@ -20,8 +23,8 @@ drive:
 logging:
   rrd: false           # the learner writes learning.rrd; trials are not logged one by one
 learning:
-  presentations: 120
-  workers: 1
+  presentations: 600
+  workers: 2
   seeds: planar_arm.seeds.yaml
   trial_timeout_s: 60
   config:

@@ -324,7 +324,7 @@ def test_phase_scenarios_are_built_in_memory(tmp_path):
     p2 = phase_scenario(sc, 7, 9, syn)
     assert p2.seed == 7 and p2.learning.presentations == 9 and p2.learning.synergies == syn.resolve()
     assert p2.source == sc.source and p2.learning.seeds == sc.learning.seeds
-    assert sc.learning.synergies is None and sc.learning.presentations == 120  # the original is untouched
+    assert sc.learning.synergies is None and sc.learning.presentations == 600  # the original is untouched
     assert phase_scenario(p2, 7, 9).learning.synergies is None  # phase 1 is on the muscles
 
 
