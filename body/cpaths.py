@@ -138,6 +138,8 @@ class Kernel:
         self._state = self.lib.cp_state
         self._scratch = np.empty((2, max(B, 1), 3))
         self._scratch_addr = _addr(self._scratch)
+        self._wrenches_at = (self._scratch_addr, self._scratch_addr + 24 * max(B, 1))  # cp_generalized's scratch
+        self._n_muscles = paths.n_muscles
 
     # ------------------------------------------------------------------------------------------
     def fk(self, q: np.ndarray, qd: np.ndarray):
@@ -182,12 +184,17 @@ class Kernel:
         R, p, v, w in one flat array (`kinematics` gives their views), buf the output buffer (whose
         lengths and speeds `length_speed` reads without the other views), finite whether every
         entry of q and qd is."""
+        return self.state_at(q, qd)[:3]
+
+    def state_at(self, q: np.ndarray, qd: np.ndarray):
+        """`state` and the `addresses` of its kin and buf, taken as it makes them: (kin, buf, finite, at)."""
         n = self.n_dofs
         if len(q) != n or len(qd) != n:
             raise ValueError(f"expected q and qd of {n} DOFs")
         kin, buf = np.empty(18 * self.B), np.empty(max(self.size, 1))
-        ok = self._state(self.ref, n, _addr(_f64(q)), _addr(_f64(qd)), _addr(kin), _addr(buf))
-        return kin, buf, bool(ok)
+        a, a_buf = _addr(kin), _addr(buf)
+        ok = self._state(self.ref, n, _addr(_f64(q)), _addr(_f64(qd)), a, a_buf)
+        return kin, buf, bool(ok), (a, a + 72 * self.B, a_buf)
 
     def addresses(self, kin: np.ndarray, buf: np.ndarray) -> tuple[int, int, int]:
         """The data addresses of a state's R, p and buffer (`state`'s kin and buf): derived once a
@@ -229,12 +236,11 @@ class Kernel:
         if "parent" not in self._arrays:
             raise ValueError("generalized_forces needs the kernel built with the model")
         t = _f64(tension)
-        if t.shape != (self.plan.n_muscles,):
-            raise ValueError(f"expected {self.plan.n_muscles} tensions, got shape {t.shape}")
+        if t.shape != (self._n_muscles,):
+            raise ValueError(f"expected {self._n_muscles} tensions, got shape {t.shape}")
         a_R, a_p, a_buf = at or (_addr(_f64(R)), _addr(_f64(p)), _addr(buf))
         tau = np.empty(max(self.n_dofs, 1))
-        a = self._scratch_addr
-        self._gen(self.ref, _addr(t), a_buf, a_R, a_p, a, a + 24 * max(self.B, 1), _addr(tau))
+        self._gen(self.ref, _addr(t), a_buf, a_R, a_p, *self._wrenches_at, _addr(tau))
         return tau[:self.n_dofs]
 
     def draw(self, buf: np.ndarray, n_draw: int) -> np.ndarray:

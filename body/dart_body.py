@@ -92,8 +92,9 @@ class DartBody(Body):
         self._q0 = self.skel.getPositions().copy()
         self._time_step = None
         self._shape_names: dict = {}  # for contacts()
-        self._kin = None
-        self._at = None  # the data addresses of that pose's R, p and buffer (Kernel.addresses)
+        self._kin = None  # the present pose's flat kinematics (Kernel.state_at), with _buf
+        self._qd = None  # and its velocities (DART's, as read for it)
+        self._at = None  # the data addresses of that pose's R, p and buffer (Kernel.state_at)
         self._finite = True
         self.joint_forces = True  # muscle wrenches as one J^T generalized force (compiled paths only)
         if self.paths.kernel is not None and self.paths.kernel.n_dofs != self.skel.getNumDofs():
@@ -204,11 +205,13 @@ class DartBody(Body):
         """Compiled: the bones' kinematics and the path kernel's buffer at the present pose, from
         q and qd in one C call (fk and evaluate), computed once per pose."""
         if self._buf is None:
-            k = self.paths.kernel
-            kin, self._buf, self._finite = k.state(self.skel.getPositions(), self.skel.getVelocities())
-            self._kin = k.kinematics(kin)
-            self._at = k.addresses(kin, self._buf)
+            self._qd = self.skel.getVelocities()
+            self._kin, self._buf, self._finite, self._at = self.paths.kernel.state_at(self.skel.getPositions(), self._qd)
         return self._buf
+
+    def _pose(self):
+        """R and p of the present pose (views of `_now`'s kinematics; a step passes their addresses)."""
+        return self.paths.kernel.kinematics(self._kin)[:2]
 
     def finite(self) -> bool:
         """No NaN or infinity in q or qd (compiled: read by the path kernel's pass over them)."""
@@ -225,7 +228,7 @@ class DartBody(Body):
         # clears it, like external forces, after the step)
         buf = self._now()
         self._set_time_step(h)
-        tau = k.generalized_forces(np.asarray(tension, dtype=float), buf, self._kin[0], self._kin[1], self._at)
+        tau = k.generalized_forces(np.asarray(tension, dtype=float), buf, None, None, self._at)
         self.skel.setForces(tau)
         self._advance(h, tau)
         self.moved()
@@ -242,7 +245,7 @@ class DartBody(Body):
         if k is not None and self.joint_forces:
             # one generalized force J^T (force, torque) instead of two dartpy calls per bone; DART
             # clears it (like external forces) after the step
-            R, p = self._kin[0], self._kin[1]
+            R, p = self._pose()
             self.skel.setForces(k.joint_forces(R, p, force, torque))
         else:
             zero = np.zeros(3)
@@ -261,8 +264,8 @@ class DartBody(Body):
             skel.computeForwardDynamics()
             if self.paths.kernel is not None and self._kin is not None:  # M, v*, impulses: one C call
                 tau = skel.getForces() if tau is None else tau
-                skel.setForces(jf.step_forces(self._kin[0], self._kin[1], skel.getVelocities(),
-                                              skel.getAccelerations(), tau, h, self._at))
+                # the velocities forward dynamics starts from are the pose's, read by _now
+                skel.setForces(jf.step_forces(None, None, self._qd, skel.getAccelerations(), tau, h, self._at))
             else:
                 v_free = skel.getVelocities() + h * skel.getAccelerations()
                 skel.setForces(skel.getForces() + jf.impulses(skel.getAugMassMatrix(), v_free, h) / h)
