@@ -6,7 +6,8 @@
 # paper's sequential loop (`batch: 1`): each presentation is planned from the store its predecessor
 # left. Over seeds 0-3 and 1000 presentations strike+touch rises 17.1 +- 8.4 -> 45.0 +- 26.1 %
 # from stage 1 to stage 6 (+28; per run 24->16, 8->30, 11->67, 25->67) against +8.5 points with 4
-# presentations under way (bench/README.md). One run keeps one worker busy, so give it one worker;
+# presentations under way; seeds 4-7: 3.4 +- 4.0 -> 30.3 +- 26.9 % (+27; 7->62, 0->3, 0->14, 7->42;
+# bench/README.md). One run keeps one worker busy, so give it one worker;
 # `cosim experiment` plays two runs at once and keeps two busy.
 #   cosim run scenarios/reach_babbling.yaml --out runs/reach_babbling
 #   cosim experiment scenarios/reach_babbling.yaml --runs 4 --out runs/babbling --workers 2
