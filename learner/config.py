@@ -221,7 +221,9 @@ class LearnerConfig(BaseModel):
             "covered instead of filling with whatever region pays the most. Measured with k = 4 "
             "(planar arm, 300 presentations, 4 seeds): stage 6 strike+touch 60 -> 66 %, coverage "
             "1.11 -> 1.04. Torso (600 presentations, 4 seeds, the other defaults): stage 6 79 +- 10 % "
-            "with 'lowest_q', 87 +- 3 % with 'neighbourhood'."
+            "with 'lowest_q', 87 +- 3 % with 'neighbourhood'. The whole experiment on the tuned "
+            "seeds (reach_learning.yaml, seeds 0-3): phase 1 87.2 against 89.0 %, phase 2 79.2 "
+            "against 89.2 % with 'lowest_q' (distinct actions about halved)."
         ),
     )
     keep_seeds: bool = Field(
