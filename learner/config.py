@@ -256,7 +256,9 @@ class LearnerConfig(BaseModel):
             "Q follows the SAR's use as a contributor after a few credits. Measured with k = 4 and "
             "neighbourhood replacement (planar arm, 300 presentations, 4 seeds): stage 1 -> 6 "
             "strike+touch 58 -> 66 % at 1, 52 -> 68 % at 0.2. Torso (600 presentations, 4 seeds): "
-            "stage 6 85 +- 6 % and touch 13 +- 3 % at 1, 87 +- 3 % and 20 +- 5 % at 0.2."
+            "stage 6 85 +- 6 % and touch 13 +- 3 % at 1, 87 +- 3 % and 20 +- 5 % at 0.2. The whole "
+            "experiment on the tuned seeds (reach_learning.yaml, seeds 0-3): phase 1 89.6 and phase 2 "
+            "90.7 % at 1 against 89.0 and 89.2 at 0.2, level within the runs' spread."
         ),
     )
     zone_planar: bool = Field(False, description="The placement zone is the disc of the sphere in the x-z plane (a planar body), not the ball: set by the scenario.")
