@@ -139,7 +139,6 @@ class Kernel:
         self._scratch = np.empty((2, max(B, 1), 3))
         self._scratch_addr = _addr(self._scratch)
         self._wrenches_at = (self._scratch_addr, self._scratch_addr + 24 * max(B, 1))  # cp_generalized's scratch
-        self._n_muscles = paths.n_muscles
 
     # ------------------------------------------------------------------------------------------
     def fk(self, q: np.ndarray, qd: np.ndarray):
@@ -187,7 +186,8 @@ class Kernel:
         return self.state_at(q, qd)[:3]
 
     def state_at(self, q: np.ndarray, qd: np.ndarray):
-        """`state` and the `addresses` of its kin and buf, taken as it makes them: (kin, buf, finite, at)."""
+        """`state` and `at`, the data addresses of its R, p and buffer, taken as it makes them: derived
+        once a pose for the step's calls that take them, instead of again each call."""
         n = self.n_dofs
         if len(q) != n or len(qd) != n:
             raise ValueError(f"expected q and qd of {n} DOFs")
@@ -195,12 +195,6 @@ class Kernel:
         a, a_buf = _addr(kin), _addr(buf)
         ok = self._state(self.ref, n, _addr(_f64(q)), _addr(_f64(qd)), a, a_buf)
         return kin, buf, bool(ok), (a, a + 72 * self.B, a_buf)
-
-    def addresses(self, kin: np.ndarray, buf: np.ndarray) -> tuple[int, int, int]:
-        """The data addresses of a state's R, p and buffer (`state`'s kin and buf): derived once a
-        pose, for the step's calls that take them (`at`) instead of deriving them again each call."""
-        a = _addr(kin)
-        return a, a + 72 * self.B, _addr(buf)
 
     def kinematics(self, kin: np.ndarray):
         """The views R (B,3,3), p, v, w (B,3) of a flat kinematics array (fk's and state's layout)."""
@@ -232,12 +226,12 @@ class Kernel:
 
     def generalized_forces(self, tension: np.ndarray, buf: np.ndarray, R, p, at=None) -> np.ndarray:
         """joint_forces(R, p, *wrench(tension, buf)) in one C call (the wrenches stay internal);
-        `at`: `addresses` of the state R, p and buf are from."""
+        `at`: the data addresses of the state R, p and buf are from (`state_at`)."""
         if "parent" not in self._arrays:
             raise ValueError("generalized_forces needs the kernel built with the model")
         t = _f64(tension)
-        if t.shape != (self._n_muscles,):
-            raise ValueError(f"expected {self._n_muscles} tensions, got shape {t.shape}")
+        if t.shape != (self.plan.n_muscles,):
+            raise ValueError(f"expected {self.plan.n_muscles} tensions, got shape {t.shape}")
         a_R, a_p, a_buf = at or (_addr(_f64(R)), _addr(_f64(p)), _addr(buf))
         tau = np.empty(max(self.n_dofs, 1))
         self._gen(self.ref, _addr(t), a_buf, a_R, a_p, *self._wrenches_at, _addr(tau))

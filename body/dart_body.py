@@ -94,7 +94,7 @@ class DartBody(Body):
         self._shape_names: dict = {}  # for contacts()
         self._kin = None  # the present pose's flat kinematics (Kernel.state_at), with _buf
         self._qd = None  # and its velocities (DART's, as read for it)
-        self._at = None  # the data addresses of that pose's R, p and buffer (Kernel.state_at)
+        self._at = None  # the data addresses of that pose's R, p and buffer (Kernel.state_at's at)
         self._finite = True
         self.joint_forces = True  # muscle wrenches as one J^T generalized force (compiled paths only)
         if self.paths.kernel is not None and self.paths.kernel.n_dofs != self.skel.getNumDofs():

@@ -104,7 +104,7 @@ class JointFriction:
     def step_forces(self, R, p, v, a, tau, h: float, at=None) -> np.ndarray:
         """The generalized forces with this step's friction, tau + impulses(mass_matrix(R, p, h), v + h a, h) / h,
         in one C call (the same operations, so the same bits): what the body sets before DART's step.
-        `at`: the path kernel's `addresses` of the state R and p are from."""
+        `at`: the path kernel's data addresses of the state R and p are from (`Kernel.state_at`)."""
         v, a, tau = _f64(v), _f64(a), _f64(tau)
         n = self.n_dofs
         if v.shape != (n,) or a.shape != (n,) or tau.shape != (n,):
