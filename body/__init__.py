@@ -1,14 +1,26 @@
-"""Bodies: skeleton models read from YAML, muscle path geometry, DART and pymunk backends.
+"""Bodies: skeleton models read from YAML or OpenSim files, muscle path geometry, DART and pymunk
+backends.
 
+`load_model(path)` reads a model file (`.yaml`, or `.osim` translated by body.osim);
 `load_body(model_path, engine)` returns an object with the `Body` interface (body.base).
 """
 
 from pathlib import Path
 
+from body import model as _schema
 from body.base import Body
-from body.model import load_model
 
-__all__ = ["Body", "load_body"]
+__all__ = ["Body", "load_body", "load_model"]
+
+
+def load_model(path: Path) -> _schema.BodyModel:
+    """Read and check a body model file: the platform's YAML, or an OpenSim model (`.osim`)."""
+    path = Path(path)
+    if path.suffix.lower() == ".osim":
+        from body.osim import read_osim, to_body_model
+
+        return to_body_model(read_osim(path))
+    return _schema.load_model(path)
 
 
 def load_body(

@@ -83,12 +83,13 @@ def library() -> ctypes.CDLL:
         return _lib[0]
 
 
-_JTYPES = {"weld": 0, "revolute": 1, "ball": 2}
+_JTYPES = {"weld": 0, "revolute": 1, "ball": 2, "prismatic": 3}
 
 
 def joint_tree(model) -> dict:
     """The model's joint tree as the C kernels take it: per bone its parent (-1: the world), joint
-    type, first DOF, joint frame in the parent (R0, o) and revolute axis (unit; z otherwise);
+    type, first DOF, joint frame in the parent (R0, o) and revolute or prismatic axis (unit; z
+    otherwise);
     plus `n_dofs`. Bones come parents first (the model file's order)."""
     from body.model import rpy_matrix
 
@@ -103,7 +104,7 @@ def joint_tree(model) -> dict:
         n += j.dofs
         R0.append(rpy_matrix(j.rpy))
         o.append(np.asarray(j.origin, dtype=float))
-        a = np.asarray(j.axis if j.type == "revolute" else (0.0, 0.0, 1.0), dtype=float)
+        a = np.asarray(j.axis if j.type in ("revolute", "prismatic") else (0.0, 0.0, 1.0), dtype=float)
         axis.append(a / np.linalg.norm(a))
     i32 = lambda a: np.ascontiguousarray(a, dtype=np.int32).reshape(-1)  # noqa: E731
     f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64).reshape(-1)  # noqa: E731

@@ -9,7 +9,9 @@ the new pose (computed once per pose, read by muscle_state, path_state and finit
 one external force and torque per bone; the two agree to round-off (tests/body/test_cpaths.py).
 
 Joint Coulomb friction is solved by body.joint_friction and applied as a generalized force before
-DART's step (docs/decisions/joint-friction-in-c.md); `friction="dart"` keeps DART's own. Limits
+DART's step (docs/decisions/joint-friction-in-c.md); `friction="dart"` keeps DART's own (and a model
+without joint friction needs neither). Bones of mass 0 (the frames between a multi-axis joint's
+axes) are massless DART body nodes. Limits
 and contacts are DART's constraint solver's, by its Dantzig LCP alone, without the PGS fallback,
 so a trial depends on its target and action only (docs/decisions/contacts-dantzig-alone.md).
 
@@ -21,6 +23,10 @@ An optional target (a bottle on a static base) lives in its own skeletons; the t
 """
 
 from __future__ import annotations
+
+import contextlib
+import os
+import sys
 
 import dartpy as dart
 import numpy as np
@@ -40,13 +46,39 @@ def _shape(bone: Bone):
     return dart.dynamics.BoxShape(np.array(s.size))
 
 
-def _shape_rotation(axis: str) -> np.ndarray:
+def _shape_rotation(axis) -> np.ndarray:
     """DART's capsules and cylinders run along local z; turn z onto the requested axis."""
     if axis == "x":
         return np.array([[0.0, 0, 1], [0, 1, 0], [-1, 0, 0]])
     if axis == "y":
         return np.array([[1.0, 0, 0], [0, 0, -1], [0, 1, 0]])
-    return np.eye(3)
+    if axis == "z":
+        return np.eye(3)
+    return z_onto(np.asarray(axis, dtype=float) / np.linalg.norm(axis))
+
+
+def z_onto(a: np.ndarray) -> np.ndarray:
+    """A rotation taking +z onto the unit vector a (the shortest one; a half turn about x for -z)."""
+    c = float(a[2])
+    if c < -1 + 1e-12:
+        return np.diag([1.0, -1.0, -1.0])
+    v = np.array([-a[1], a[0], 0.0])  # z x a
+    K = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return np.eye(3) + K + K @ K / (1 + c)
+
+
+@contextlib.contextmanager
+def _quiet_stderr():
+    """Hold back DART's warnings on standard error (it warns of every massless body node it builds)."""
+    sys.stderr.flush()
+    saved, null = os.dup(2), os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(null)
 
 
 class DartBody(Body):
@@ -59,7 +91,7 @@ class DartBody(Body):
         if friction not in ("solve", "dart"):
             raise ValueError(f"friction must be 'solve' or 'dart', not {friction!r}")
         self.joint_friction = None
-        if friction == "solve":
+        if friction == "solve" and any(b.joint.friction > 0 for b in model.bones):
             from body.joint_friction import JointFriction
 
             self.joint_friction = JointFriction(model)
@@ -153,6 +185,7 @@ class DartBody(Body):
         create = {
             "weld": self.skel.createWeldJointAndBodyNodePair,
             "revolute": self.skel.createRevoluteJointAndBodyNodePair,
+            "prismatic": self.skel.createPrismaticJointAndBodyNodePair,
             "ball": self.skel.createBallJointAndBodyNodePair,
         }[j.type]
         joint, node = create(parent) if parent is not None else create()
@@ -161,7 +194,7 @@ class DartBody(Body):
         joint.setTransformFromParentBodyNode(
             dart.math.Isometry3(rpy_matrix(j.rpy), np.array(j.origin, dtype=float))
         )
-        if j.type == "revolute":
+        if j.type in ("revolute", "prismatic"):
             axis = np.array(j.axis, dtype=float)
             joint.setAxis(axis / np.linalg.norm(axis))
         for d in range(j.dofs):
@@ -177,8 +210,13 @@ class DartBody(Body):
                 joint.setPositionUpperLimit(d, j.upper)
         if j.dofs and (j.lower is not None or j.upper is not None):
             joint.setLimitEnforcement(True)
-        moments = np.diag(bone.moments())
-        node.setInertia(dart.dynamics.Inertia(bone.mass, np.array(bone.com, dtype=float), moments))
+        inertia = dart.dynamics.Inertia  # (a massless node: DART warns, and works)
+        with _quiet_stderr() if bone.mass == 0 else contextlib.nullcontext():
+            node.setInertia(inertia(bone.mass, np.array(bone.com, dtype=float), bone.inertia_matrix()))
+        self.nodes.append(node)
+        self.joints.append(joint)
+        if bone.shape is None:
+            return
         sn = node.createShapeNode(_shape(bone))
         sn.setName(f"{bone.name}/shape")
         sn.setRelativeTransform(
@@ -188,8 +226,6 @@ class DartBody(Body):
         if bone.collide:
             sn.createCollisionAspect()
             sn.createDynamicsAspect()
-        self.nodes.append(node)
-        self.joints.append(joint)
 
     def kinematics(self):
         """Compiled: forward kinematics from the skeleton's q, qd along the joint tree (two dartpy

@@ -71,6 +71,12 @@ class JointFriction:
     """The friction solve of one model's joint tree (its per-DOF state persists between steps)."""
 
     def __init__(self, model: BodyModel):
+        for bone in model.bones:
+            if bone.joint.type == "prismatic" or (bone.inertia is not None and len(bone.inertia) == 6):
+                raise ValueError(
+                    f"bone {bone.name}: the joint friction solver takes weld, revolute and ball joints "
+                    "and principal inertias (use DART's friction)"
+                )
         tree = joint_tree(model)
         n, B = tree["n_dofs"], len(model.bones)
         per_dof = lambda f: np.ascontiguousarray(  # noqa: E731

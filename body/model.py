@@ -3,6 +3,9 @@
 Frames: each bone's frame sits at its parent joint; `joint.origin`/`joint.rpy` place that joint
 in the parent's frame (the world for `parent: world`). `com` and path points are in the bone's
 own frame. SI units throughout (m, kg, rad, N m s/rad).
+
+`coordinates` name the joints' degrees of freedom where a model has its own names for them (an
+imported OpenSim model): each is one joint position times a scale, with a range and a default.
 """
 
 from __future__ import annotations
@@ -35,8 +38,15 @@ class Shape(Strict):
     radius: Positive | None = None
     length: Positive | None = None
     size: tuple[Positive, Positive, Positive] | None = None
-    axis: Literal["x", "y", "z"] = "z"
+    axis: Literal["x", "y", "z"] | Vec3 = "z"
     center: Vec3 = (0.0, 0.0, 0.0)
+
+    def direction(self) -> tuple[float, float, float]:
+        """The long axis as a unit vector in the bone's frame."""
+        if isinstance(self.axis, str):
+            return {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}[self.axis]
+        n = math.hypot(*self.axis)
+        return tuple(a / n for a in self.axis)
 
     @model_validator(mode="after")
     def _dims(self):
@@ -49,6 +59,8 @@ class Shape(Strict):
         for f in need:
             if getattr(self, f) is None:
                 raise ValueError(f"a {self.type} needs '{f}'")
+        if not isinstance(self.axis, str) and math.hypot(*self.axis) < 1e-9:
+            raise ValueError("expected a non-zero axis")
         return self
 
     def bounding_radius(self) -> float:
@@ -63,7 +75,10 @@ class Shape(Strict):
 
 
 class Joint(Strict):
-    type: Literal["weld", "revolute", "ball"]
+    """`revolute` turns about `axis`, `prismatic` slides along it (the joint frame's); a `ball`'s
+    position is a rotation vector."""
+
+    type: Literal["weld", "revolute", "prismatic", "ball"]
     origin: Vec3 = (0.0, 0.0, 0.0)
     rpy: Vec3 = (0.0, 0.0, 0.0)
     axis: Vec3 | None = None
@@ -76,9 +91,9 @@ class Joint(Strict):
 
     @model_validator(mode="after")
     def _axis(self):
-        if self.type == "revolute":
+        if self.type in ("revolute", "prismatic"):
             if self.axis is None:
-                raise ValueError("a revolute joint needs 'axis'")
+                raise ValueError(f"a {self.type} joint needs 'axis'")
             if math.hypot(*self.axis) < 1e-9:
                 raise ValueError("expected a non-zero axis")
         if self.lower is not None and self.upper is not None and self.lower >= self.upper:
@@ -87,23 +102,52 @@ class Joint(Strict):
 
     @property
     def dofs(self) -> int:
-        return {"weld": 0, "revolute": 1, "ball": 3}[self.type]
+        return {"weld": 0, "revolute": 1, "prismatic": 1, "ball": 3}[self.type]
 
 
 class Bone(Strict):
+    """A rigid body. `inertia` about the com, in the bone's axes: principal moments (Ixx, Iyy, Izz),
+    or with products (Ixx, Iyy, Izz, Ixy, Ixz, Iyz); without it, the shape's as a solid. A bone of
+    mass 0 without a shape is a massless frame between the joints of a multi-axis joint."""
+
     name: str = Field(min_length=1)
     parent: str = Field(min_length=1)
     joint: Joint
-    mass: Positive
+    mass: NonNeg
     com: Vec3 = (0.0, 0.0, 0.0)
-    inertia: tuple[Positive, Positive, Positive] | None = None  # principal moments about the com
-    shape: Shape
+    inertia: (
+        tuple[Positive, Positive, Positive] | tuple[Finite, Finite, Finite, Finite, Finite, Finite] | None
+    ) = None
+    shape: Shape | None = None
     collide: bool = False
     color: tuple[int, int, int] = (200, 190, 170)
 
+    @model_validator(mode="after")
+    def _mass(self):
+        if self.shape is None and self.inertia is None and self.mass > 0:
+            raise ValueError("a bone without a shape needs 'inertia'")
+        if self.shape is None and self.collide:
+            raise ValueError("a bone without a shape cannot collide")
+        if self.mass == 0 and self.inertia is not None and any(self.inertia):
+            raise ValueError("a bone of mass 0 has no inertia")
+        return self
+
+    def inertia_matrix(self) -> np.ndarray:
+        """The 3x3 inertia about the com in the bone's axes."""
+        import numpy as np
+
+        if self.inertia is None or len(self.inertia) == 3:
+            return np.diag(self.moments())
+        xx, yy, zz, xy, xz, yz = self.inertia
+        return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]], dtype=float)
+
     def moments(self) -> tuple[float, float, float]:
         """Principal moments: given, or those of the shape as a solid of the bone's mass."""
+        if self.mass == 0 and self.inertia is None:
+            return (0.0, 0.0, 0.0)
         if self.inertia is not None:
+            if len(self.inertia) == 6:
+                raise ValueError(f"bone {self.name}: its inertia has products, not principal moments alone")
             return self.inertia
         s, m = self.shape, self.mass
         if s.type == "sphere":
@@ -112,6 +156,8 @@ class Bone(Strict):
         if s.type == "box":
             x, y, z = s.size
             return (m * (y * y + z * z) / 12, m * (x * x + z * z) / 12, m * (x * x + y * y) / 12)
+        if not isinstance(s.axis, str):
+            raise ValueError(f"bone {self.name}: give 'inertia' for a shape along a vector axis")
         r, length = s.radius, s.length + (4 * s.radius / 3 if s.type == "capsule" else 0.0)
         along, across = 0.5 * m * r * r, m * (3 * r * r + length * length) / 12
         return tuple(along if a == s.axis else across for a in "xyz")
@@ -205,9 +251,33 @@ class Target(Strict):
         return np.asarray(self.zone_center, dtype=float) + d * r
 
 
+class Coordinate(Strict):
+    """A named degree of freedom: position `dof` of `bone`'s joint is `scale` times its value (rad or
+    m, by `motion`). `range` bounds a pose; a `clamped` coordinate's value is clamped to it."""
+
+    name: str = Field(min_length=1)
+    bone: str = Field(min_length=1)
+    dof: int = Field(default=0, ge=0)
+    scale: Finite = 1.0
+    motion: Literal["rotational", "translational"] = "rotational"
+    default: Finite = 0.0
+    range: tuple[Finite, Finite] | None = None
+    clamped: bool = False
+
+    @model_validator(mode="after")
+    def _scale(self):
+        if self.scale == 0:
+            raise ValueError("expected a non-zero scale")
+        if self.range is not None and self.range[0] > self.range[1]:
+            raise ValueError(f"expected range min <= max, got {self.range[0]} {self.range[1]}")
+        return self
+
+
 class BodyModel(Strict):
     name: str = Field(min_length=1)
     gravity: Vec3 = (0.0, 0.0, -9.81)
+    #: The world's up axis, for the viewer
+    up: Literal["y", "z"] = "z"
     bones: list[Bone] = Field(min_length=1)
     muscles: list[Muscle] = Field(default_factory=list)
     task: Task = Field(default_factory=Task)
@@ -215,6 +285,10 @@ class BodyModel(Strict):
     no_collide: list[tuple[str, str]] = Field(default_factory=list)
     #: The default target (bottle on a base) and its placement zone; a scenario may replace it.
     target: Target | None = None
+    #: Names of the joints' degrees of freedom (empty: `implied_coordinates`)
+    coordinates: list[Coordinate] = Field(default_factory=list)
+    #: Coordinates held at a value by name: locked ones, built into the joint frames
+    locked: dict[str, Finite] = Field(default_factory=dict)
 
     @field_validator("bones")
     @classmethod
@@ -251,7 +325,26 @@ class BodyModel(Strict):
         ):
             if bone is not None and bone not in names:
                 raise ValueError(f"{field}: expected one of the bones, got '{bone}'")
+        for k, h in enumerate(self.task.hands):
+            if self.bones[names.index(h)].shape is None:
+                raise ValueError(f"task.hands[{k}]: a hand needs a shape, bone '{h}' has none")
+        self._check_coordinates(names)
         return self
+
+    def _check_coordinates(self, names: list[str]) -> None:
+        seen, held = set(), set()
+        for i, c in enumerate(self.coordinates):
+            if c.name in seen or c.name in self.locked:
+                raise ValueError(f"coordinates[{i}].name: duplicate coordinate name '{c.name}'")
+            seen.add(c.name)
+            if c.bone not in names:
+                raise ValueError(f"coordinates[{i}].bone: expected one of the bones, got '{c.bone}'")
+            n = self.bones[names.index(c.bone)].joint.dofs
+            if c.dof >= n:
+                raise ValueError(f"coordinates[{i}].dof: bone '{c.bone}' has {n} joint DOF, got dof {c.dof}")
+            if (c.bone, c.dof) in held:
+                raise ValueError(f"coordinates[{i}]: DOF {c.dof} of bone '{c.bone}' has a coordinate already")
+            held.add((c.bone, c.dof))
 
     @property
     def dofs(self) -> int:
@@ -259,6 +352,57 @@ class BodyModel(Strict):
 
     def bone_index(self, name: str) -> int:
         return [b.name for b in self.bones].index(name)
+
+    def implied_coordinates(self) -> list[Coordinate]:
+        """`coordinates`, or one per joint DOF named by its bone (`elbow`; `shoulder_0`.. for a ball)."""
+        if self.coordinates:
+            return self.coordinates
+        out = []
+        for b in self.bones:
+            j = b.joint
+            for d in range(j.dofs):
+                q0 = j.q0 if isinstance(j.q0, float) else j.q0[d]
+                out.append(
+                    Coordinate(
+                        name=b.name if j.dofs == 1 else f"{b.name}_{d}",
+                        bone=b.name,
+                        dof=d,
+                        motion="translational" if j.type == "prismatic" else "rotational",
+                        default=q0,
+                        range=None if j.lower is None or j.upper is None else (j.lower, j.upper),
+                    )
+                )
+        return out
+
+    def positions(self, pose: dict[str, float]) -> list[float]:
+        """The skeleton's joint positions at a pose: coordinate values by name (others at their
+        defaults; a clamped one clamped to its range, as OpenSim sets it). Raises ValueError on a
+        name that is not a free coordinate."""
+        coords = {c.name: c for c in self.implied_coordinates()}
+        for name in pose:
+            if name not in coords:
+                why = "is locked" if name in self.locked else "is not a coordinate of the model"
+                raise ValueError(f"{name} {why} (coordinates: {', '.join(coords)})")
+        q = [
+            float(v)
+            for b in self.bones
+            for v in (b.joint.q0 if isinstance(b.joint.q0, tuple) else (b.joint.q0,) * b.joint.dofs)
+        ]
+        for name, c in coords.items():
+            value = float(pose.get(name, c.default))
+            if c.clamped and c.range is not None:
+                value = min(max(value, c.range[0]), c.range[1])
+            q[self.dof_index(c)] = c.scale * value
+        return q
+
+    def dof_index(self, c: Coordinate) -> int:
+        """The index of a coordinate's joint position in the skeleton's position vector."""
+        n = 0
+        for b in self.bones:
+            if b.name == c.bone:
+                return n + c.dof
+            n += b.joint.dofs
+        raise ValueError(f"no bone {c.bone!r}")
 
 
 def load_model(path: Path) -> BodyModel:
@@ -279,6 +423,15 @@ def rpy_matrix(rpy) -> np.ndarray:
             [-sp, cp * sr, cp * cr],
         ]
     )
+
+
+def matrix_rpy(R) -> tuple[float, float, float]:
+    """Roll, pitch, yaw of a rotation matrix (the inverse of rpy_matrix; roll 0 at pitch +-90 degrees)."""
+    r20 = max(-1.0, min(1.0, float(R[2][0])))
+    pitch = -math.asin(r20)
+    if abs(r20) > 1 - 1e-12:  # gimbal lock: only roll - yaw (or roll + yaw) is defined
+        return 0.0, pitch, math.atan2(-float(R[0][1]), float(R[1][1]))
+    return math.atan2(float(R[2][1]), float(R[2][2])), pitch, math.atan2(float(R[1][0]), float(R[0][0]))
 
 
 def axis_angle_matrix(v) -> np.ndarray:
@@ -310,13 +463,17 @@ def rest_kinematics(model: BodyModel):
             else (R[index[bone.parent]], p[index[bone.parent]])
         )
         q = np.atleast_1d(np.asarray(j.q0, dtype=float))
-        Rj = np.eye(3)
+        Rj, origin = np.eye(3), np.asarray(j.origin, dtype=float)
         if j.type == "revolute":
             axis = np.asarray(j.axis, dtype=float)
             Rj = axis_angle_matrix(axis / np.linalg.norm(axis) * q[0])
         elif j.type == "ball":
             Rj = axis_angle_matrix(np.broadcast_to(q, (3,)))
+        elif j.type == "prismatic":
+            origin = origin + rpy_matrix(j.rpy) @ (
+                np.asarray(j.axis, dtype=float) / np.linalg.norm(j.axis) * q[0]
+            )
         R[i] = Rp @ rpy_matrix(j.rpy) @ Rj
-        p[i] = pp + Rp @ np.asarray(j.origin, dtype=float)
+        p[i] = pp + Rp @ origin
         index[bone.name] = i
     return R, p, np.zeros((B, 3)), np.zeros((B, 3))

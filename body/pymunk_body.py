@@ -155,11 +155,15 @@ class PymunkBody(Body):
         """Refuse (as bad input) what a planar engine cannot simulate."""
         for i, b in enumerate(model.bones):
             j = b.joint
-            if j.type == "ball":
+            if j.type not in ("weld", "revolute"):
                 raise InputError(
                     source,
                     f"bones[{i}].joint.type",
-                    "the pymunk engine is planar: expected weld or revolute, got ball",
+                    f"the pymunk engine is planar: expected weld or revolute, got {j.type}",
+                )
+            if b.shape is None or b.mass == 0:
+                raise InputError(
+                    source, f"bones[{i}]", "the pymunk engine needs a shape and a mass on every bone"
                 )
             if j.type == "revolute" and (abs(j.axis[0]) > 1e-12 or abs(j.axis[2]) > 1e-12):
                 raise InputError(

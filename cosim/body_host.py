@@ -37,8 +37,10 @@ class BodyHost(Participant):
             "v0": v.tolist(),
             "q0": self.body.positions().tolist(),
             "shapes": [
-                b.shape.model_dump(mode="json") | {"color": list(b.color)} for b in self.body.model.bones
+                None if b.shape is None else b.shape.model_dump(mode="json") | {"color": list(b.color)}
+                for b in self.body.model.bones
             ],
+            "up": self.body.model.up,
             "path_starts": self.body.paths.draw_starts.tolist(),  # muscle polylines, wrap arcs sampled
             "task": self._has_task(),
         }

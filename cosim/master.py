@@ -36,7 +36,7 @@ def make_participants(
 ):
     """Body and FMU host, each in this process or in its own (spawned here, or started by hand:
     `log` is told where it should join)."""
-    from body.model import load_model
+    from body import load_model
 
     muscles = [m.name for m in load_model(scenario.body.model).muscles]
     remote = set(processes) | set(external)

@@ -63,11 +63,22 @@ class RrdLogger:
         self._static(body_info)
 
     def _static(self, info: dict) -> None:
-        rr.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True, recording=self.rec)
+        up = (
+            rr.ViewCoordinates.RIGHT_HAND_Y_UP
+            if info.get("up") == "y"
+            else rr.ViewCoordinates.RIGHT_HAND_Z_UP
+        )
+        rr.log("world", up, static=True, recording=self.rec)
         for name, shape in zip(self.bones, info["shapes"]):
+            if shape is None:
+                continue
             c, color = np.array(shape["center"]), [shape["color"]]
             if shape["type"] in ("capsule", "cylinder"):
-                axis = np.array({"x": [1, 0, 0], "y": [0, 1, 0], "z": [0, 0, 1]}[shape["axis"]], dtype=float)
+                a = shape["axis"]
+                axis = np.array(
+                    {"x": [1, 0, 0], "y": [0, 1, 0], "z": [0, 0, 1]}[a] if isinstance(a, str) else a, float
+                )
+                axis /= np.linalg.norm(axis)
                 start = c - axis * shape["length"] / 2
                 q = _quat_z_to(axis)
                 arch = (

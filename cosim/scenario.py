@@ -229,7 +229,7 @@ def load_scenario(path: Path, physics: bool = True, schema: type[Scenario] = Sce
     sc = sc.model_copy(update={"source": path.resolve()})
     if not physics:
         return sc
-    from body.model import load_model
+    from body import load_model
     from cosim.wiring import check_wiring
 
     model = load_model(sc.body.model)

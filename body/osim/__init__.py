@@ -8,10 +8,12 @@ one-line `InputError` naming the file and the element path
 
 OpenSim 3.x files (Version 30000: joints nested in bodies) are rewritten into the 4.x layout first,
 as OpenSim 4 does (body.osim.legacy); older files and OpenSim 4 pre-releases are refused by version.
+`to_body_model(model)` translates it into the platform's body model (body.osim.translate).
 """
 
 from body.osim.reader import CURVES, read_osim
+from body.osim.translate import to_body_model
 from body.osim.types import *  # noqa: F403
 from body.osim.types import OsimModel
 
-__all__ = ["CURVES", "OsimModel", "read_osim"]
+__all__ = ["CURVES", "OsimModel", "read_osim", "to_body_model"]

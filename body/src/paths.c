@@ -1,8 +1,8 @@
 /* Muscle path geometry in one call (the C twin of body/paths.py, which stays the reference).
  *
  * cp_fk:        bone rotations, origins, origin velocities, spins from generalized q, qd along the
- *               joint tree (weld / revolute / ball with DART's conventions: a ball joint's position
- *               is a rotation vector, its velocity the spin in the child frame).
+ *               joint tree (weld / revolute / ball / prismatic with DART's conventions: a ball joint's
+ *               position is a rotation vector, its velocity the spin in the child frame).
  * cp_evaluate:  nodes, tangent nodes, segment directions, lengths, speeds, wrap frames.
  * cp_wrench:    per-bone world force and torque about the bone origin from tensions.
  * cp_joint_forces: the generalized forces J^T of those per-bone wrenches.
@@ -23,7 +23,7 @@ typedef struct {
     const int *w_t1, *w_bone, *w_cyl, *w_muscle, *draw_index;
     const double *local, *w_center, *w_axis, *w_radius;
     /* joint tree (for cp_fk and cp_joint_forces) */
-    const int *parent, *jtype, *dof;  /* jtype: 0 weld, 1 revolute, 2 ball */
+    const int *parent, *jtype, *dof;  /* jtype: 0 weld, 1 revolute, 2 ball, 3 prismatic */
     const double *R0, *o, *axis;      /* joint frame in the parent: rotation (B,3,3), origin (B,3); axis (B,3) */
     double *work;                     /* (N,3) scratch for node velocities / forces */
 } Plan;
@@ -101,7 +101,20 @@ EXPORT void cp_fk(const Plan *P, const double *q, const double *qd, double *R, d
             expmap(q + d, Rj);
             s[0] = qd[d]; s[1] = qd[d + 1]; s[2] = qd[d + 2];
         }
-        if (P->jtype[i] == 0) {
+        if (P->jtype[i] == 3) {  /* slides along the axis of the joint frame */
+            double a[3];
+            matvec(Rpj, P->axis + 3 * i, a);
+            for (int j = 0; j < 3; j++) {
+                pi[j] += a[j] * q[d];
+                vi[j] += a[j] * qd[d];
+            }
+            if (k >= 0) {
+                double c[3], ra[3] = {a[0] * q[d], a[1] * q[d], a[2] * q[d]};
+                cross3(w + 3 * k, ra, c);
+                vi[0] += c[0]; vi[1] += c[1]; vi[2] += c[2];
+            }
+        }
+        if (P->jtype[i] == 0 || P->jtype[i] == 3) {
             memcpy(Ri, Rpj, 9 * sizeof(double));
         } else {
             double ws[3];
@@ -281,6 +294,10 @@ EXPORT void cp_joint_forces(const Plan *P, const double *R, const double *p, dou
             tau[d] = dot3(a, N);
         } else if (P->jtype[i] == 2) {
             matTvec(R + 9 * i, N, tau + d);
+        } else if (P->jtype[i] == 3) {
+            double a[3];
+            matvec(R + 9 * i, P->axis + 3 * i, a);
+            tau[d] = dot3(a, F);
         }
         int k = P->parent[i];
         if (k < 0) continue;

@@ -97,7 +97,7 @@ def host(role, scenario, connect, key, timeout) -> None:
 
         p = BodyHost(sc)
     else:
-        from body.model import load_model
+        from body import load_model
         from cosim.fmu_host import FmuHost
 
         p = FmuHost(sc, [m.name for m in load_model(sc.body.model).muscles], forward_log=True)

@@ -32,7 +32,7 @@ from learner.seeds import SeedAction, SeedTemplate, build_seed_actions, random_t
 
 
 def muscle_names(scenario) -> list[str]:
-    from body.model import load_model  # the model schema only: no engine
+    from body import load_model  # the model schema only: no engine
 
     return [m.name for m in load_model(scenario.body.model).muscles]
 
@@ -41,7 +41,7 @@ def target_zone(scenario) -> tuple[np.ndarray, float]:
     spec = scenario.learning
     if spec.zone is not None:
         return np.array(spec.zone.center, dtype=float), float(spec.zone.radius)
-    from body.model import load_model
+    from body import load_model
 
     t = scenario.body.target or getattr(load_model(scenario.body.model), "target", None)
     if t is None:

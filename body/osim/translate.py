@@ -1,0 +1,335 @@
+"""An OpenSim model as the platform's body model: `to_body_model(read_osim(path))`.
+
+Each OpenSim joint becomes a chain of one-DOF joints, one per coordinate, as OpenSim composes a
+joint's motion: the translations along their axes in the parent frame first, then the rotations
+about their axes one after the other (each axis turned by the rotations before it); between two of
+them a massless bone. A coordinate is its joint position times the |slope| of its linear function
+(the axis flipped for a negative slope); intercepts, constant axes and locked coordinates are built
+into the joint frames. A body's bone frame is its joint's child frame (after the chain), so its
+centre of mass, inertia and path points are carried into that frame. Each body is drawn as a
+capsule from its joint to its children's joints (or through its centre of mass).
+
+What the platform cannot yet simulate as OpenSim does raises a one-line `InputError` naming the
+file, the element and what is supported.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+import body.osim.types as t
+from body.model import BodyModel, Bone, Coordinate, Joint, Muscle, PathPoint, Shape, matrix_rpy
+from common.errors import InputError
+
+X, Y, Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
+#: The joints of fixed axes, as OpenSim defines them: per coordinate, rotation or translation and axis
+STANDARD_AXES = {
+    "WeldJoint": (),
+    "PinJoint": (("rotation", Z),),
+    "SliderJoint": (("translation", X),),
+    "UniversalJoint": (("rotation", X), ("rotation", Y)),
+    "GimbalJoint": (("rotation", X), ("rotation", Y), ("rotation", Z)),
+    "PlanarJoint": (("rotation", Z), ("translation", X), ("translation", Y)),
+}
+SUPPORTED_JOINTS = (*STANDARD_AXES, "CustomJoint")
+SUPPORTED_POINTS = ("PathPoint",)
+
+
+def to_body_model(m: t.OsimModel) -> BodyModel:
+    """The platform's body model of an OpenSim model (bad or unsupported input: InputError)."""
+    return _Translation(m).model()
+
+
+def _rot(axis, angle: float) -> np.ndarray:
+    a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
+
+
+def body_fixed_xyz(angles) -> np.ndarray:
+    """OpenSim's orientation of a frame: body-fixed X, then Y, then Z rotations."""
+    return _rot(X, angles[0]) @ _rot(Y, angles[1]) @ _rot(Z, angles[2])
+
+
+class _Frame:
+    """A rigid transform (R, p): a point x in the frame is R x + p outside it."""
+
+    def __init__(self, R=None, p=None):
+        self.R = np.eye(3) if R is None else np.asarray(R, dtype=float)
+        self.p = np.zeros(3) if p is None else np.asarray(p, dtype=float)
+
+    def __matmul__(self, other: _Frame) -> _Frame:
+        return _Frame(self.R @ other.R, self.R @ other.p + self.p)
+
+    def inverse(self) -> _Frame:
+        return _Frame(self.R.T, -self.R.T @ self.p)
+
+    def point(self, x) -> tuple[float, float, float]:
+        return tuple(float(v) for v in self.R @ np.asarray(x, dtype=float) + self.p)
+
+
+class _Translation:
+    def __init__(self, m: t.OsimModel):
+        self.m = m
+        self.bone_of: dict[str, tuple[str, _Frame]] = {"/ground": ("world", _Frame())}  # base -> bone, X
+        self.bones: list[Bone] = []
+        self.coordinates: list[Coordinate] = []
+        self.locked: dict[str, float] = {}
+        self.joint_origin: dict[str, list[np.ndarray]] = {}  # body -> its children's joints, in its bone
+
+    def error(self, element: str, expected: str) -> InputError:
+        return InputError(self.m.file, element, expected)
+
+    def model(self) -> BodyModel:
+        m = self.m
+        self.check_supported()
+        for j in self.tree_order():
+            self.add_joint(j)
+        bones = [self.with_shape(b) for b in self.bones]
+        g = np.asarray(m.gravity, dtype=float)
+        up = "z" if abs(g[2]) > abs(g[1]) else "y"
+        return BodyModel(
+            name=m.name or "osim",
+            gravity=m.gravity,
+            up=up,
+            bones=bones,
+            muscles=[self.muscle(mu) for mu in m.muscles],
+            coordinates=self.coordinates,
+            locked=self.locked,
+        )
+
+    # -- what can be imported ------------------------------------------------------------------------
+
+    def check_supported(self) -> None:
+        m = self.m
+        for c in m.constraints:
+            if c.enforced:
+                raise self.error(
+                    f"ConstraintSet/CoordinateCouplerConstraint[{c.name}]",
+                    "coupled coordinates are not supported yet",
+                )
+        for j in m.joints:
+            where = f"JointSet/{j.type}[{j.name}]"
+            if j.type not in SUPPORTED_JOINTS:
+                raise self.error(where, f"supported joints: {', '.join(SUPPORTED_JOINTS)}")
+            for c in j.coordinates:
+                if c.prescribed:
+                    raise self.error(f"{where}/coordinates/Coordinate[{c.name}]/prescribed", "expected false")
+        for mu in m.muscles:
+            where = f"ForceSet/{mu.type}[{mu.name}]/GeometryPath"
+            for p in mu.path.points:
+                if p.type not in SUPPORTED_POINTS:
+                    raise self.error(
+                        f"{where}/PathPointSet/{p.type}[{p.name}]",
+                        f"supported path points: {', '.join(SUPPORTED_POINTS)} (others not yet)",
+                    )
+            for w in mu.path.wraps:
+                raise self.error(f"{where}/PathWrapSet/PathWrap[{w.name}]", "wrapping is not supported yet")
+
+    def tree_order(self) -> list[t.Joint]:
+        """The joints, each after the joint of its parent body."""
+        m, placed, out = self.m, {"/ground"}, []
+        pending = list(m.joints)
+        while pending:
+            ready = [j for j in pending if m.base_of(j.parent_frame).path in placed]
+            if not ready:
+                j = pending[0]
+                raise self.error(
+                    f"JointSet/{j.type}[{j.name}]", "expected the joints to form a tree rooted at the ground"
+                )
+            for j in ready:
+                child = m.base_of(j.child_frame)
+                if child.path in placed:
+                    raise self.error(
+                        f"JointSet/{j.type}[{j.name}]/socket_child_frame",
+                        f"expected a body no other joint moves, got {child.path}",
+                    )
+                placed.add(child.path)
+                out.append(j)
+                pending.remove(j)
+        return out
+
+    # -- frames -------------------------------------------------------------------------------------
+
+    def on_base(self, frame: str) -> _Frame:
+        """A frame's transform in its body's (or the ground's) frame."""
+        f = self.m.frames[frame]
+        X_ = _Frame()
+        while isinstance(f, t.PhysicalOffsetFrame):
+            X_ = _Frame(body_fixed_xyz(f.orientation), f.translation) @ X_
+            f = self.m.frames[f.parent]
+        return X_
+
+    def in_bone(self, frame: str) -> tuple[str, _Frame]:
+        """The bone a frame is fixed to and the frame's transform in that bone's frame."""
+        bone, X_bone_base = self.bone_of[self.m.base_of(frame).path]
+        return bone, X_bone_base @ self.on_base(frame)
+
+    # -- joints -------------------------------------------------------------------------------------
+
+    def axes(self, j: t.Joint) -> list[tuple[str, tuple, str | None, float, float]]:
+        """(rotation|translation, axis, coordinate or None, slope, intercept) in OpenSim's order of
+        composition: translations (in the parent frame), then rotations (one after the other)."""
+        where = f"JointSet/{j.type}[{j.name}]"
+        if j.type != "CustomJoint":
+            std = [
+                (kind, axis, c.name, 1.0, 0.0)
+                for (kind, axis), c in zip(STANDARD_AXES[j.type], j.coordinates)
+            ]
+            return [a for a in std if a[0] == "translation"] + [a for a in std if a[0] == "rotation"]
+        out, used = [], {}
+        for a in j.spatial_transform:
+            here = f"{where}/SpatialTransform/{a.name}"
+            kind = "rotation" if a.name.startswith("rotation") else "translation"
+            f = a.function
+            if isinstance(f, t.MultiplierFunction) and isinstance(f.function, (t.Constant, t.LinearFunction)):
+                inner = f.function
+                f = (
+                    t.Constant(f.scale * inner.value)
+                    if isinstance(inner, t.Constant)
+                    else t.LinearFunction((f.scale * inner.slope, f.scale * inner.intercept))
+                )
+            if isinstance(f, t.Constant) or not a.coordinates:
+                value = f.value if isinstance(f, t.Constant) else 0.0
+                if not isinstance(f, t.Constant) and not isinstance(f, t.LinearFunction):
+                    raise self.error(f"{here}/function", "expected a LinearFunction or a Constant")
+                out.append((kind, a.axis, None, 0.0, value))
+                continue
+            if not isinstance(f, t.LinearFunction):
+                raise self.error(
+                    f"{here}/function",
+                    f"supported: a LinearFunction or a Constant of one coordinate, got {type(f).__name__}",
+                )
+            if len(a.coordinates) != 1:
+                raise self.error(f"{here}/coordinates", f"expected one coordinate, got {len(a.coordinates)}")
+            c = a.coordinates[0]
+            if c in used:
+                raise self.error(
+                    f"{here}/coordinates", f"coordinate {c} drives {used[c]} already: one axis per coordinate"
+                )
+            used[c] = a.name
+            out.append((kind, a.axis, c, f.slope, f.intercept))
+        return [a for a in out if a[0] == "translation"] + [a for a in out if a[0] == "rotation"]
+
+    def add_joint(self, j: t.Joint) -> None:
+        parent_bone, X_ = self.in_bone(j.parent_frame)
+        coords = {c.name: c for c in j.coordinates}
+        where = f"JointSet/{j.type}[{j.name}]"
+        chain = []  # (kind, unit axis, free coordinate or None, slope, value: the intercept or the constant)
+        for kind, axis, cname, slope, intercept in self.axes(j):
+            axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+            c = coords.get(cname)
+            if c is not None and slope == 0.0:
+                raise self.error(f"{where}/SpatialTransform", f"expected a non-zero slope for {cname}")
+            if c is not None and c.locked:
+                self.locked[c.name] = c.default_value
+                chain.append((kind, axis, None, 0.0, intercept + slope * c.default_value))
+            else:
+                chain.append((kind, axis, c, slope, intercept))
+        last = max((k for k, e in enumerate(chain) if e[2] is not None), default=-1)
+        child = self.m.base_of(j.child_frame)
+        for k, (kind, axis, c, slope, value) in enumerate(chain):
+            # a constant, or the intercept after the joint's motion (about or along the same axis)
+            step = _Frame(_rot(axis, value)) if kind == "rotation" else _Frame(p=axis * value)
+            if c is None:
+                X_ = X_ @ step
+                continue
+            name = child.name if k == last else self.unique(f"{j.name}_{c.name}")
+            scale = abs(slope)
+            joint = Joint(
+                type="revolute" if kind == "rotation" else "prismatic",
+                origin=tuple(X_.p),
+                rpy=matrix_rpy(X_.R),
+                axis=tuple(axis * math.copysign(1.0, slope)),  # slope * q about axis: |slope| q about this
+                q0=scale * c.default_value,
+            )
+            motion = "rotational" if kind == "rotation" else "translational"
+            self.coordinates.append(
+                Coordinate(
+                    name=c.name,
+                    bone=name,
+                    scale=scale,
+                    motion=motion,
+                    default=c.default_value,
+                    range=c.range,
+                    clamped=c.clamped,
+                )
+            )
+            if k == last:
+                body_joint = joint
+            else:
+                self.bones.append(Bone(name=name, parent=parent_bone, joint=joint, mass=0.0))
+                parent_bone = name
+            X_ = step
+        if last < 0:
+            weld = Joint(type="weld", origin=tuple(X_.p), rpy=matrix_rpy(X_.R))
+            self.add_body(child, parent_bone, weld, _Frame())
+        else:
+            self.add_body(child, parent_bone, body_joint, X_)
+        self.joint_origin.setdefault(self.m.base_of(j.parent_frame).name, []).append(
+            self.in_bone(j.parent_frame)[1].p
+        )
+
+    def unique(self, name: str) -> str:
+        taken = {b.name for b in self.bones} | {b.name for b in self.m.bodies} | {"world"}
+        out, k = name, 1
+        while out in taken:
+            k += 1
+            out = f"{name}_{k}"
+        return out
+
+    def add_body(self, body: t.Body, parent: str, joint: Joint, rest: _Frame) -> None:
+        """The body as a bone whose frame is its joint's, `rest` then its child frame."""
+        j = next(j for j in self.m.joints if self.m.base_of(j.child_frame).path == body.path)
+        X_bone_body = rest @ self.on_base(j.child_frame).inverse()
+        self.bone_of[body.path] = (body.name, X_bone_body)
+        xx, yy, zz, xy, xz, yz = body.inertia
+        I_body = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        I_ = X_bone_body.R @ I_body @ X_bone_body.R.T
+        mass = body.mass
+        self.bones.append(
+            Bone(
+                name=body.name,
+                parent=parent,
+                joint=joint,
+                mass=mass,
+                com=X_bone_body.point(body.mass_center),
+                inertia=None if mass == 0 else (I_[0, 0], I_[1, 1], I_[2, 2], I_[0, 1], I_[0, 2], I_[1, 2]),
+            )
+        )
+
+    def with_shape(self, b: Bone) -> Bone:
+        """A bone of an OpenSim body with a capsule from its joint to its children's (or through its
+        centre of mass) for the viewer."""
+        if b.mass == 0 and b.name not in self.joint_origin:
+            return b
+        ends = self.joint_origin.get(b.name) or [2 * np.asarray(b.com)]
+        end = np.mean(ends, axis=0)
+        length = float(np.linalg.norm(end))
+        if length < 1e-3:
+            shape = Shape(type="sphere", radius=0.02, center=tuple(end / 2))
+        else:
+            shape = Shape(
+                type="capsule",
+                radius=min(max(0.12 * length, 0.01), 0.05),
+                length=length,
+                axis=tuple(end / length),
+                center=tuple(end / 2),
+            )
+        return b.model_copy(update={"shape": shape})
+
+    # -- muscles ------------------------------------------------------------------------------------
+
+    def muscle(self, mu: t.Muscle) -> Muscle:
+        path = []
+        for p in mu.path.points:
+            bone, X_ = self.in_bone(p.parent_frame)
+            path.append(
+                PathPoint(bone=bone if bone != "world" else self.world_bone(), at=X_.point(p.location))
+            )
+        return Muscle(name=mu.name, path=path)
+
+    def world_bone(self) -> str:
+        raise self.error("ForceSet", "a path point on the ground is not supported yet")
