@@ -376,3 +376,23 @@ class DartBody(Body):
 
     def velocities(self):
         return np.asarray(self.skel.getVelocities())
+
+    def set_positions(self, q) -> None:
+        """Put the skeleton at joint positions q, at rest."""
+        self.skel.setPositions(np.asarray(q, dtype=float))
+        self.skel.setVelocities(np.zeros(self.skel.getNumDofs()))
+        self.moved()
+
+    def generalized_forces(self, tension) -> np.ndarray:
+        """The muscles' generalized force (n DOF) at the present pose for tensions (N): J^T of their
+        pulls, from the path kernel or (the reference) DART's body Jacobians."""
+        tension = np.asarray(tension, dtype=float)
+        k = self.paths.kernel
+        if k is not None:
+            buf = self._now()
+            return k.generalized_forces(tension, buf, None, None, self._at)
+        force, torque = self.paths.wrench(tension, self.path_state())
+        tau = np.zeros(self.skel.getNumDofs())
+        for node, f, t in zip(self.nodes, force, torque):
+            tau += node.getWorldJacobian(np.zeros(3)).T @ np.concatenate([t, f])
+        return tau

@@ -87,6 +87,7 @@ class _Translation:
         self.check_supported()
         for j in self.tree_order():
             self.add_joint(j)
+        muscles = [self.muscle(mu) for mu in m.muscles]
         bones = [self.with_shape(b) for b in self.bones]
         g = np.asarray(m.gravity, dtype=float)
         up = "z" if abs(g[2]) > abs(g[1]) else "y"
@@ -95,7 +96,7 @@ class _Translation:
             gravity=m.gravity,
             up=up,
             bones=bones,
-            muscles=[self.muscle(mu) for mu in m.muscles],
+            muscles=muscles,
             coordinates=self.coordinates,
             locked=self.locked,
         )
@@ -303,7 +304,7 @@ class _Translation:
     def with_shape(self, b: Bone) -> Bone:
         """A bone of an OpenSim body with a capsule from its joint to its children's (or through its
         centre of mass) for the viewer."""
-        if b.mass == 0 and b.name not in self.joint_origin:
+        if (b.mass == 0 and b.name not in self.joint_origin) or b.name == self.m.ground.name:
             return b
         ends = self.joint_origin.get(b.name) or [2 * np.asarray(b.com)]
         end = np.mean(ends, axis=0)
@@ -326,10 +327,13 @@ class _Translation:
         path = []
         for p in mu.path.points:
             bone, X_ = self.in_bone(p.parent_frame)
-            path.append(
-                PathPoint(bone=bone if bone != "world" else self.world_bone(), at=X_.point(p.location))
-            )
+            bone = bone if bone != "world" else self.ground_bone()
+            path.append(PathPoint(bone=bone, at=X_.point(p.location)))
         return Muscle(name=mu.name, path=path)
 
-    def world_bone(self) -> str:
-        raise self.error("ForceSet", "a path point on the ground is not supported yet")
+    def ground_bone(self) -> str:
+        """A massless bone welded to the world at the origin, for what the ground holds."""
+        name = self.m.ground.name
+        if not any(b.name == name for b in self.bones):
+            self.bones.insert(0, Bone(name=name, parent="world", joint=Joint(type="weld"), mass=0.0))
+        return name

@@ -58,7 +58,7 @@ COMMANDS = {
     studies.compare: "Compare two learning runs' curves.",
     studies.ceiling_cmd: "CMA-ES at fixed targets: the learner's yardstick.",
     studies.design_seeds_cmd: "Tune designed seeds by CMA-ES into a seed file.",
-    body.body: "Check a body from another tool (an OpenSim model).",
+    body.body: "Check a body model (OpenSim's too) and measure its muscle paths.",
 }
 for _command, _line in COMMANDS.items():
     _command.short_help = _line

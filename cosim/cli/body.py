@@ -1,8 +1,10 @@
-"""The body commands: `cosim body check MODEL.osim` reads an OpenSim model and says what it holds."""
+"""The body commands: `cosim body check MODEL.osim` says what an OpenSim model holds and what the
+platform imports of it; `cosim body lengths MODEL --poses POSES.json` measures its muscle paths."""
 
 from __future__ import annotations
 
 from collections import Counter
+from pathlib import Path
 
 import click
 
@@ -82,7 +84,7 @@ def report(s: dict) -> str:
 
 @click.group()
 def body() -> None:
-    """Bodies from files of other tools: check an OpenSim model."""
+    """Bodies from files of other tools: check a model, measure its muscle paths."""
 
 
 @body.command("check")
@@ -100,3 +102,73 @@ def body_check(model_file, json_out) -> None:
     click.echo(report(s))
     if json_out:
         atomic_write_json(json_out, s, end="\n", indent=2)
+
+
+def read_poses(path: str) -> list[dict[str, float]]:
+    """A JSON list of poses, each an object of numbers by coordinate name (bad input: InputError)."""
+    import json
+    import math
+
+    from common.errors import InputError
+
+    try:
+        data = json.loads(Path(path).read_text())
+    except OSError as e:
+        raise InputError(path, "", f"cannot read the file: {e.strerror}") from None
+    except ValueError as e:
+        raise InputError(path, "", f"expected JSON: {e}") from None
+    if not isinstance(data, list):
+        raise InputError(path, "", f"expected a list of poses, got {type(data).__name__}")
+    for k, pose in enumerate(data):
+        if not isinstance(pose, dict):
+            raise InputError(
+                path, f"[{k}]", f"expected an object of coordinate values, got {type(pose).__name__}"
+            )
+        for name, v in pose.items():
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise InputError(path, f"[{k}].{name}", f"expected a finite number, got {v!r}")
+    return data
+
+
+@body.command("lengths")
+@click.argument("model_file", type=click.Path(dir_okay=False))
+@click.option(
+    "--poses",
+    "poses_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="JSON list of poses: objects of coordinate values by name (default: one pose, the defaults).",
+)
+@click.option(
+    "--json",
+    "json_out",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Write the result here (default: stdout).",
+)
+def body_lengths(model_file, poses_file, json_out) -> None:
+    """Muscle path lengths (m) and moment arms (m, -dL/dq as OpenSim signs them) of a body model
+    (.yaml or .osim) at each pose."""
+    import json
+
+    from body import load_model
+    from body.geometry import path_geometry
+    from common.errors import InputError
+    from common.files import atomic_write_json
+
+    model = load_model(Path(model_file))
+    poses = [{}] if poses_file is None else read_poses(poses_file)
+    coords = {c.name for c in model.implied_coordinates()}
+    for k, pose in enumerate(poses):
+        for name in pose:
+            if name not in coords:
+                why = "is locked" if name in model.locked else "is not a coordinate of the model"
+                raise InputError(
+                    poses_file, f"[{k}].{name}", f"{why}; expected one of {', '.join(sorted(coords))}"
+                )
+    result = path_geometry(model, poses)
+    if json_out:
+        atomic_write_json(json_out, result, end="\n", indent=1)
+        click.echo(f"{len(poses)} poses, {len(model.muscles)} muscles: {json_out}", err=True)
+    else:
+        click.echo(json.dumps(result, indent=1))

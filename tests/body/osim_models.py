@@ -315,6 +315,104 @@ def muscles_model() -> osim.Model:
     return m
 
 
+def with_muscles(m: osim.Model, muscles: dict[str, list[tuple[str, tuple]]]) -> osim.Model:
+    """Add a DeGrooteFregly2016Muscle per name, through (frame path, location) points."""
+    for name, points in muscles.items():
+        mus = osim.DeGrooteFregly2016Muscle()
+        mus.setName(name)
+        path = mus.updGeometryPath()
+        for k, (frame, at) in enumerate(points):
+            point = osim.PathPoint()
+            point.setName(f"{name}_{k}")
+            point.set_location(v3(*at))
+            _append(path, point, frame, {})
+        m.addForce(mus)
+    return m
+
+
+#: Muscles over both joints of joint_model / linear_custom_model: from the ground, the upper body and
+#: one of its offset frames, to the lower body
+ARM_MUSCLES = {
+    "flexor": [
+        ("/ground", (0.05, 1.1, 0.02)),
+        ("/bodyset/upper", (0.04, -0.2, 0.01)),
+        ("/bodyset/lower", (0.03, 0.05, 0.0)),
+    ],
+    "extensor": [
+        ("/ground", (-0.06, 0.95, -0.03)),
+        ("/bodyset/upper", (-0.05, -0.28, 0.02)),
+        ("/bodyset/lower", (-0.02, 0.1, 0.03)),
+    ],
+    "short": [("/bodyset/upper/site", (0.0, 0.0, 0.03)), ("/bodyset/lower", (0.01, -0.05, -0.02))],
+}
+
+
+def muscled_joint_model(kind: str) -> osim.Model:
+    """joint_model(kind) with an offset frame on the upper body and ARM_MUSCLES."""
+    m = joint_model(kind)
+    upper = m.getBodySet().get("upper")
+    site = osim.PhysicalOffsetFrame("site", upper, osim.Transform(v3(0.02, -0.25, 0.0)))
+    site.set_orientation(v3(0.2, 0.1, -0.3))
+    upper.addComponent(site)
+    return with_muscles(m, ARM_MUSCLES)
+
+
+def linear_custom_model() -> osim.Model:
+    """Two CustomJoints of linear functions: a shoulder of three rotations (slopes 1, -1 and 0.5, with
+    intercepts; a non-unit axis) after a translation linear in its own coordinate and a constant one;
+    an elbow of a rotation with a constant rotation before it and a locked one after it."""
+    m = base_model("linear_custom")
+    upper, lower = m.getBodySet().get("upper"), m.getBodySet().get("lower")
+    st = osim.SpatialTransform()
+    _axis(st, 0, ("sh_plane",), (0, 1, 0), osim.LinearFunction(1.0, 0.1))
+    _axis(st, 1, ("sh_elv",), (0, 0, 2), osim.LinearFunction(-1.0, 0.0))
+    _axis(st, 2, ("sh_rot",), (0.2, 1, 0), osim.LinearFunction(0.5, -0.2))
+    _axis(st, 3, ("sh_slide",), (1, 0, 0), osim.LinearFunction(1.0, 0.01))
+    _axis(st, 4, (), (0, 1, 0), osim.Constant(0.02))
+    _axis(st, 5, (), (0, 0, 1), osim.Constant(0.0))
+    m.addJoint(
+        osim.CustomJoint(
+            "shoulder", m.getGround(), v3(0, 1, 0), v3(0, 0.3, 0), upper, v3(0, 0.2, 0), v3(0.1, 0, 0), st
+        )
+    )
+    st = osim.SpatialTransform()
+    _axis(st, 0, (), (1, 0, 0), osim.Constant(0.15))
+    _axis(st, 1, ("el_flex",), (0, 0, 1), osim.LinearFunction(1.0, 0.0))
+    _axis(st, 2, ("el_carry",), (0, 1, 0), osim.LinearFunction(1.0, 0.0))
+    m.addJoint(
+        osim.CustomJoint(
+            "elbow", upper, v3(0.01, -0.3, 0.0), v3(0, 0, 0.1), lower, v3(0, 0.15, 0), v3(0, 0, 0), st
+        )
+    )
+    for joint, name, lo, hi, default in (
+        ("shoulder", "sh_plane", -1.0, 1.5, 0.2),
+        ("shoulder", "sh_elv", -1.5, 0.3, -0.4),
+        ("shoulder", "sh_rot", -1.0, 1.0, 0.0),
+        ("shoulder", "sh_slide", -0.02, 0.03, 0.0),
+        ("elbow", "el_flex", 0.0, 2.4, 1.0),
+        ("elbow", "el_carry", -0.3, 0.3, 0.17),
+    ):
+        c = (
+            m.getJointSet()
+            .get(joint)
+            .upd_coordinates(
+                [
+                    m.getJointSet().get(joint).get_coordinates(i).getName()
+                    for i in range(m.getJointSet().get(joint).numCoordinates())
+                ].index(name)
+            )
+        )
+        c.setRangeMin(lo)
+        c.setRangeMax(hi)
+        c.setDefaultValue(default)
+        c.set_locked(name == "el_carry")
+        c.set_clamped(name == "sh_elv")
+    site = osim.PhysicalOffsetFrame("site", upper, osim.Transform(v3(0.02, -0.25, 0.0)))
+    site.set_orientation(v3(0.2, 0.1, -0.3))
+    upper.addComponent(site)
+    return with_muscles(m, ARM_MUSCLES)
+
+
 # -- the same model as OpenSim holds it, in body.osim's types -----------------------------------------
 
 

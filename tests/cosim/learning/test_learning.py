@@ -150,7 +150,8 @@ def test_sigkilled_learner_resumes_to_the_same_store(tmp_path, window, endpoint)
     learning.batch 3 the checkpoint holds presentations under way, which resume restarts. How
     many are under way when the kill lands depends on how far the run got by then (two until
     the last ones are planned): that is computed, not assumed."""
-    path = short_learning(tmp_path, 12, learning__batch=window)
+    # long enough (a few checkpoints of CHECKPOINT_EVERY_S) that the kill lands before the end
+    path = short_learning(tmp_path, 48, learning__batch=window)
     full = tmp_path / "full"
     s = run_learning(load_scenario(path), full, workers=1, progress=False)
     goal = s["seed_presentations"] + s["presentations"]

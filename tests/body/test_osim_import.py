@@ -1,0 +1,192 @@
+"""OpenSim models translated into the platform's body model and built in DART, checked against OpenSim:
+muscle path lengths and moment arms at random poses, mass matrices, and what cannot be imported yet."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+osim = pytest.importorskip("opensim")
+
+from body import load_model  # noqa: E402
+from body.geometry import path_geometry  # noqa: E402
+from tests.body import osim_models as om  # noqa: E402
+from tests.body.osim_oracle import Oracle  # noqa: E402
+
+KINDS = ("WeldJoint", "PinJoint", "SliderJoint", "UniversalJoint", "GimbalJoint", "PlanarJoint")
+LENGTH_TOL = 1e-4  # m
+ARM_TOL = 5e-4  # m, or 1 %
+
+
+def _within(got: float, want: float, tol: float) -> bool:
+    return abs(got - want) <= max(tol, 0.01 * abs(want))
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    d = tmp_path_factory.mktemp("osim")
+    out = {k: om.save(om.muscled_joint_model(k), d / f"{k}.osim") for k in KINDS}
+    out["linear_custom"] = om.save(om.linear_custom_model(), d / "linear_custom.osim")
+    return out
+
+
+@pytest.mark.parametrize("kind", (*KINDS, "linear_custom"))
+def test_lengths_and_moment_arms_agree_with_opensim(files, kind):
+    """50 random poses within the coordinates' ranges: every muscle's length and its moment arm about
+    every free coordinate as OpenSim's GeometryPath.getLength and computeMomentArm (but where
+    OpenSim's moment arm is not -dL/dq: test_constant_rotation_moment_arm)."""
+    oracle = Oracle(files[kind])
+    poses = oracle.random_poses(50, seed=3)
+    want = oracle.evaluate(poses)["poses"]
+    got = path_geometry(load_model(files[kind]), poses)["poses"]
+    skip = {"el_flex", "el_carry"} if kind == "linear_custom" else set()
+    assert len(got) == 50
+    for w, g in zip(want, got):
+        assert set(g["lengths"]) == set(w["lengths"])
+        for m, L in w["lengths"].items():
+            assert abs(g["lengths"][m] - L) <= LENGTH_TOL, (m, g["lengths"][m], L)
+            for c, r in w["moment_arms"][m].items():
+                if c not in skip:
+                    assert _within(g["moment_arms"][m][c], r, ARM_TOL), (m, c, g["moment_arms"][m][c], r)
+
+
+def test_constant_rotation_moment_arm(files):
+    """Behind a constant rotation in a CustomJoint, OpenSim's computeMomentArm takes the following
+    axes unturned by it, so it is not -dL/dq of OpenSim's own lengths; the platform's moment arm is
+    -dL/dq (by central differences of OpenSim's lengths, to 1e-6 m), and differs from
+    computeMomentArm by more than the tolerance (if OpenSim changes this, the test says so)."""
+    path = files["linear_custom"]
+    oracle = Oracle(path)
+    poses = oracle.random_poses(5, seed=4)
+    got = path_geometry(load_model(path), poses)["poses"]
+    want = oracle.evaluate(poses)["poses"]
+    h, differs = 1e-6, 0.0
+    for pose, g, w in zip(poses, got, want):
+        up, down = dict(pose, el_flex=pose["el_flex"] + h), dict(pose, el_flex=pose["el_flex"] - h)
+        Lu, Ld = (p["lengths"] for p in oracle.evaluate([up, down], moment_arms=False)["poses"])
+        for m in ("flexor", "extensor", "short"):
+            assert abs(g["moment_arms"][m]["el_flex"] + (Lu[m] - Ld[m]) / (2 * h)) < 1e-6
+            differs = max(differs, abs(g["moment_arms"][m]["el_flex"] - w["moment_arms"][m]["el_flex"]))
+    assert differs > ARM_TOL
+
+
+def _opensim_mass_matrix(oracle: Oracle, pose: dict) -> np.ndarray:
+    oracle.set_pose(pose)
+    M = osim.Matrix()
+    oracle.model.getMatterSubsystem().calcM(oracle.state, M)
+    return np.array([[M.get(i, j) for j in range(M.ncol())] for i in range(M.nrow())])
+
+
+@pytest.mark.parametrize("kind", ("PinJoint", "SliderJoint", "UniversalJoint", "GimbalJoint", "PlanarJoint"))
+def test_mass_matrix_agrees_with_opensim(files, kind):
+    """DART's mass matrix of the translated skeleton, in coordinates (dq = dtheta / scale), is
+    OpenSim's (Simbody's calcM, its mobilities in the coordinate set's order; these joints' speeds
+    are their coordinates' rates), to 1e-9 relative, at random poses."""
+    from body.dart_body import DartBody
+
+    oracle = Oracle(files[kind])
+    model = load_model(files[kind])
+    body = DartBody(model)
+    names = [
+        oracle.model.getCoordinateSet().get(i).getName() for i in range(oracle.model.getNumCoordinates())
+    ]
+    coords = {c.name: c for c in model.coordinates}
+    keep = [i for i, n in enumerate(names) if n in coords]
+    index = [model.dof_index(coords[names[i]]) for i in keep]
+    scale = np.array([coords[names[i]].scale for i in keep])
+    for pose in oracle.random_poses(5, seed=5):
+        want = _opensim_mass_matrix(oracle, pose)[np.ix_(keep, keep)]
+        body.set_positions(model.positions(pose))
+        got = np.asarray(body.skel.getMassMatrix())[np.ix_(index, index)] * np.outer(scale, scale)
+        assert np.allclose(got, want, rtol=1e-9, atol=1e-12 * np.abs(want).max())
+
+
+def test_coordinates_follow_the_file(files):
+    """Names, defaults, ranges and clamping as the file has them; a locked coordinate is held."""
+    model = load_model(files["linear_custom"])
+    c = {k.name: k for k in model.coordinates}
+    assert list(c) == ["sh_slide", "sh_plane", "sh_elv", "sh_rot", "el_flex"]
+    assert c["sh_rot"].scale == 0.5 and c["sh_elv"].clamped and c["sh_elv"].range == (-1.5, 0.3)
+    assert model.locked == {"el_carry": 0.17}
+    assert model.positions({"sh_elv": 2.0})[model.dof_index(c["sh_elv"])] == 0.3  # clamped, as OpenSim
+    with pytest.raises(ValueError, match="el_carry is locked"):
+        model.positions({"el_carry": 0.1})
+    massless = [b.name for b in model.bones if b.mass == 0]
+    assert massless == ["ground", "shoulder_sh_slide", "shoulder_sh_plane", "shoulder_sh_elv"]
+
+
+def _cosim(*args, cwd=None):
+    return subprocess.run(
+        [sys.executable, "-m", "cosim", *map(str, args)], capture_output=True, text=True, cwd=cwd
+    )
+
+
+def test_body_lengths_command(files, tmp_path):
+    """`cosim body lengths MODEL --poses P --json OUT` writes what path_geometry computes; a pose
+    naming a locked or unknown coordinate is a one-line error, exit 2."""
+    poses = [{"sh_elv": -0.2, "el_flex": 1.4}, {}]
+    (tmp_path / "poses.json").write_text(json.dumps(poses))
+    r = _cosim(
+        "body",
+        "lengths",
+        files["linear_custom"],
+        "--poses",
+        tmp_path / "poses.json",
+        "--json",
+        tmp_path / "o.json",
+    )
+    assert r.returncode == 0, r.stderr
+    out = json.loads((tmp_path / "o.json").read_text())
+    assert out == path_geometry(load_model(files["linear_custom"]), poses)
+    assert set(out["poses"][0]["moment_arms"]["flexor"]) == {
+        "sh_slide",
+        "sh_plane",
+        "sh_elv",
+        "sh_rot",
+        "el_flex",
+    }
+    for bad, what in (
+        ([{"el_carry": 0.1}], "[0].el_carry: is locked"),
+        ([{}, {"nope": 1}], "[1].nope: is not"),
+    ):
+        (tmp_path / "bad.json").write_text(json.dumps(bad))
+        r = _cosim("body", "lengths", files["linear_custom"], "--poses", tmp_path / "bad.json")
+        assert r.returncode == 2 and what in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    (tmp_path / "bad.json").write_text('[{"el_flex": "x"}]')
+    r = _cosim("body", "lengths", files["linear_custom"], "--poses", tmp_path / "bad.json")
+    assert r.returncode == 2 and "[0].el_flex: expected a finite number" in r.stderr
+
+
+def test_a_yaml_model_has_coordinates_by_bone(tmp_path):
+    """A platform model's coordinates are its joints' DOF, named by bone; moment arms are -dL/dq
+    (central differences of its own lengths)."""
+    path = Path(__file__).resolve().parents[2] / "body" / "models" / "planar_arm.yaml"
+    model = load_model(path)
+    names = [c.name for c in model.implied_coordinates()]
+    pose = {names[0]: 0.3, names[1]: 0.5}
+    h = 1e-6
+    g = path_geometry(model, [pose, dict(pose, **{names[1]: 0.5 + h}), dict(pose, **{names[1]: 0.5 - h})])[
+        "poses"
+    ]
+    for m, arms in g[0]["moment_arms"].items():
+        assert abs(arms[names[1]] + (g[1]["lengths"][m] - g[2]["lengths"][m]) / (2 * h)) < 1e-7
+
+
+@pytest.mark.parametrize(
+    "builder, element",
+    (
+        (om.wrap_model, "PathWrapSet/PathWrap[triceps_over_cyl]: wrapping is not supported yet"),
+        (om.path_points_model, "ConditionalPathPoint[via]: supported path points: PathPoint"),
+        (om.custom_joint_model, "CoordinateCouplerConstraint[patella_coupler]: coupled coordinates"),
+    ),
+)
+def test_what_cannot_be_imported_is_one_line_exit_2(tmp_path, builder, element):
+    path = om.save(builder(), tmp_path / "m.osim")
+    r = _cosim("body", "lengths", path)
+    assert r.returncode == 2 and element in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
