@@ -1,9 +1,10 @@
 """Muscle path lengths and moment arms of a body model at given poses (`cosim body lengths`).
 
 A pose is a dict of coordinate values by the model's coordinate names (radians, metres); the
-coordinates it leaves out keep their defaults. Moment arms follow OpenSim's sign convention: the
-generalized force of a unit tension about each coordinate, -dL/dq for a coordinate that is a joint
-angle or slide.
+coordinates it leaves out keep their defaults. Moment arms follow OpenSim's sign convention and
+definition: the generalized force of a unit tension about each coordinate's speed: -dL/dq for a
+coordinate whose speed is its rate, the torque component in the joint's parent frame for the
+rotations of a ball or free joint (`Coordinate.speed == "spin"`).
 """
 
 from __future__ import annotations
@@ -31,11 +32,15 @@ def path_geometry(model: BodyModel, poses: list[dict[str, float]]) -> dict:
             raise ValueError(f"pose {k}: {e}") from None
         body.set_positions(q)
         lengths = body.muscle_state()[0]
+        spins = spin_frames(model, body)
         arms = np.empty((len(names), len(coords)))
         for m in range(len(names)):
             unit = np.zeros(len(names))
             unit[m] = 1.0
-            arms[m] = body.generalized_forces(unit)[index] * scale
+            tau = body.generalized_forces(unit)
+            arms[m] = tau[index] * scale
+            for cols, dofs, W, F in spins:  # the three rates' forces -> the torque, in the parent frame
+                arms[m, cols] = F.T @ np.linalg.solve(W.T, tau[dofs])
         out.append(
             {
                 "lengths": {n: float(v) for n, v in zip(names, lengths)},
@@ -45,3 +50,30 @@ def path_geometry(model: BodyModel, poses: list[dict[str, float]]) -> dict:
             }
         )
     return {"poses": out}
+
+
+def spin_frames(model: BodyModel, body) -> list[tuple[list[int], list[int], np.ndarray, np.ndarray]]:
+    """Per group of three "spin" coordinates: their columns, their DOF, the world axes of their
+    rotations (3x3, one per column) and the parent frame's axes (3x3), at the body's present pose."""
+    from body.model import rpy_matrix
+
+    coords = model.implied_coordinates()
+    R = body.kinematics()[0]
+    bones = {b.name: i for i, b in enumerate(model.bones)}
+    groups, out = [], []
+    for k, c in enumerate(coords):
+        if c.speed == "spin":
+            if not groups or len(groups[-1]) == 3:
+                groups.append([])
+            groups[-1].append(k)
+    for cols in groups:
+        axes = []
+        for k in cols:
+            bone = model.bones[bones[coords[k].bone]]
+            parent = np.eye(3) if bone.parent == "world" else R[bones[bone.parent]]
+            frame = parent @ rpy_matrix(bone.joint.rpy)
+            if not axes:
+                F = frame
+            axes.append(frame @ (np.asarray(bone.joint.axis) / np.linalg.norm(bone.joint.axis)))
+        out.append((cols, [model.dof_index(coords[k]) for k in cols], np.array(axes).T, F))
+    return out

@@ -263,6 +263,10 @@ class Coordinate(Strict):
     default: Finite = 0.0
     range: tuple[Finite, Finite] | None = None
     clamped: bool = False
+    #: "rate": its speed is its rate of change; "spin": one of three rotations (about x, y, z one
+    #: after another) whose speeds are the angular velocity in the frame before the first of them
+    #: (OpenSim's BallJoint and FreeJoint): a moment arm about it is a torque component in that frame
+    speed: Literal["rate", "spin"] = "rate"
 
     @model_validator(mode="after")
     def _scale(self):

@@ -32,8 +32,13 @@ STANDARD_AXES = {
     "UniversalJoint": (("rotation", X), ("rotation", Y)),
     "GimbalJoint": (("rotation", X), ("rotation", Y), ("rotation", Z)),
     "PlanarJoint": (("rotation", Z), ("translation", X), ("translation", Y)),
+    "BallJoint": (("rotation", X), ("rotation", Y), ("rotation", Z)),
+    "FreeJoint": (("rotation", X), ("rotation", Y), ("rotation", Z))
+    + (("translation", X), ("translation", Y), ("translation", Z)),
 }
 SUPPORTED_JOINTS = (*STANDARD_AXES, "CustomJoint")
+#: Joints whose rotations' speeds are the angular velocity in the parent frame (Simbody's Ball, Free)
+SPIN_JOINTS = ("BallJoint", "FreeJoint")
 SUPPORTED_POINTS = ("PathPoint",)
 
 
@@ -224,6 +229,11 @@ class _Translation:
             c = coords.get(cname)
             if c is not None and slope == 0.0:
                 raise self.error(f"{where}/SpatialTransform", f"expected a non-zero slope for {cname}")
+            if c is not None and c.locked and j.type in SPIN_JOINTS and kind == "rotation":
+                raise self.error(
+                    f"{where}/coordinates/Coordinate[{c.name}]/locked",
+                    f"a locked rotation of a {j.type} is not supported yet",
+                )
             if c is not None and c.locked:
                 self.locked[c.name] = c.default_value
                 chain.append((kind, axis, None, 0.0, intercept + slope * c.default_value))
@@ -256,6 +266,7 @@ class _Translation:
                     default=c.default_value,
                     range=c.range,
                     clamped=c.clamped,
+                    speed="spin" if j.type in SPIN_JOINTS and kind == "rotation" else "rate",
                 )
             )
             if k == last:

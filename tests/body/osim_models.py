@@ -347,9 +347,14 @@ ARM_MUSCLES = {
 }
 
 
-def muscled_joint_model(kind: str) -> osim.Model:
-    """joint_model(kind) with an offset frame on the upper body and ARM_MUSCLES."""
+def muscled_joint_model(kind: str, unlock: bool = False) -> osim.Model:
+    """joint_model(kind) with an offset frame on the upper body and ARM_MUSCLES (`unlock`: none of
+    its coordinates locked)."""
     m = joint_model(kind)
+    if unlock:
+        j = m.getJointSet().get("elbow")
+        for i in range(j.numCoordinates()):
+            j.upd_coordinates(i).set_locked(False)
     upper = m.getBodySet().get("upper")
     site = osim.PhysicalOffsetFrame("site", upper, osim.Transform(v3(0.02, -0.25, 0.0)))
     site.set_orientation(v3(0.2, 0.1, -0.3))

@@ -19,6 +19,8 @@ from tests.body import osim_models as om  # noqa: E402
 from tests.body.osim_oracle import Oracle  # noqa: E402
 
 KINDS = ("WeldJoint", "PinJoint", "SliderJoint", "UniversalJoint", "GimbalJoint", "PlanarJoint")
+#: Joints whose rotations' speeds are angular velocity (moment arms: torques in the parent frame)
+SPIN = ("BallJoint", "FreeJoint")
 LENGTH_TOL = 1e-4  # m
 ARM_TOL = 5e-4  # m, or 1 %
 
@@ -31,11 +33,12 @@ def _within(got: float, want: float, tol: float) -> bool:
 def files(tmp_path_factory):
     d = tmp_path_factory.mktemp("osim")
     out = {k: om.save(om.muscled_joint_model(k), d / f"{k}.osim") for k in KINDS}
+    out |= {k: om.save(om.muscled_joint_model(k, unlock=True), d / f"{k}.osim") for k in SPIN}
     out["linear_custom"] = om.save(om.linear_custom_model(), d / "linear_custom.osim")
     return out
 
 
-@pytest.mark.parametrize("kind", (*KINDS, "linear_custom"))
+@pytest.mark.parametrize("kind", (*KINDS, *SPIN, "linear_custom"))
 def test_lengths_and_moment_arms_agree_with_opensim(files, kind):
     """50 random poses within the coordinates' ranges: every muscle's length and its moment arm about
     every free coordinate as OpenSim's GeometryPath.getLength and computeMomentArm (but where
@@ -183,6 +186,10 @@ def test_a_yaml_model_has_coordinates_by_bone(tmp_path):
         (om.wrap_model, "PathWrapSet/PathWrap[triceps_over_cyl]: wrapping is not supported yet"),
         (om.path_points_model, "ConditionalPathPoint[via]: supported path points: PathPoint"),
         (om.custom_joint_model, "CoordinateCouplerConstraint[patella_coupler]: coupled coordinates"),
+        (
+            lambda: om.joint_model("BallJoint"),
+            "Coordinate[elbow_q1]/locked: a locked rotation of a BallJoint",
+        ),
     ),
 )
 def test_what_cannot_be_imported_is_one_line_exit_2(tmp_path, builder, element):
