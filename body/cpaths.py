@@ -26,38 +26,74 @@ _lib: list[ctypes.CDLL] = []
 
 def library_path(source: Path = SOURCE, name: str = "paths") -> Path:
     """Compile `source` into a cached shared library (built on first use) and return its path."""
-    return build_library(source, name)
+    return build_library(source, name, headers=tuple(sorted(source.parent.glob("*.h"))))
 
 
 class _Plan(Structure):
-    _fields_ = [
-        (k, c_int)
-        for k in ("n_bones", "n_nodes", "n_fixed", "n_seg", "n_wraps", "n_muscles", "arc_samples", "n_draw")
-    ] + [
-        (k, c_void_p)
-        for k in (
-            "node_bone",
-            "fixed",
-            "seg_a",
-            "seg_muscle",
-            "w_t1",
-            "w_bone",
-            "w_cyl",
-            "w_muscle",
-            "draw_index",
-            "local",
-            "w_center",
-            "w_axis",
-            "w_radius",
-            "parent",
-            "jtype",
-            "dof",
-            "R0",
-            "o",
-            "axis",
-            "work",
-        )
-    ]
+    _fields_ = (
+        [
+            (k, c_int)
+            for k in (
+                "n_bones",
+                "n_nodes",
+                "n_fixed",
+                "n_seg",
+                "n_wraps",
+                "n_muscles",
+                "arc_samples",
+                "n_draw",
+            )
+        ]
+        + [
+            (k, c_void_p)
+            for k in (
+                "node_bone",
+                "fixed",
+                "seg_a",
+                "seg_muscle",
+                "w_t1",
+                "w_bone",
+                "w_cyl",
+                "w_muscle",
+                "draw_index",
+                "local",
+                "w_center",
+                "w_axis",
+                "w_radius",
+                "parent",
+                "jtype",
+                "dof",
+                "R0",
+                "o",
+                "axis",
+                "work",
+            )
+        ]
+        + [("n_cond", c_int)]
+        + [
+            (k, c_void_p)
+            for k in (
+                "pt_prev",
+                "pt_next",
+                "c_node",
+                "c_dof",
+                "c_scale",
+                "c_lo",
+                "c_hi",
+                "w_osim",
+                "w_group",
+                "w_pa",
+                "w_pb",
+                "w_first",
+                "w_last",
+                "w_single",
+                "w_qaxis",
+                "w_qsign",
+                "w_rot",
+                "w_length",
+            )
+        ]
+    )
 
 
 def library() -> ctypes.CDLL:
@@ -160,6 +196,7 @@ class Kernel:
             w_axis=f64(paths.w_axis),
             w_radius=f64(paths.w_radius),
             work=np.zeros(3 * max(len(paths.bone), 1)),
+            **{k: i32(a) if a.dtype.kind in "iub" else f64(a) for k, a in paths.imported.items()},
         )
         self.n_dofs = 0
         if model is not None:
@@ -177,12 +214,13 @@ class Kernel:
             paths.n_muscles,
             paths.arc_samples,
             paths.n_draw,
+            n_cond=len(paths.imported["c_node"]),
             **ptr,
         )
         self.ref = ctypes.addressof(self.plan)
         self.size = self.lib.cp_buffer_size(self.ref)
         N, S, M, W = len(paths.bone), len(paths.seg_a), paths.n_muscles, paths.n_wraps
-        offs = np.cumsum([0, 3 * N, 3 * N, 3 * S, M, M, W, 3 * W, 3 * W, 3 * W, 3 * W, W, W, W, W, W])
+        offs = np.cumsum([0, 3 * N, 3 * N, 3 * S, M, M, W, 3 * W, 3 * W, 3 * W, 3 * W, W, W, W, W, W, N])
         self._slices = [(int(a), int(b)) for a, b in zip(offs[:-1], offs[1:])]
         self._shapes = [
             (N, 3),
@@ -200,6 +238,7 @@ class Kernel:
             (W,),
             (W,),
             (W,),
+            (N,),
         ]
         self.B = B
         self._fk, self._eval, self._wrench = self.lib.cp_fk, self.lib.cp_evaluate, self.lib.cp_wrench
@@ -224,12 +263,13 @@ class Kernel:
 
     def evaluate(self, R, p, v, w):
         """The raw output buffer and its views: x, r, u, length, speed, active, C, e1, e2, n, th1, phi,
-        h1, h2, arc_len."""
+        h1, h2, arc_len, host."""
         buf = self.buffer(R, p, v, w)
         return buf, self.views(buf)
 
     def buffer(self, R, p, v, w) -> np.ndarray:
         """The raw output buffer alone (evaluate without the views: a step reads it as it is)."""
+        self._no_conditions()
         R, p, v, w = _f64(R), _f64(p), _f64(v), _f64(w)
         if (
             R.shape != (self.B, 3, 3)
@@ -245,12 +285,17 @@ class Kernel:
     def buffer_at(self, kin: np.ndarray) -> np.ndarray:
         """buffer() of a flat kinematics array (`kinematics_views`' layout, float64): one address
         for the four arrays and no checks of their shapes."""
+        self._no_conditions()
         if kin.dtype != np.float64 or kin.shape != (18 * self.B,):
             raise ValueError(f"expected a flat float64 kinematics array of {18 * self.B}")
         buf = np.empty(max(self.size, 1))
         a = _addr(kin)
         self._eval(self.ref, a, a + 72 * self.B, a + 96 * self.B, a + 120 * self.B, _addr(buf))
         return buf
+
+    def _no_conditions(self) -> None:
+        if self.plan.n_cond:
+            raise ValueError("conditional path points need the joint positions: evaluate with state(q, qd)")
 
     def views(self, buf: np.ndarray) -> list[np.ndarray]:
         """The arrays of an output buffer (evaluate's order), as views."""

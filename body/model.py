@@ -184,26 +184,68 @@ class Wrap(Strict):
         return self
 
 
+class Condition(Strict):
+    """A path point is in the path only while `coordinate` lies in `range` (1e-5 beyond it too,
+    as OpenSim's ConditionalPathPoint)."""
+
+    coordinate: str = Field(min_length=1)
+    range: tuple[Finite, Finite]
+
+
 class PathPoint(Strict):
-    """A point the cable passes (origin, via point/pulley, insertion: `bone` + `at`), or a `wrap`
-    surface it wraps around when the straight line between its neighbours would cut through it."""
+    """A point the cable passes (origin, via point/pulley, insertion: `bone` + `at`, in the path
+    only `when` its condition holds, if it has one), or a `wrap` surface it wraps around when the
+    straight line between its neighbours would cut through it."""
 
     bone: str | None = Field(default=None, min_length=1)
     at: Vec3 | None = None
+    when: Condition | None = None
     wrap: Wrap | None = None
 
     @model_validator(mode="after")
     def _kind(self):
         if self.wrap is None and (self.bone is None or self.at is None):
             raise ValueError("expected a point {bone, at} or a {wrap: {bone, type, center, radius}}")
-        if self.wrap is not None and (self.bone is not None or self.at is not None):
+        if self.wrap is not None and (self.bone is not None or self.at is not None or self.when is not None):
             raise ValueError("expected either a point {bone, at} or a wrap, not both")
         return self
 
 
+class Surface(Strict):
+    """A wrap surface as OpenSim defines it, fixed to a bone: placed at `center` and turned by `rpy`
+    (its frame in the bone's); a cylinder runs along its z (`length` long), centred. `quadrant`
+    ('all', '+x', '-x', '+y', '-y', '+z', '-z') is the side the path must wrap over."""
+
+    bone: str = Field(min_length=1)
+    type: Literal["cylinder", "sphere"]
+    center: Vec3 = (0.0, 0.0, 0.0)
+    rpy: Vec3 = (0.0, 0.0, 0.0)
+    radius: Positive
+    length: Positive | None = None
+    quadrant: Literal["all", "+x", "-x", "+y", "-y", "+z", "-z"] = "all"
+
+    @model_validator(mode="after")
+    def _length(self):
+        if (self.type == "cylinder") != (self.length is not None):
+            raise ValueError("a cylinder needs 'length', a sphere takes none")
+        return self
+
+
+class PathWrap(Strict):
+    """A wrap over a `surface` as OpenSim computes it: of the path's segments between points
+    `range` (1-based, inclusive; the whole path if not given) it wraps the first one the straight
+    line cuts through, else the one it lengthens least."""
+
+    surface: Surface
+    range: tuple[Annotated[int, Field(ge=1)], Annotated[int, Field(ge=1)]] | None = None
+
+
 class Muscle(Strict):
+    """A path of points and inline wraps; `wraps`: OpenSim's path wraps, applied in order."""
+
     name: str = Field(min_length=1)
     path: list[PathPoint] = Field(min_length=2)
+    wraps: list[PathWrap] = Field(default_factory=list)
 
     @field_validator("path")
     @classmethod
@@ -322,6 +364,12 @@ class BodyModel(Strict):
                 )
                 if bone not in names:
                     raise ValueError(f"muscles[{i}].{field}: expected one of the bones, got '{bone}'")
+                if p.when is not None and p.when.coordinate not in self._coordinate_names():
+                    got = p.when.coordinate
+                    raise ValueError(
+                        f"muscles[{i}].path[{k}].when.coordinate: expected a coordinate, got '{got}'"
+                    )
+            self._check_wraps(i, m, names)
         for field, bone in (
             [("task.head", self.task.head)]
             + [(f"task.hands[{k}]", h) for k, h in enumerate(self.task.hands)]
@@ -334,6 +382,30 @@ class BodyModel(Strict):
                 raise ValueError(f"task.hands[{k}]: a hand needs a shape, bone '{h}' has none")
         self._check_coordinates(names)
         return self
+
+    def _coordinate_names(self) -> set[str]:
+        return {c.name for c in self.implied_coordinates()}
+
+    def _check_wraps(self, i: int, m: Muscle, names: list[str]) -> None:
+        if m.wraps and any(p.wrap is not None for p in m.path):
+            raise ValueError(f"muscles[{i}]: expected inline wraps or 'wraps', not both")
+        covered: dict[int, int] = {}  # segment -> the wrap that may wrap it
+        for k, w in enumerate(m.wraps):
+            if w.surface.bone not in names:
+                raise ValueError(
+                    f"muscles[{i}].wraps[{k}].surface.bone: expected one of the bones, got '{w.surface.bone}'"
+                )
+            lo, hi = w.range or (1, len(m.path))
+            if not lo <= hi <= len(m.path):
+                n = len(m.path)
+                raise ValueError(f"muscles[{i}].wraps[{k}].range: expected 1 <= start <= end <= {n}")
+            for seg in range(lo - 1, hi - 1):
+                if seg in covered:
+                    raise ValueError(
+                        f"muscles[{i}].wraps[{k}].range: the segment from point {seg + 1} to {seg + 2} is in "
+                        f"wraps[{covered[seg]}]'s range too: one wrap per segment is supported"
+                    )
+                covered[seg] = k
 
     def _check_coordinates(self, names: list[str]) -> None:
         seen, held = set(), set()

@@ -50,6 +50,92 @@ def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return v / np.maximum(n, 1e-15)[..., None], n
 
 
+#: A surface's quadrant as OpenSim's wrap axis and sign (0: all)
+QUADRANTS = {"all": (0, 0), "+x": (0, 1), "-x": (0, -1), "+y": (1, 1), "-y": (1, -1)}
+QUADRANTS |= {"+z": (2, 1), "-z": (2, -1)}
+
+
+def _entries(m):
+    """A muscle's path entries, each OpenSim path wrap's candidate (entry, wrap, segment's points)
+    before the second point of each segment of its range."""
+    from body.model import PathPoint, Wrap, rpy_matrix
+
+    for k, p in enumerate(m.path):
+        for i, w in enumerate(m.wraps):
+            lo, hi = w.range or (1, len(m.path))
+            if k and lo <= k <= hi - 1:
+                s = w.surface
+                axis = tuple(rpy_matrix(s.rpy)[:, 2]) if s.type == "cylinder" else None
+                wrap = Wrap(bone=s.bone, type=s.type, center=s.center, radius=s.radius, axis=axis)
+                yield (PathPoint(wrap=wrap), i, k - 1, k)
+        yield p
+
+
+class _Imported:
+    """The plan arrays of conditional points and OpenSim's wraps (empty for the platform's models)."""
+
+    def __init__(self, model: BodyModel):
+        self.model = model
+        self.coords = {c.name: c for c in model.implied_coordinates()}
+        self.points: list[list[int]] = []  # per muscle, its point nodes
+        self.cond: list[tuple] = []
+        self.cand: dict[int, tuple] = {}  # wrap index -> (muscle, PathWrap, its number, point a, point b)
+        self.groups: dict[tuple[int, int], int] = {}
+
+    @property
+    def any(self) -> bool:
+        return bool(self.cond or self.cand)
+
+    def point(self, node: int, muscle: int, p) -> None:
+        while len(self.points) <= muscle:
+            self.points.append([])
+        self.points[muscle].append(node)
+        if p.when is not None:
+            c = self.coords[p.when.coordinate]
+            self.cond.append((node, self.model.dof_index(c), c.scale, *p.when.range))
+
+    def candidate(self, t1: int, w: int, entry, i: int, a: int, b: int) -> None:
+        m = len(self.points) - 1
+        group = self.groups.setdefault((m, i), len(self.groups))
+        self.cand[w] = (m, self.model.muscles[m].wraps[i], group, a, b)
+
+    def arrays(self, n_nodes: int, n_wraps: int) -> dict[str, np.ndarray]:
+        from body.model import rpy_matrix
+
+        prev, nxt = np.full(n_nodes, -1), np.full(n_nodes, -1)
+        for nodes in self.points:
+            for j, node in enumerate(nodes):
+                prev[node] = nodes[j - 1] if j else -1
+                nxt[node] = nodes[j + 1] if j + 1 < len(nodes) else -1
+        c = np.array(self.cond, dtype=float).reshape(-1, 5)
+        ints = {k: np.zeros(n_wraps, dtype=np.int32) for k in ("w_osim", "w_pa", "w_pb", "w_first", "w_last")}
+        ints |= {k: np.zeros(n_wraps, dtype=np.int32) for k in ("w_single", "w_qaxis", "w_qsign")}
+        ints["w_group"] = np.full(n_wraps, -1, dtype=np.int32)
+        rot, length = np.tile(np.eye(3), (n_wraps, 1, 1)), np.zeros(n_wraps)
+        for w, (m, pw, group, a, b) in self.cand.items():
+            nodes, s = self.points[m], pw.surface
+            lo, hi = pw.range or (1, len(self.model.muscles[m].path))
+            ints["w_osim"][w] = 1 if s.type == "cylinder" else 2
+            ints["w_group"][w] = group
+            ints["w_pa"][w], ints["w_pb"][w] = nodes[a], nodes[b]
+            ints["w_first"][w], ints["w_last"][w] = nodes[lo - 1], nodes[hi - 1]
+            ints["w_single"][w] = len(self.model.muscles[m].wraps) == 1
+            ints["w_qaxis"][w], ints["w_qsign"][w] = QUADRANTS[s.quadrant]
+            rot[w], length[w] = rpy_matrix(s.rpy), s.length or 0.0
+        return dict(
+            pt_prev=prev.astype(np.int32),
+            pt_next=nxt.astype(np.int32),
+            c_node=c[:, 0].astype(np.int32),
+            c_dof=c[:, 1].astype(np.int32),
+            c_scale=c[:, 2].copy(),
+            c_lo=c[:, 3].copy(),
+            c_hi=c[:, 4].copy(),
+            **ints,
+            w_rot=rot.reshape(-1),
+            w_length=length,
+        )
+
+
 class MusclePaths:
     """`compiled=True` (default, see COMPILED): evaluate, wrench and draw_points run in C
     (body/src/paths.c, via body.cpaths), which also offers forward kinematics and joint forces along
@@ -61,14 +147,19 @@ class MusclePaths:
         bones = [b.name for b in model.bones]
         node_bone, node_local, fixed, starts, seg_a, seg_m = [], [], [], [], [], []
         w_bone, w_center, w_axis, w_radius, w_cyl, w_node, w_muscle = [], [], [], [], [], [], []
+        imp = _Imported(model)
         for m_i, m in enumerate(model.muscles):
             starts.append(len(node_bone))
-            for k, p in enumerate(m.path):
+            for k, p in enumerate(_entries(m)):
                 if k:  # a straight segment from the previous node (a point, or a wrap's T2) to this
                     # entry's first
                     seg_a.append(len(node_bone) - 1)
                     seg_m.append(m_i)
+                if isinstance(p, tuple):  # a candidate of an OpenSim path wrap (imported models)
+                    imp.candidate(len(node_bone), len(w_node), *p)
+                    p = p[0]
                 if p.wrap is None:
+                    imp.point(len(node_bone), m_i, p)
                     fixed.append(len(node_bone))
                     node_bone.append(bones.index(p.bone))
                     node_local.append(p.at)
@@ -83,6 +174,7 @@ class MusclePaths:
                 w_muscle.append(m_i)
                 node_bone += [bones.index(w.bone)] * 2
                 node_local += [(0.0, 0.0, 0.0)] * 2
+        self.imported = imp.arrays(len(node_bone), len(w_node))
         self.names = [m.name for m in model.muscles]
         self.n_bones = len(bones)
         self.bone = np.array(node_bone, dtype=np.intp)
@@ -108,6 +200,10 @@ class MusclePaths:
         self.draw_starts = self.starts + np.cumsum(extra)[self.starts]
         self.n_draw = int(self.draw_starts[-1])
         self.compiled = compiled = COMPILED if compiled is None else compiled
+        if not compiled and imp.any:
+            raise ValueError(
+                "conditional points and OpenSim's wraps are computed by the compiled path kernel alone"
+            )
         self.kernel = None
         if compiled:
             from body.cpaths import Kernel
@@ -144,7 +240,7 @@ class MusclePaths:
 
     def from_buffer(self, buf: np.ndarray) -> PathState:
         """The path state in a compiled kernel's output buffer (its arrays are views of it)."""
-        x, r, u, length, speed, active, C, e1, e2, n, th1, phi, h1, h2, _ = self.kernel.views(buf)
+        x, r, u, length, speed, active, C, e1, e2, n, th1, phi, h1, h2, _, _ = self.kernel.views(buf)
         return PathState(
             x,
             r,
@@ -179,6 +275,7 @@ class MusclePaths:
             h1,
             h2,
             np.zeros(W),
+            np.arange(len(s.x), dtype=float),
         ]
         return np.concatenate(
             [np.ravel(a) for a in parts] + [np.zeros(max(self.kernel.size, 1) - self.kernel.size)]

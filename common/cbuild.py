@@ -57,15 +57,18 @@ def cache_root() -> Path:
     return Path(base) / "cosim"
 
 
-def build_library(source: Path, name: str) -> Path:
+def build_library(source: Path, name: str, headers: tuple[Path, ...] = ()) -> Path:
     """Compile one C file into a shared library under ``cache_root()/<name>/<hash>/``, keyed by
-    the source, the flags and the compiler; return its path (built on first use)."""
+    the source, the `headers` it includes, the flags and the compiler; return its path (built on
+    first use)."""
     source = Path(source)
     cc = compiler()
     h = hashlib.sha256()
     h.update(repr((cc, CFLAGS, LIBS, platform.machine(), platform.system())).encode())
     h.update(compiler_version(cc).encode())
     h.update(source.read_bytes())
+    for header in headers:
+        h.update(Path(header).read_bytes())
     out = cache_root() / name / h.hexdigest()[:20] / (name + shared_library_suffix())
     if out.is_file():
         return out

@@ -20,7 +20,19 @@ import math
 import numpy as np
 
 import body.osim.types as t
-from body.model import BodyModel, Bone, Coordinate, Joint, Muscle, PathPoint, Shape, matrix_rpy
+from body.model import (
+    BodyModel,
+    Bone,
+    Condition,
+    Coordinate,
+    Joint,
+    Muscle,
+    PathPoint,
+    PathWrap,
+    Shape,
+    Surface,
+    matrix_rpy,
+)
 from common.errors import InputError
 
 X, Y, Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
@@ -39,7 +51,8 @@ STANDARD_AXES = {
 SUPPORTED_JOINTS = (*STANDARD_AXES, "CustomJoint")
 #: Joints whose rotations' speeds are the angular velocity in the parent frame (Simbody's Ball, Free)
 SPIN_JOINTS = ("BallJoint", "FreeJoint")
-SUPPORTED_POINTS = ("PathPoint",)
+SUPPORTED_POINTS = ("PathPoint", "ConditionalPathPoint")
+SUPPORTED_WRAPS = ("WrapCylinder", "WrapSphere")
 
 
 def to_body_model(m: t.OsimModel) -> BodyModel:
@@ -131,8 +144,18 @@ class _Translation:
                         f"{where}/PathPointSet/{p.type}[{p.name}]",
                         f"supported path points: {', '.join(SUPPORTED_POINTS)} (others not yet)",
                     )
+            objects = {w.name: w for w in m.wrap_objects}
             for w in mu.path.wraps:
-                raise self.error(f"{where}/PathWrapSet/PathWrap[{w.name}]", "wrapping is not supported yet")
+                o = objects.get(w.wrap_object)
+                if o is None:
+                    raise self.error(
+                        f"{where}/PathWrapSet/PathWrap[{w.name}]/wrap_object", "expected a wrap object"
+                    )
+                if o.type not in SUPPORTED_WRAPS:
+                    raise self.error(
+                        f"{where}/PathWrapSet/PathWrap[{w.name}]",
+                        f"wrapping over a {o.type} is not supported yet ({', '.join(SUPPORTED_WRAPS)} are)",
+                    )
 
     def tree_order(self) -> list[t.Joint]:
         """The joints, each after the joint of its parent body."""
@@ -335,12 +358,63 @@ class _Translation:
     # -- muscles ------------------------------------------------------------------------------------
 
     def muscle(self, mu: t.Muscle) -> Muscle:
-        path = []
-        for p in mu.path.points:
+        """Its points in their bones' frames (a conditional point on a locked coordinate: there or
+        not, once for all), its active wraps as surfaces in their bones' frames."""
+        path, kept = [], []
+        for k, p in enumerate(mu.path.points):
+            when = None
+            if p.type == "ConditionalPathPoint":
+                name = p.coordinate.rsplit("/", 1)[-1]
+                if name in self.locked:
+                    lo, hi = p.range
+                    if not (lo - 1e-5 <= self.locked[name] <= hi + 1e-5):
+                        continue
+                else:
+                    when = Condition(coordinate=name, range=p.range)
             bone, X_ = self.in_bone(p.parent_frame)
-            bone = bone if bone != "world" else self.ground_bone()
-            path.append(PathPoint(bone=bone, at=X_.point(p.location)))
-        return Muscle(name=mu.name, path=path)
+            path.append(PathPoint(bone=self.bone_name(bone), at=X_.point(p.location), when=when))
+            kept.append(k + 1)
+        wraps = []
+        for w in mu.path.wraps:
+            o, frame = self.wrap_object(w.wrap_object)
+            if not o.active:
+                continue
+            rng = None
+            if w.range[0] >= 1 or w.range[1] >= 1:  # below 1: the first (last) point, as OpenSim reads it
+                first, last = (
+                    w.range[0] if w.range[0] >= 1 else 1,
+                    w.range[1] if w.range[1] >= 1 else len(mu.path.points),
+                )
+                lo, hi = (kept.index(i) + 1 if i in kept else None for i in (first, last))
+                if lo is None or hi is None:
+                    raise self.error(
+                        f"ForceSet/{mu.type}[{mu.name}]/GeometryPath/PathWrapSet/PathWrap[{w.name}]/range",
+                        "expected its end points not to be conditional points on a locked coordinate",
+                    )
+                rng = (lo, hi)
+            wraps.append(PathWrap(surface=self.surface(o, frame), range=rng))
+        return Muscle(name=mu.name, path=path, wraps=wraps)
+
+    def wrap_object(self, name: str) -> tuple[t.WrapObject, str]:
+        """A wrap object by name and the path of the frame (body, ground, offset frame) it is on."""
+        for path, f in self.m.frames.items():
+            for w in f.wrap_objects:
+                if w.name == name:
+                    return w, path
+        raise self.error("", f"expected a wrap object named {name!r}")
+
+    def surface(self, o: t.WrapObject, frame: str) -> Surface:
+        bone, X_ = self.in_bone(frame)
+        X_ = X_ @ _Frame(body_fixed_xyz(o.xyz_body_rotation), o.translation)
+        q = o.quadrant.lower()
+        quadrant = "all" if q in ("all", "unassigned") else q if q[0] in "+-" else "+" + q
+        common = dict(bone=self.bone_name(bone), center=tuple(X_.p), rpy=matrix_rpy(X_.R), quadrant=quadrant)
+        if o.type == "WrapCylinder":
+            return Surface(type="cylinder", radius=o.radius, length=o.length, **common)
+        return Surface(type="sphere", radius=o.radius, **common)
+
+    def bone_name(self, bone: str) -> str:
+        return bone if bone != "world" else self.ground_bone()
 
     def ground_bone(self) -> str:
         """A massless bone welded to the world at the origin, for what the ground holds."""

@@ -10,10 +10,18 @@
  *
  * The evaluate output is one float64 buffer, laid out as (see body/cpaths.py, which owns the
  * layout): x (N,3) | r (N,3) | u (S,3) | length (M) | speed (M) | active (W, 0/1) |
- * C, e1, e2, n (W,3 each) | th1, phi, h1, h2 (W each) | arc_len (W).
+ * C, e1, e2, n (W,3 each) | th1, phi, h1, h2 (W each) | arc_len (W) | host (N).
+ *
+ * Imported (OpenSim) paths add conditional points, in the path only while a coordinate is in a
+ * range (an absent one sits on its host, the active point before it, and passes it its velocity and
+ * force), and OpenSim's wraps: each PathWrap has a candidate wrap in every segment of its range; of
+ * the valid ones OpenSim's rule picks one (the first the straight line cuts, else the one that
+ * lengthens the path least), computed by OpenSim's algorithms (osim_wrap.h); the others lie idle.
  */
 #include <math.h>
 #include <string.h>
+
+#include "osim_wrap.h"
 
 #define EXPORT __attribute__((visibility("default")))
 
@@ -26,6 +34,17 @@ typedef struct {
     const int *parent, *jtype, *dof;  /* jtype: 0 weld, 1 revolute, 2 ball, 3 prismatic */
     const double *R0, *o, *axis;      /* joint frame in the parent: rotation (B,3,3), origin (B,3); axis (B,3) */
     double *work;                     /* (N,3) scratch for node velocities / forces */
+    /* conditional points: node, DOF, joint position per coordinate unit, range; per node the point
+     * nodes before and after it in its path (-1: none) */
+    int n_cond;
+    const int *pt_prev, *pt_next;
+    const int *c_node, *c_dof;
+    const double *c_scale, *c_lo, *c_hi;
+    /* OpenSim wraps, per wrap: kind (0 the platform's, 1 cylinder, 2 sphere), its PathWrap's number,
+     * the segment's point nodes, the range's first and last point nodes, single (one PathWrap in the
+     * path), quadrant axis and sign (0: all); the surface's rotation in its bone (W,3,3) and length */
+    const int *w_osim, *w_group, *w_pa, *w_pb, *w_first, *w_last, *w_single, *w_qaxis, *w_qsign;
+    const double *w_rot, *w_length;
 } Plan;
 
 static inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -49,6 +68,10 @@ static inline void matmul(const double *A, const double *B, double *C) {
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+}
+static inline double dist3(const double *a, const double *b) {
+    double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
 }
 static inline double unit3(const double *v, double *u) {
     double n = sqrt(dot3(v, v)), d = n > 1e-15 ? n : 1e-15;
@@ -126,7 +149,7 @@ EXPORT void cp_fk(const Plan *P, const double *q, const double *qd, double *R, d
 }
 
 /* output buffer offsets */
-typedef struct { double *x, *r, *u, *length, *speed, *active, *C, *e1, *e2, *n, *th1, *phi, *h1, *h2, *arc_len; } Out;
+typedef struct { double *x, *r, *u, *length, *speed, *active, *C, *e1, *e2, *n, *th1, *phi, *h1, *h2, *arc_len, *host; } Out;
 
 static Out layout(const Plan *P, double *buf) {
     int N = P->n_nodes, S = P->n_seg, M = P->n_muscles, W = P->n_wraps;
@@ -134,11 +157,32 @@ static Out layout(const Plan *P, double *buf) {
     o.x = buf; o.r = o.x + 3 * N; o.u = o.r + 3 * N; o.length = o.u + 3 * S; o.speed = o.length + M;
     o.active = o.speed + M; o.C = o.active + W; o.e1 = o.C + 3 * W; o.e2 = o.e1 + 3 * W; o.n = o.e2 + 3 * W;
     o.th1 = o.n + 3 * W; o.phi = o.th1 + W; o.h1 = o.phi + W; o.h2 = o.h1 + W; o.arc_len = o.h2 + W;
+    o.host = o.arc_len + W;
     return o;
 }
 
 EXPORT int cp_buffer_size(const Plan *P) {
-    return 6 * P->n_nodes + 3 * P->n_seg + 2 * P->n_muscles + 18 * P->n_wraps;
+    return 7 * P->n_nodes + 3 * P->n_seg + 2 * P->n_muscles + 18 * P->n_wraps;
+}
+
+/* Conditional points: every node its own host, then each absent point on the nearest present
+ * point before it in its path (else after it); q NULL: every point present. */
+static void place_hosts(const Plan *P, const double *q, Out *o) {
+    for (int i = 0; i < P->n_nodes; i++) o->host[i] = i;
+    if (!q) return;
+    for (int c = 0; c < P->n_cond; c++) {
+        double value = q[P->c_dof[c]] / P->c_scale[c];
+        if (!(value >= P->c_lo[c] - 1e-5 && value <= P->c_hi[c] + 1e-5)) o->host[P->c_node[c]] = -1;
+    }
+    for (int c = 0; c < P->n_cond; c++) {
+        int i = P->c_node[c], h = -1;
+        if (o->host[i] >= 0) continue;
+        for (int j = P->pt_prev[i]; j >= 0 && h < 0; j = P->pt_prev[j])
+            if (o->host[j] == j) h = j;
+        for (int j = P->pt_next[i]; j >= 0 && h < 0; j = P->pt_next[j])
+            if (o->host[j] == j) h = j;
+        o->host[i] = h < 0 ? i : h;  /* no point present at all: leave it (its path is then nil) */
+    }
 }
 
 static void wrap_one(const Plan *P, int k, const double *R, const double *p, Out *o) {
@@ -208,7 +252,105 @@ static void wrap_one(const Plan *P, int k, const double *R, const double *p, Out
     o->th1[k] = th1; o->phi[k] = phi; o->h1[k] = h1; o->h2[k] = h2;
 }
 
+/* One candidate of an OpenSim PathWrap: whether it is valid now (its segment is one of the path's
+ * and in the range), and if so OpenSim's verdict, the tangent points into T1, T2 and its arc. */
+static int osim_candidate(const Plan *P, int k, const double *R, const double *p, Out *o) {
+    int a = P->w_pa[k], b = P->w_pb[k], ha = (int)o->host[a], wb = P->w_bone[k], t1 = P->w_t1[k];
+    if ((int)o->host[b] != b || ha > a || ha < P->w_first[k] || b > P->w_last[k]) return -1;
+    const double *Rb = R + 9 * wb;
+    double Rw[9], C[3], d[3], y1[3], y2[3], r1[3], r2[3], arc = 0.0;
+    matmul(Rb, P->w_rot + 9 * k, Rw);
+    matvec(Rb, P->w_center + 3 * k, C);
+    for (int j = 0; j < 3; j++) C[j] += p[3 * wb + j];
+    for (int j = 0; j < 3; j++) d[j] = o->x[3 * a + j] - C[j];
+    matTvec(Rw, d, y1);
+    for (int j = 0; j < 3; j++) d[j] = o->x[3 * b + j] - C[j];
+    matTvec(Rw, d, y2);
+    int code = P->w_osim[k] == 1
+        ? osim_wrap_cylinder(y1, y2, P->w_radius[k], P->w_length[k], P->w_qaxis[k], P->w_qsign[k],
+                             P->w_single[k], r1, r2, &arc)
+        : osim_wrap_sphere(y1, y2, P->w_radius[k], P->w_qaxis[k], P->w_qsign[k], r1, r2, &arc);
+    if (code != OSIM_WRAPPED && code != OSIM_MANDATORY_WRAP) return code;
+    double *T1 = o->x + 3 * t1, *T2 = T1 + 3;
+    matvec(Rw, r1, T1);
+    matvec(Rw, r2, T2);
+    for (int j = 0; j < 3; j++) {
+        T1[j] += C[j];
+        T2[j] += C[j];
+    }
+    o->arc_len[k] = arc;
+    memcpy(o->C + 3 * k, C, 3 * sizeof(double));  /* the rest of the drawing frame: osim_draw_frame */
+    return code;
+}
+
+/* The wrap's drawing frame (C, e1, e2, n, th1, phi, h1, h2) for cp_draw's arc: about the cylinder's
+ * axis or in the plane through the sphere's centre and the tangent points. */
+static void osim_draw_frame(const Plan *P, int k, const double *R, Out *o) {
+    const double *T1 = o->x + 3 * P->w_t1[k], *T2 = T1 + 3, *C = o->C + 3 * k;
+    double *e1 = o->e1 + 3 * k, *e2 = o->e2 + 3 * k, *n = o->n + 3 * k, rad = P->w_radius[k];
+    double a[3] = {T1[0] - C[0], T1[1] - C[1], T1[2] - C[2]}, b[3] = {T2[0] - C[0], T2[1] - C[1], T2[2] - C[2]};
+    double axis[3], Rw[9];
+    matmul(R + 9 * P->w_bone[k], P->w_rot + 9 * k, Rw);
+    if (P->w_osim[k] == 1) {
+        axis[0] = Rw[2]; axis[1] = Rw[5]; axis[2] = Rw[8];
+    } else {
+        cross3(a, b, axis);
+        if (!(unit3(axis, axis) > 1e-12)) { axis[0] = Rw[2]; axis[1] = Rw[5]; axis[2] = Rw[8]; }
+    }
+    double ha = dot3(a, axis), hb = dot3(b, axis);
+    double a2[3] = {a[0] - ha * axis[0], a[1] - ha * axis[1], a[2] - ha * axis[2]};
+    double b2[3] = {b[0] - hb * axis[0], b[1] - hb * axis[1], b[2] - hb * axis[2]};
+    unit3(a2, e1);
+    double along = dot3(b2, e1), perp[3] = {b2[0] - along * e1[0], b2[1] - along * e1[1], b2[2] - along * e1[2]};
+    if (!(unit3(perp, e2) > 1e-12)) cross3(axis, e1, e2);
+    double turn = o->arc_len[k] * o->arc_len[k] - (hb - ha) * (hb - ha);
+    double phi = sqrt(turn > 0 ? turn : 0) / rad;
+    if (phi > acos(-1.0)) for (int j = 0; j < 3; j++) e2[j] = -e2[j];  /* the long way round */
+    cross3(e1, e2, n);
+    o->th1[k] = 0.0; o->phi[k] = phi; o->h1[k] = dot3(a, n); o->h2[k] = dot3(b, n);
+}
+
+/* Each OpenSim PathWrap (its candidates are consecutive wraps) on the segment OpenSim picks. */
+static void osim_wraps(const Plan *P, const double *R, const double *p, Out *o) {
+    for (int k0 = 0; k0 < P->n_wraps;) {
+        int k1 = k0 + 1;
+        if (!P->w_osim[k0]) { k0 = k1; continue; }
+        while (k1 < P->n_wraps && P->w_osim[k1] && P->w_group[k1] == P->w_group[k0]) k1++;
+        int best = -1;
+        double least = INFINITY;
+        for (int k = k0; k < k1; k++) {
+            o->active[k] = 0.0;
+            int code = osim_candidate(P, k, R, p, o);
+            if (code != OSIM_WRAPPED && code != OSIM_MANDATORY_WRAP) continue;
+            const double *A = o->x + 3 * P->w_pa[k], *B = o->x + 3 * P->w_pb[k], *T1 = o->x + 3 * P->w_t1[k], *T2 = T1 + 3;
+            double change = dist3(A, T1) + o->arc_len[k] + dist3(T2, B) - dist3(A, B);
+            if (code == OSIM_MANDATORY_WRAP) { best = k; break; }
+            if (change < least) { least = change; best = k; }
+        }
+        for (int k = k0; k < k1; k++) {
+            double *T1 = o->x + 3 * P->w_t1[k], *A = o->x + 3 * P->w_pa[k];
+            if (k == best) {
+                o->active[k] = 1.0;
+                osim_draw_frame(P, k, R, o);
+                continue;
+            }
+            memcpy(T1, A, 3 * sizeof(double));
+            memcpy(T1 + 3, A, 3 * sizeof(double));
+            o->arc_len[k] = 0.0;
+        }
+        k0 = k1;
+    }
+}
+
+static void evaluate(const Plan *P, const double *q, const double *R, const double *p, const double *v,
+                     const double *w, double *buf);
+
 EXPORT void cp_evaluate(const Plan *P, const double *R, const double *p, const double *v, const double *w, double *buf) {
+    evaluate(P, NULL, R, p, v, w, buf);
+}
+
+static void evaluate(const Plan *P, const double *q, const double *R, const double *p, const double *v,
+                     const double *w, double *buf) {
     Out o = layout(P, buf);
     const int *nb = P->node_bone;
     for (int f = 0; f < P->n_fixed; f++) {
@@ -217,7 +359,14 @@ EXPORT void cp_evaluate(const Plan *P, const double *R, const double *p, const d
         matvec(R + 9 * b, P->local + 3 * f, x);
         x[0] += p[3 * b]; x[1] += p[3 * b + 1]; x[2] += p[3 * b + 2];
     }
-    for (int k = 0; k < P->n_wraps; k++) wrap_one(P, k, R, p, &o);
+    place_hosts(P, q, &o);
+    for (int c = 0; c < P->n_cond; c++) {
+        int i = P->c_node[c], h = (int)o.host[i];
+        if (h != i) memcpy(o.x + 3 * i, o.x + 3 * h, 3 * sizeof(double));
+    }
+    for (int k = 0; k < P->n_wraps; k++)
+        if (!P->w_osim[k]) wrap_one(P, k, R, p, &o);
+    osim_wraps(P, R, p, &o);
     double *xd = P->work;
     for (int i = 0; i < P->n_nodes; i++) {
         int b = nb[i];
@@ -225,6 +374,10 @@ EXPORT void cp_evaluate(const Plan *P, const double *R, const double *p, const d
         for (int j = 0; j < 3; j++) r[j] = o.x[3 * i + j] - p[3 * b + j];
         cross3(w + 3 * b, r, c);
         for (int j = 0; j < 3; j++) xd[3 * i + j] = v[3 * b + j] + c[j];
+    }
+    for (int c = 0; c < P->n_cond; c++) {  /* an absent point rides on its host */
+        int i = P->c_node[c], h = (int)o.host[i];
+        if (h != i) memcpy(xd + 3 * i, xd + 3 * h, 3 * sizeof(double));
     }
     for (int k = 0; k < P->n_wraps; k++) {
         if (o.active[k] != 0.0) continue;  /* inactive: tangent nodes ride on A */
@@ -267,6 +420,14 @@ EXPORT void cp_wrench(const Plan *P, const double *tension, const double *buf, d
         for (int j = 0; j < 3; j++) {
             fp[3 * a + j] += fp[3 * t1 + j] + fp[3 * (t1 + 1) + j];
             fp[3 * t1 + j] = fp[3 * (t1 + 1) + j] = 0.0;
+        }
+    }
+    for (int c = P->n_cond - 1; c >= 0; c--) {  /* an absent point's force is its host's */
+        int i = P->c_node[c], h = (int)o.host[i];
+        if (h == i) continue;
+        for (int j = 0; j < 3; j++) {
+            fp[3 * h + j] += fp[3 * i + j];
+            fp[3 * i + j] = 0.0;
         }
     }
     memset(force, 0, 3 * P->n_bones * sizeof(double));
@@ -339,7 +500,7 @@ EXPORT int cp_state(const Plan *P, int n, const double *q, const double *qd, dou
     for (int i = 0; i < n; i++) finite &= isfinite(q[i]) && isfinite(qd[i]);
     double *R = kin, *p = kin + 9 * B, *v = kin + 12 * B, *w = kin + 15 * B;
     cp_fk(P, q, qd, R, p, v, w);
-    cp_evaluate(P, R, p, v, w, buf);
+    evaluate(P, q, R, p, v, w, buf);
     return finite;
 }
 

@@ -46,6 +46,27 @@ def summary(model) -> dict:
     }
 
 
+def imported(model) -> tuple[dict, Exception | None]:
+    """What the platform makes of an OsimModel (its bones, DOF, muscles), and the InputError that
+    says why it cannot import it (or None)."""
+    from body.osim import to_body_model
+    from common.errors import InputError
+
+    try:
+        b = to_body_model(model)
+    except InputError as e:
+        return {"ok": False, "error": str(e)}, e
+    return {
+        "ok": True,
+        "bones": len(b.bones),
+        "massless": sum(1 for x in b.bones if x.mass == 0),
+        "dof": b.dofs,
+        "muscles": len(b.muscles),
+        "conditional_points": sum(1 for m in b.muscles for p in m.path if p.when is not None),
+        "wraps": sum(len(m.wraps) for m in b.muscles),
+    }, None
+
+
 def _counts(d: dict) -> str:
     return ", ".join(f"{k} {v}" for k, v in sorted(d.items(), key=lambda kv: (-kv[1], kv[0]))) or "none"
 
@@ -79,6 +100,15 @@ def report(s: dict) -> str:
             lines.append(f"  {len(elements)} x {why}: {', '.join(elements[:3])}, ...")
         else:
             lines += [f"  {e}: {why}" for e in elements]
+    p = s.get("platform")
+    if p and p["ok"]:
+        lines.append(
+            f"platform: {p['bones']} bones ({p['massless']} massless, between a joint's axes), "
+            f"{p['dof']} DOF, {p['muscles']} muscles, {p['conditional_points']} conditional points, "
+            f"{p['wraps']} wraps"
+        )
+    elif p:
+        lines.append("platform: cannot import it (below)")
     return "\n".join(lines)
 
 
@@ -94,14 +124,19 @@ def body() -> None:
 )
 def body_check(model_file, json_out) -> None:
     """Read an OpenSim model (.osim, OpenSim 3.3 or 4.x) and list its bodies, joints, coordinates, muscles,
-    wrap objects and what the platform would drop; exit 2 with one line if it cannot be read."""
+    wrap objects, what the platform drops and what it imports; exit 2 with one line if it cannot be
+    read or imported."""
     from body.osim import read_osim
     from common.files import atomic_write_json
 
-    s = summary(read_osim(model_file))
+    model = read_osim(model_file)
+    platform, error = imported(model)
+    s = summary(model) | {"platform": platform}
     click.echo(report(s))
     if json_out:
         atomic_write_json(json_out, s, end="\n", indent=2)
+    if error is not None:
+        raise error
 
 
 def read_poses(path: str) -> list[dict[str, float]]:

@@ -1,4 +1,4 @@
-# expect: bones[1].mass: expected greater than 0
+# expect: bones[1].mass: expected greater than or equal to 0
 # file: negative_mass.yaml
 name: bad
 step: 0.003

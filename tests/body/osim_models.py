@@ -418,6 +418,89 @@ def linear_custom_model() -> osim.Model:
     return with_muscles(m, ARM_MUSCLES)
 
 
+def _muscle(m: osim.Model, name: str, points, wraps=()) -> None:
+    """A DeGrooteFregly2016Muscle through (frame, location[, (coordinate, lo, hi)]) points and over
+    (wrap object, range or None) wraps."""
+    mus = osim.DeGrooteFregly2016Muscle()
+    mus.setName(name)
+    path = mus.updGeometryPath()
+    for k, (frame, at, *cond) in enumerate(points):
+        if cond:
+            point = osim.ConditionalPathPoint()
+            point.setRangeMin(cond[0][1])
+            point.setRangeMax(cond[0][2])
+            coords = {"coordinate": cond[0][0]}
+        else:
+            point, coords = osim.PathPoint(), {}
+        point.setName(f"{name}_{k}")
+        point.set_location(v3(*at))
+        _append(path, point, frame, coords)
+    m.addForce(mus)
+    for k, (obj, rng) in enumerate(wraps):
+        path.addPathWrap(m.getBodySet().get("upper").getWrapObject(obj))
+        pw = path.updWrapSet().get(k)
+        pw.setName(f"{name}_over_{obj}")
+        if rng is not None:
+            pw.set_range(0, rng[0])
+            pw.set_range(1, rng[1])
+
+
+def wrapped_arm_model() -> osim.Model:
+    """pin_arm with a cylinder behind the elbow (quadrant -x), a sphere in front of it and one at the
+    shoulder, and muscles over them: one wrap over a whole path of two segments, a conditional point
+    inside a wrap's range, and two wraps over two segments of one path."""
+    m = pin_arm("wrapped_arm")
+    for joint, name, lo, hi in (("shoulder", "q", -1.0, 1.0), ("elbow", "r", -0.3, 2.3)):
+        c = m.getJointSet().get(joint).upd_coordinates(0)
+        c.setRangeMin(lo)
+        c.setRangeMax(hi)
+    upper = m.getBodySet().get("upper")
+    for cls, name, at, rot, size, quadrant in (
+        ("WrapCylinder", "elbow_back", (-0.005, -0.3, 0.0), (0.0, 0.0, 0.1), (0.025, 0.12), "-x"),
+        ("WrapSphere", "elbow_front", (0.01, -0.29, 0.005), (0.2, 0.1, 0.0), (0.022,), "all"),
+        ("WrapSphere", "shoulder_ball", (0.0, 0.2, 0.0), (0.0, 0.0, 0.0), (0.035,), "-x"),
+    ):
+        w = getattr(osim, cls)()
+        w.setName(name)
+        w.set_translation(v3(*at))
+        w.set_xyz_body_rotation(v3(*rot))
+        w.set_radius(size[0])
+        if cls == "WrapCylinder":
+            w.set_length(size[1])
+        w.set_quadrant(quadrant)
+        upper.addWrapObject(w)
+    lower, up = "/bodyset/lower", "/bodyset/upper"
+    _muscle(
+        m,
+        "extensor",
+        [(up, (-0.03, -0.1, 0.0)), (up, (-0.035, -0.22, 0.01)), (lower, (-0.02, 0.1, 0.0))],
+        [("elbow_back", None)],
+    )
+    _muscle(
+        m,
+        "flexor",
+        [("/ground", (0.05, 1.1, 0.02)), (up, (0.04, -0.12, 0.0)), (lower, (0.03, 0.1, 0.01))],
+        [("elbow_front", None)],
+    )
+    _muscle(
+        m,
+        "gated",
+        [
+            (up, (-0.03, -0.05, 0.0)),
+            (up, (-0.04, -0.25, 0.0), ("/jointset/elbow/r", -0.5, 0.8)),
+            (lower, (-0.02, 0.08, 0.0)),
+        ],
+        [("elbow_back", (1, 3))],
+    )
+    _muscle(
+        m,
+        "long_head",
+        [("/ground", (-0.05, 1.12, 0.0)), (up, (-0.045, -0.1, 0.0)), (lower, (-0.025, 0.12, 0.0))],
+        [("shoulder_ball", (1, 2)), ("elbow_back", (2, 3))],
+    )
+    return m
+
+
 # -- the same model as OpenSim holds it, in body.osim's types -----------------------------------------
 
 

@@ -183,8 +183,11 @@ def test_a_yaml_model_has_coordinates_by_bone(tmp_path):
 @pytest.mark.parametrize(
     "builder, element",
     (
-        (om.wrap_model, "PathWrapSet/PathWrap[triceps_over_cyl]: wrapping is not supported yet"),
-        (om.path_points_model, "ConditionalPathPoint[via]: supported path points: PathPoint"),
+        (om.wrap_model, "PathWrap[deltoid_over_egg]: wrapping over a WrapEllipsoid is not supported yet"),
+        (
+            om.path_points_model,
+            "MovingPathPoint[moving]: supported path points: PathPoint, ConditionalPathPoint",
+        ),
         (om.custom_joint_model, "CoordinateCouplerConstraint[patella_coupler]: coupled coordinates"),
         (
             lambda: om.joint_model("BallJoint"),

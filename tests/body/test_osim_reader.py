@@ -8,6 +8,7 @@ import json
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -265,18 +266,37 @@ def cosim(*args):
 def test_cosim_body_check(files, tmp_path):
     out = tmp_path / "check.json"
     r = cosim("body", "check", str(files["wraps"]), "--json", str(out))
-    assert r.returncode == 0, r.stderr
     assert "Thelen2003Muscle: Thelen's curves" in r.stdout and "De Groote-Fregly 2016" in r.stdout
     assert "wrap objects 4: WrapCylinder 2, WrapEllipsoid 1, WrapSphere 1" in r.stdout
     s = json.loads(out.read_text())
     assert s["joints"] == {"PinJoint": 2} and s["muscles"] == {"Thelen2003Muscle": 2}
     assert s["coordinates"]["dof"] == 2 and s["bodies"] == ["upper", "lower"]
+    # what the platform cannot import yet: the report, the JSON, then one line and exit 2
+    assert r.returncode == 2 and "platform: cannot import it" in r.stdout and not s["platform"]["ok"]
+    assert len(r.stderr.strip().splitlines()) == 1 and "WrapEllipsoid is not supported yet" in r.stderr
+
+
+def test_cosim_body_check_says_what_the_platform_imports(tmp_path):
+    out = tmp_path / "check.json"
+    model = Path(__file__).resolve().parents[2] / "body" / "models" / "upper_limb.osim"
+    r = cosim("body", "check", str(model), "--json", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "platform: 6 bones (2 massless, between a joint's axes), 4 DOF, 6 muscles" in r.stdout
+    assert json.loads(out.read_text())["platform"] == {
+        "ok": True,
+        "bones": 6,
+        "massless": 2,
+        "dof": 4,
+        "muscles": 6,
+        "conditional_points": 1,
+        "wraps": 1,
+    }
 
 
 def test_cosim_body_check_counts_locked_and_coupled(files, tmp_path):
     r = cosim("body", "check", str(files["custom"]))
-    assert r.returncode == 0, r.stderr
     assert "coordinates 2 (rotational 2): 1 DOF free; locked: none; coupled: beta" in r.stdout
+    assert r.returncode == 2 and "coupled coordinates are not supported yet" in r.stderr
 
 
 def test_cosim_body_check_exits_2_with_one_line(files, tmp_path):

@@ -188,3 +188,32 @@ def test_the_oracle_sets_coupled_coordinates_and_refuses_others(tmp_path):
         o.set_pose({"beta": 0.1})
     assert all(-2.0 <= p["knee_angle"] <= 0.2 for p in o.random_poses(20, seed=1))
     assert o.random_poses(5, seed=3) == oo.random_poses(path, 5, seed=3)
+
+
+def test_the_platform_imports_it_as_opensim_computes_it(oracle):
+    """Imported (body.load_model) and built in DART, every muscle's length and moment arm about every
+    coordinate at 200 random poses is OpenSim's to 1e-12 m, with the triceps wrapped at some poses
+    and not at others, and the biceps' conditional point in the path at some and not at others."""
+    import numpy as np
+
+    from body import load_model
+    from body.dart_body import DartBody
+    from body.geometry import path_geometry
+
+    poses = oracle.random_poses(200, seed=7)
+    want = oracle.evaluate(poses)["poses"]
+    model = load_model(MODEL)
+    got = path_geometry(model, poses)["poses"]
+    for w, g in zip(want, got):
+        for m in MUSCLES:
+            assert abs(g["lengths"][m] - w["lengths"][m]) < 1e-12
+            for c in COORDINATES:
+                assert abs(g["moment_arms"][m][c] - w["moment_arms"][m][c]) < 1e-12, (m, c)
+    body = DartBody(model)
+    wrapped = absent = 0
+    for pose in poses:
+        body.set_positions(model.positions(pose))
+        wrapped += bool(body.path_state().active.any())
+        host = body.paths.kernel.views(body._now())[-1]
+        absent += bool((host != np.arange(len(host))).any())
+    assert 20 < wrapped < 180 and 20 < absent < 180, (wrapped, absent)
