@@ -15,8 +15,9 @@
  * copy (WrapResult's operator=) resets its `factor` to NaN, so the previous r1, r2 arrive as NaN.
  * The cylinder always overwrites them; the sphere uses them only when the segment's line runs
  * through its centre (|unit(P1 - P2) x unit(P2)| < 1e-5): it then returns OSIM_WRAPPED with NaN
- * tangent points and arc, which OpenSim's GeometryPath never picks (NaN < min is false), so the
- * segment stays straight.
+ * tangent points (and, their normals zeroed, an arc of radius pi / 2), a wrap OpenSim's
+ * GeometryPath never picks (its NaN length change is not below the minimum): the segment stays
+ * straight. No call here depends on an earlier one.
  *
  * Outputs r1, r2, arc mean something only when the result is OSIM_WRAPPED or OSIM_MANDATORY_WRAP.
  * Lengths are in metres (the spiral's 2 mm segments, like OpenSim's). C99 and libm; all static.
@@ -382,7 +383,7 @@ static inline int osim_wrap_sphere(const double p1[3], const double p2[3], doubl
     ow_unit_or_zero(ri, u12);
     ow_unit_or_zero(p2, np2);
     ow_cross(u12, np2, h);
-    if (ow_norm(h) < 0.00001) goto arc_length;  /* through the centre: the NaN previous points */
+    if (ow_norm(h) < 0.00001) goto arc_length;  /* through the centre: the previous points, NaN */
     ow_unit_or_zero(h, n);
     ow_sph_candidates(p1, n, radius, r1a, r1b);
     ow_sph_candidates(p2, n, radius, r2a, r2b);
