@@ -240,12 +240,24 @@ class PathWrap(Strict):
     range: tuple[Annotated[int, Field(ge=1)], Annotated[int, Field(ge=1)]] | None = None
 
 
+class Hill(Strict):
+    """A Hill-type muscle's properties (OpenSim's, as its muscle FMU names them)."""
+
+    F_max: Positive  # N, maximum isometric force
+    l_opt: Positive  # m, optimal fibre length
+    l_slack: Positive  # m, tendon slack length
+    alpha_opt: NonNeg  # rad, pennation at the optimal fibre length
+    v_max: Positive  # optimal fibre lengths per second, maximum contraction velocity
+
+
 class Muscle(Strict):
-    """A path of points and inline wraps; `wraps`: OpenSim's path wraps, applied in order."""
+    """A path of points and inline wraps; `wraps`: OpenSim's path wraps, applied in order; `hill`:
+    its Hill-type properties, where the model file gives them."""
 
     name: str = Field(min_length=1)
     path: list[PathPoint] = Field(min_length=2)
     wraps: list[PathWrap] = Field(default_factory=list)
+    hill: Hill | None = None
 
     @field_validator("path")
     @classmethod

@@ -66,6 +66,7 @@ class FmuHost(Participant):
         self._batch = None
         self.wiring = check_wiring(scenario, scenario.source or "scenario")
         self.muscles = list(muscles)
+        self.muscle_defaults = self._model_defaults()
         self.slots = self.wiring.slots()
         self.slot = {s: k for k, s in enumerate(self.slots)}
         self.values = np.zeros((len(self.slots), len(self.muscles)))
@@ -80,10 +81,35 @@ class FmuHost(Participant):
         self.n = 0
 
     # setup ---------------------------------------------------------------------------------------
-    def _params(self, muscle: str, element: str, L0: float) -> dict[str, float]:
+    def _model_defaults(self) -> dict[str, dict[str, dict[str, float]]]:
+        """Per muscle and element, the Hill properties the body model gives (an imported OpenSim
+        model's) for every element whose FMU has parameters of those names; the scenario's win."""
+        from body import load_model
+
+        muscles = {m.name: m for m in load_model(self.sc.body.model).muscles}
+        out: dict[str, dict[str, dict[str, float]]] = {}
+        for name in self.muscles:
+            hill = muscles[name].hill if name in muscles else None
+            if hill is None:
+                continue
+            props = hill.model_dump()
+            for e in self.wiring.elements:
+                declared = self.wiring.variables[self.wiring.model(e, name)]
+                if all(declared.get(k, {}).get("causality") == "parameter" for k in props):
+                    out.setdefault(name, {})[e] = props
+        return out
+
+    def _params(self, muscle: str, element: str, L0: float, v0: float) -> dict[str, float]:
+        """The element's parameters for this muscle, and the start values of its inputs the body feeds
+        (its initial path length and speed, so an FMU initialises at the body's state)."""
         spec = self.sc.muscles
         declared = self.wiring.variables[self.wiring.model(element, muscle)]
-        params = dict(spec.parameters.get(element, {}))
+        params = {}
+        for (e, v), src in self.wiring.source.items():
+            if e == element and src in (("body", "length"), ("body", "speed")) and "start" in declared[v]:
+                params[v] = float(L0 if src[1] == "length" else v0)
+        params.update(self.muscle_defaults.get(muscle, {}).get(element, {}))
+        params.update(spec.parameters.get(element, {}))
         params.update(spec.overrides.get(muscle, {}).get(element, {}))
         if "L_rest" in declared and "L_rest" not in params:
             if spec.rest_length == "auto":
@@ -103,7 +129,8 @@ class FmuHost(Participant):
         v0 = np.asarray(info.get("v0", np.zeros_like(L0)), dtype=float)
         version = int(info.get("fmi_version", 2))
         params = {
-            e: [self._params(m, e, L0[k]) for k, m in enumerate(self.muscles)] for e in self.wiring.elements
+            e: [self._params(m, e, L0[k], v0[k]) for k, m in enumerate(self.muscles)]
+            for e in self.wiring.elements
         }
         if self.instances and (version, params) == self._made_with:
             for insts in self.instances.values():
@@ -168,6 +195,8 @@ class FmuHost(Participant):
             slot[("body", "speed")],
             slot[w.to_master["tension"]],
         )
+        used = ("drive", "excitation") in w.source.values()
+        self._excitation = slot[("drive", "excitation")] if used else None
         self._batch = None
         self.stepper = "python"
         if self.compiled:
@@ -213,6 +242,8 @@ class FmuHost(Participant):
         for the body (M). `step` without its copy of every slot, for a trial's loop."""
         vals = self.values
         vals[self._rows[0]] = volts
+        if self._excitation is not None:
+            np.clip(volts / self.sc.drive.supply_V, 0.0, 1.0, out=vals[self._excitation])
         vals[self._rows[1]] = lengths
         vals[self._rows[2]] = speeds
         t = self.t0 + n * self.h

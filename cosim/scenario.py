@@ -56,6 +56,9 @@ SIGNALS = {
     "L": ("body", "length", "m"),
     "delta": ("cable", "delta", "m"),
     "theta_s": ("gearbox", "theta_s", "rad"),
+    "u": ("drive", "excitation", "1"),
+    "a": ("muscle", "a", "1"),  # a Hill muscle chain's (its element named muscle)
+    "F": ("muscle", "T", "N"),
 }
 
 
@@ -66,8 +69,9 @@ class Strict(BaseModel):
 def _resolve(value: str, info: ValidationInfo) -> Path:
     base = Path(info.context["file"]).parent if info.context and "file" in info.context else Path.cwd()
     p = Path(value)
-    if not p.suffix and not p.is_absolute() and (MODELS_DIR / f"{value}.yaml").is_file():
-        return MODELS_DIR / f"{value}.yaml"
+    for suffix in (".yaml", ".osim"):  # a shipped model by name
+        if not p.suffix and not p.is_absolute() and (MODELS_DIR / f"{value}{suffix}").is_file():
+            return MODELS_DIR / f"{value}{suffix}"
     p = p if p.is_absolute() else (base / p)
     if not p.is_file():
         raise ValueError(f"expected an existing model file, got '{value}' (not found)")
@@ -151,7 +155,7 @@ class MuscleSpec(Strict):
 class LoggingSpec(Strict):
     rrd: bool = True
     decimation: Annotated[int, Field(ge=1)] = 5
-    signals: list[Literal["V", "i", "omega", "T", "L", "delta", "theta_s"]] = Field(
+    signals: list[Literal["V", "i", "omega", "T", "L", "delta", "theta_s", "u", "a", "F"]] = Field(
         default_factory=lambda: ["V", "i", "omega", "T", "L"]
     )
 

@@ -16,11 +16,13 @@ from fmus.foreign import describe_file, is_fmu_file, real_scalar, type_label
 
 MASTER = ("drive", "body")
 #: What the master itself offers to and takes from the FMU chain, per muscle.
-MASTER_OUTPUTS = {"drive": ("voltage",), "body": ("length", "speed")}
+#: `excitation`: the drive's voltage as a fraction of the supply, clipped to 0..1 (a muscle's).
+MASTER_OUTPUTS = {"drive": ("voltage", "excitation"), "body": ("length", "speed")}
 MASTER_INPUTS = {"body": ("tension",)}
 #: The units of what the master offers and takes.
 MASTER_UNITS = {
     ("drive", "voltage"): "V",
+    ("drive", "excitation"): "1",
     ("body", "length"): "m",
     ("body", "speed"): "m/s",
     ("body", "tension"): "N",
@@ -51,6 +53,7 @@ class Wiring:
     def slots(self) -> list[tuple[str, str]]:
         """Every value the chain carries per muscle: master sources, then each element's outputs."""
         out = [("drive", "voltage"), ("body", "length"), ("body", "speed")]
+        out += [("drive", "excitation")] if ("drive", "excitation") in self.source.values() else []
         for e, model in self.elements.items():
             out += [
                 (e, v)

@@ -25,6 +25,7 @@ from body.model import (
     Bone,
     Condition,
     Coordinate,
+    Hill,
     Joint,
     Muscle,
     PathPoint,
@@ -393,7 +394,14 @@ class _Translation:
                     )
                 rng = (lo, hi)
             wraps.append(PathWrap(surface=self.surface(o, frame), range=rng))
-        return Muscle(name=mu.name, path=path, wraps=wraps)
+        hill = Hill(
+            F_max=mu.max_isometric_force,
+            l_opt=mu.optimal_fiber_length,
+            l_slack=mu.tendon_slack_length,
+            alpha_opt=mu.pennation_angle_at_optimal,
+            v_max=mu.max_contraction_velocity,
+        )
+        return Muscle(name=mu.name, path=path, wraps=wraps, hill=hill)
 
     def wrap_object(self, name: str) -> tuple[t.WrapObject, str]:
         """A wrap object by name and the path of the frame (body, ground, offset frame) it is on."""

@@ -439,4 +439,386 @@ arc_length:;
     return code;
 }
 
+/* ------------------------------------------------------------------------------------------ */
+/* Ellipsoid: semi-axes dims along x, y, z, centred on the origin. OpenSim works in coordinates
+ * scaled by 3 / (sum of dims) ("normalized" below), as here.                                  */
+
+#define OW_ELL_TINY 0.00000001   /* the tangent point fit's squared residual */
+#define OW_MU_BLEND_MIN 0.7073   /* hybrid: all fan below this axis alignment */
+#define OW_MU_BLEND_MAX 0.9      /* hybrid: all "Frans" (axis plane) above it */
+#define OW_FAN_SAMPLES 300
+#define OW_SV_BOUNDARY_BLEND 0.3
+#define OW_ROUNDOFF 0.0000000000002  /* SimmMacros' ROUNDOFF_ERROR */
+
+/* Closest point (x, y) to (u, v) on the ellipse (x/a)^2 + (y/b)^2 = 1 (Eberly, Graphics Gems IV:
+ * Newton on the Lagrange parameter, up to 64 steps; points on an axis apart) */
+static void ow_ellipse_closest(double a, double b, double u, double v, double *x, double *y) {
+    double a2 = a * a, b2 = b * b, a2u2 = a2 * (u * u), b2v2 = b2 * (v * v);
+    int on_y = fabs(0.0 - u) <= OW_ROUNDOFF, on_x = fabs(0.0 - v) <= OW_ROUNDOFF;
+    if (on_y && on_x) {
+        if (a < b) { *x = u < 0.0 ? -a : a; *y = v; }
+        else { *x = u; *y = v < 0.0 ? -b : b; }
+        return;
+    }
+    if (on_y) {
+        if (a >= b || fabs(v) >= b - a2 / b) { *x = u; *y = v >= 0 ? b : -b; }
+        else { *y = b2 * v / (b2 - a2); double yb = *y / b; *x = a * sqrt(fabs(1 - yb * yb)); }
+        return;
+    }
+    if (on_x) {
+        if (b >= a || fabs(u) >= a - b2 / a) { *x = u >= 0 ? a : -a; *y = v; }
+        else { *x = a2 * u / (a2 - b2); double xa = *x / a; *y = b * sqrt(fabs(1 - xa * xa)); }
+        return;
+    }
+    double t = (u / a) * (u / a) + (v / b) * (v / b) < 1.0 ? 0.0 : (b > a ? b : a) * sqrt(u * u + v * v);
+    double P = 0.0, Q = 0.0;
+    for (int i = 0; i < 64; i++) {
+        P = t + a2; Q = t + b2;
+        double P2 = P * P, Q2 = Q * Q, f = P2 * Q2 - a2u2 * Q2 - b2v2 * P2;
+        if (fabs(f) < 1e-09) break;
+        t -= f / (2.0 * (P * Q * (P + Q) - a2u2 * Q - b2v2 * P));
+    }
+    *x = a2 * u / P;
+    *y = b2 * v / Q;
+}
+
+/* Closest point x to p on the ellipsoid of semi-axes a (normalized; dims the true ones, which
+ * pick the narrowest section for a point on several coordinate planes). axis 0/1/2: solve in
+ * that coordinate plane, -1: decide. Returns 0, x untouched, if Newton fails in 64 steps. */
+static int ow_ell_closest(const double *dims, const double *a, const double *p, double *x, int axis) {
+    if (axis < 0) {
+        double least = INFINITY;
+        for (int i = 0; i < 3; i++) {
+            if (!(fabs(0.0 - p[i]) <= OW_ROUNDOFF)) continue;
+            double sum = 0.0;
+            for (int j = 0; j < 3; j++)
+                if (j != i) sum += dims[j];
+            if (least > sum) { axis = i; least = sum; }
+        }
+    }
+    if (axis == 0) { x[0] = p[0]; ow_ellipse_closest(a[1], a[2], p[1], p[2], &x[1], &x[2]); return 1; }
+    if (axis == 1) { x[1] = p[1]; ow_ellipse_closest(a[2], a[0], p[2], p[0], &x[2], &x[0]); return 1; }
+    if (axis == 2) { x[2] = p[2]; ow_ellipse_closest(a[0], a[1], p[0], p[1], &x[0], &x[1]); return 1; }
+    double a2 = a[0] * a[0], b2 = a[1] * a[1], c2 = a[2] * a[2];
+    double a2u2 = a2 * (p[0] * p[0]), b2v2 = b2 * (p[1] * p[1]), c2w2 = c2 * (p[2] * p[2]), t;
+    if ((p[0] / a[0]) * (p[0] / a[0]) + (p[1] / a[1]) * (p[1] / a[1]) + (p[2] / a[2]) * (p[2] / a[2]) < 1.0) {
+        t = 0.0;
+    } else {
+        double big = a[0];
+        if (a[1] > big) big = a[1];
+        if (a[2] > big) big = a[2];
+        t = big * sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    }
+    for (int i = 0; i < 64; i++) {
+        double P = t + a2, Q = t + b2, R = t + c2, P2 = P * P, Q2 = Q * Q, R2 = R * R;
+        double f = P2 * Q2 * R2 - a2u2 * Q2 * R2 - b2v2 * P2 * R2 - c2w2 * P2 * Q2;
+        if (fabs(f) < 1e-09) {
+            x[0] = a2 * p[0] / P; x[1] = b2 * p[1] / Q; x[2] = c2 * p[2] / R;
+            return 1;
+        }
+        double PQ = P * Q, PR = P * R, QR = Q * R, PQR = P * Q * R;
+        t -= f / (2.0 * (PQR * (QR + PR + PQ) - a2u2 * QR * (Q + R) - b2v2 * PR * (P + R) - c2w2 * PQ * (P + Q)));
+    }
+    return 0;
+}
+
+/* B = A^-1 (Gauss-Jordan, partial pivoting; SimTK asks LAPACK) */
+static void ow_inv4(const double A[4][4], double B[4][4]) {
+    double M[4][8];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) { M[i][j] = A[i][j]; M[i][4 + j] = i == j; }
+    for (int c = 0; c < 4; c++) {
+        int piv = c;
+        for (int i = c + 1; i < 4; i++)
+            if (fabs(M[i][c]) > fabs(M[piv][c])) piv = i;
+        for (int j = 0; j < 8; j++) { double t = M[c][j]; M[c][j] = M[piv][j]; M[piv][j] = t; }
+        double d = M[c][c];
+        for (int j = 0; j < 8; j++) M[c][j] /= d;
+        for (int i = 0; i < 4; i++) {
+            if (i == c) continue;
+            double f = M[i][c];
+            for (int j = 0; j < 8; j++) M[i][j] -= f * M[c][j];
+        }
+    }
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) B[i][j] = M[i][4 + j];
+}
+
+/* Residuals of the tangent point r (with plane offset d1) seen from p: in the plane vs.x + vs4 = 0,
+ * on the ellipsoid, on its own tangent plane, and p on that plane; returns their sum of squares */
+static double ow_ell_residual(const double *r, double d1, const double *p, const double *a, const double *vs,
+                              double vs4, double *e) {
+    double nr[3];
+    for (int i = 0; i < 3; i++) nr[i] = 2.0 * r[i] / (a[i] * a[i]);
+    e[0] = ow_dot(vs, r) + vs4;
+    e[1] = -1.0;
+    for (int i = 0; i < 3; i++) e[1] += (r[i] / a[i]) * (r[i] / a[i]);
+    e[2] = ow_dot(nr, r) + d1;
+    e[3] = ow_dot(nr, p) + d1;
+    return e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3];
+}
+
+/* Move r (normalized) to the tangent point from p in the plane vs.x + vs4 = 0: OpenSim's damped
+ * Gauss-Newton (up to 50 steps, each with up to 1000 damping and 1000 doubling tries), from r;
+ * pe: p's (x/a)^2 + ... - 1 (on the surface, r = p). */
+static void ow_ell_tangent(double pe, double *r, const double *p, const double *a, const double *vs, double vs4) {
+    if (fabs(pe) < 0.0001) {
+        ow_set(r, p);
+        return;
+    }
+    double e[4], J[4][4], JJ[4][4], Ji[4][4], v[4], vt[4] = {0, 0, 0, 0}, diag[4], nr[3], alpha = 0.01;
+    for (int i = 0; i < 3; i++) nr[i] = 2.0 * r[i] / (a[i] * a[i]);
+    double d1 = -ow_dot(nr, r), ssq = ow_ell_residual(r, d1, p, a, vs, vs4, e), ssqo = ssq;
+    for (int nit = 0; ssq > OW_ELL_TINY && nit < 50; nit++) {
+        for (int i = 0; i < 3; i++) {
+            double a2 = a[i] * a[i];
+            J[i][0] = vs[i];
+            J[i][1] = 2.0 * r[i] / a2;
+            J[i][2] = 2.0 * (2.0 * r[i]) / a2;
+            J[i][3] = 2.0 * p[i] / a2;
+        }
+        J[3][0] = 0.0; J[3][1] = 0.0; J[3][2] = 1.0; J[3][3] = 1.0;
+        double pr[3], pm[3];
+        ow_sub(p, r, pr); ow_unit_or_zero(pr, pr);
+        ow_unit_or_zero(p, pm);
+        double pcos = ow_dot(pr, pm), dd = pcos > 0.1 ? 1.0 - pow(pcos, 100) : 1.0;
+        for (int i = 0; i < 4; i++) {
+            v[i] = 0.0;
+            for (int j = 0; j < 4; j++) v[i] -= J[i][j] * e[j];
+        }
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) {
+                JJ[i][j] = 0.0;
+                for (int k = 0; k < 4; k++) JJ[i][j] += J[i][k] * J[j][k];
+            }
+        for (int i = 0; i < 4; i++) diag[i] = JJ[i][i];
+        for (int nit2 = 0; ssq >= ssqo && nit2 < 1000; nit2++) {  /* damp until it improves (steps add up) */
+            for (int i = 0; i < 4; i++) JJ[i][i] = diag[i] * (1.0 + alpha);
+            ow_inv4((const double(*)[4])JJ, Ji);
+            for (int i = 0; i < 4; i++) {
+                vt[i] = 0.0;
+                for (int j = 0; j < 4; j++) vt[i] += dd * Ji[i][j] * v[j] / 16.0;
+            }
+            for (int i = 0; i < 3; i++) r[i] += vt[i];
+            d1 += vt[3];
+            ssqo = ssq;
+            ssq = ow_ell_residual(r, d1, p, a, vs, vs4, e);
+            alpha *= 4.0;
+        }
+        alpha /= 8.0;
+        double fakt = 0.5;
+        for (int nit2 = 0; ssq <= ssqo && nit2 < 1000; nit2++) {  /* then double the step while it helps */
+            fakt *= 2.0;
+            for (int i = 0; i < 3; i++) r[i] += vt[i] * fakt;
+            d1 += vt[3] * fakt;
+            ssqo = ssq;
+            ssq = ow_ell_residual(r, d1, p, a, vs, vs4, e);
+        }
+        for (int i = 0; i < 3; i++) r[i] -= vt[i] * fakt;
+        d1 -= vt[3] * fakt;
+        ssq = ow_ell_residual(r, d1, p, a, vs, vs4, e);
+        ssqo = ssq;
+    }
+}
+
+/* Length (normalized) of OpenSim's path over the ellipsoid from r1 to r2: the section by the
+ * plane vs.x + vs4 = 0 sampled every 1 mm (at most 499 pieces) by rays from the plane's point on
+ * its main axis, the short way or (far) the long way round; the chord below 1 mm. w1, wn: the
+ * first and last interior points when there are any; returns the number of points. */
+static int ow_ell_arc(const double *r1, const double *r2, const double *a, const double *vs, double vs4, int far,
+                      double factor, double *len, double *w1, double *wn) {
+    double dr[3];
+    ow_sub(r1, r2, dr);
+    double chord = ow_norm(dr) / factor;
+    if (chord < 0.001) {
+        *len = chord * factor;
+        return 2;
+    }
+    int n = (int)(chord / 0.001);
+    if (n <= 0) {  /* NaN points */
+        *len = chord;
+        return 0;
+    }
+    if (n > 499) n = 499;
+    int imax = 0;
+    for (int i = 1; i < 3; i++)
+        if (fabs(vs[i]) > fabs(vs[imax])) imax = i;
+    double a0[3] = {0.0, 0.0, 0.0}, ar1[3], ar2[3], z[3], y[3];
+    a0[imax] = (-0.0 - vs4) / vs[imax];
+    ow_sub(r1, a0, ar1); ow_unit_or_zero(ar1, ar1);
+    ow_sub(r2, a0, ar2); ow_unit_or_zero(ar2, ar2);
+    double phi0 = acos(ow_dot(ar1, ar2));
+    double dphi = far ? (double)(-(2.0L * OW_PI_L - phi0) / (double)n) : phi0 / (double)n;
+    ow_cross(ar1, ar2, z); ow_unit_or_zero(z, z);
+    ow_cross(z, ar1, y);
+    double prev[3], f2[3];
+    ow_set(prev, r1);
+    for (int j = 0; j < 3; j++) f2[j] = a0[j] / a[j];
+    *len = 0.0;
+    for (int i = 0; i < n - 1; i++) {
+        double phi = (i + 1) * dphi, c = cos(phi), s = sin(phi), ray[3], f1[3], q[3], d[3];
+        for (int j = 0; j < 3; j++) {
+            ray[j] = ar1[j] * c + y[j] * s;
+            f1[j] = ray[j] / a[j];
+        }
+        double aa = ow_dot(f1, f1), bb = 2.0 * ow_dot(f1, f2), cc = ow_dot(f2, f2) - 1.0;
+        double mu = (-bb + sqrt(bb * bb - 4.0 * aa * cc)) / (2.0 * aa);
+        ow_axpy(a0, mu, ray, q);
+        if (i == 0) ow_set(w1, q);
+        if (i == n - 2) ow_set(wn, q);
+        ow_sub(q, prev, d);
+        *len += ow_norm(d);
+        ow_set(prev, q);
+    }
+    ow_sub(r2, prev, dr);
+    *len += ow_norm(dr);
+    return n + 1;
+}
+
+/* The point c1 (normalized) that, with P1 and P2, sets OpenSim's wrapping plane, by the PathWrap's
+ * method (0 hybrid, 1 midpoint, 2 axial) from the segment's entry and exit points q1, q2; t_best:
+ * where the segment crosses the plane of the axis it is most aligned with; returns the fan's
+ * weight (-inf without a fan). c1 holds the previous wrap's c1 on entry: OpenSim keeps it where a
+ * closest-point search fails. */
+static double ow_ell_plane(const double *dims, const double *a, const double *p1p2, const double *q1,
+                           const double *q2, int method, double *c1, double *t_best) {
+    double d[3], mu[3], t[3], sv[3][3], cp[3][3], w = -INFINITY;
+    ow_sub(q2, q1, d);
+    ow_unit_or_zero(p1p2, mu);
+    for (int i = 0; i < 3; i++) {  /* "Frans": the crossing of each coordinate plane */
+        mu[i] = fabs(mu[i]);
+        t[i] = (0.0 - q1[i]) / d[i];
+        for (int j = 0; j < 3; j++) sv[i][j] = q1[j] + t[i] * d[j];
+        ow_ell_closest(dims, a, sv[i], cp[i], i);
+    }
+    int best = 0;
+    for (int i = 1; i < 3; i++)
+        if (mu[i] > mu[best]) best = i;
+    *t_best = t[best];
+    double m = mu[best];
+    if (method == 1) {  /* midpoint */
+        double mid[3];
+        for (int i = 0; i < 3; i++) mid[i] = q1[i] + 0.5 * (q2[i] - q1[i]);
+        ow_ell_closest(dims, a, mid, c1, -1);
+        return w;
+    }
+    if (method == 0 && m > OW_MU_BLEND_MIN) {  /* fade the crossing out near the segment's ends */
+        double tb = t[best], s = 1.0;
+        if (tb < 0.0 || tb > 1.0) s = 0.0;
+        else if (tb < OW_SV_BOUNDARY_BLEND) s = tb / OW_SV_BOUNDARY_BLEND;
+        else if (tb > 1.0 - OW_SV_BOUNDARY_BLEND) s = (1.0 - tb) / OW_SV_BOUNDARY_BLEND;
+        if (s < 1.0) m = OW_MU_BLEND_MIN + s * (m - OW_MU_BLEND_MIN);
+    }
+    if (method == 2 || m > OW_MU_BLEND_MIN) ow_set(c1, cp[best]);
+    if (method == 0 && m < OW_MU_BLEND_MAX) {  /* the fan: mean direction to the surface along the chord */
+        double sum[3] = {0.0, 0.0, 0.0}, v[3];
+        for (int i = 0; i < 3; i++) sv[2][i] = q1[i] + 0.5 * d[i];
+        for (int i = 1; i < OW_FAN_SAMPLES - 1; i++) {
+            double tt = (double)i / OW_FAN_SAMPLES;
+            for (int j = 0; j < 3; j++) sv[0][j] = q1[j] + tt * d[j];
+            ow_ell_closest(dims, a, sv[0], cp[0], -1);
+            ow_sub(cp[0], sv[0], v);
+            ow_unit_or_zero(v, v);
+            for (int j = 0; j < 3; j++) sum[j] += v[j];
+        }
+        ow_unit_or_zero(sum, sum);
+        for (int i = 0; i < 3; i++) cp[0][i] = sv[2][i] + sum[i];
+        if (m <= OW_MU_BLEND_MIN) {
+            ow_ell_closest(dims, a, cp[0], c1, -1);
+            w = 1.0;
+        } else {
+            double tt = (m - OW_MU_BLEND_MIN) / (OW_MU_BLEND_MAX - OW_MU_BLEND_MIN), rest = 1.0 - tt;
+            ow_ell_closest(dims, a, cp[0], cp[1], -1);
+            for (int i = 0; i < 3; i++) cp[2][i] = tt * c1[i] + rest * cp[1][i];
+            ow_ell_closest(dims, a, cp[2], c1, -1);
+            w = rest;
+        }
+    }
+    return w;
+}
+
+/* OpenSim's WrapEllipsoid::wrapLine for the segment p1 -> p2 (wrap frame); dims the semi-axes;
+ * axis, sign as for the cylinder; method the PathWrap's (0 hybrid, 1 midpoint, 2 axial).
+ * c1: in, the previous wrap's c1 (NaN will do: OpenSim uses it only if a closest-point Newton
+ * search fails); out, this wrap's (normalized). Returns OSIM_MANDATORY_WRAP on any wrap (the
+ * segment must cut the ellipsoid), with r1, r2 and *arc. */
+static inline int osim_wrap_ellipsoid(const double p1w[3], const double p2w[3], const double dims[3], int axis,
+                                      int sign, int method, double c1[3], double r1[3], double r2[3], double *arc) {
+    double factor = 3.0 / (dims[0] + dims[1] + dims[2]), p1[3], p2[3], a[3], p1p2[3], u1[3], u2[3];
+    ow_nan(r1);
+    ow_nan(r2);
+    *arc = 0.0;
+    for (int i = 0; i < 3; i++) {
+        p1[i] = p1w[i] * factor;
+        p2[i] = p2w[i] * factor;
+        a[i] = dims[i] * factor;
+    }
+    double p1e = -1.0, p2e = -1.0;
+    for (int i = 0; i < 3; i++) {
+        p1e += (p1[i] / a[i]) * (p1[i] / a[i]);
+        p2e += (p2[i] / a[i]) * (p2[i] / a[i]);
+    }
+    if (p1e < -0.0001 || p2e < -0.0001) return OSIM_INSIDE_RADIUS;
+    ow_sub(p1, p2, p1p2);
+    ow_unit_or_zero(p1, u1);
+    ow_unit_or_zero(p2, u2);
+    if (fabs(ow_dot(u1, u2) - 1.0) < 0.0001) return OSIM_NO_WRAP;  /* both ends in one direction */
+    double f1[3], f2[3];
+    for (int i = 0; i < 3; i++) {
+        f1[i] = p1p2[i] / a[i];
+        f2[i] = p2[i] / a[i];
+    }
+    double aa = ow_dot(f1, f1), bb = 2.0 * ow_dot(f1, f2), cc = ow_dot(f2, f2) - 1.0, disc = bb * bb - 4.0 * aa * cc;
+    if (disc < 0.0) return OSIM_NO_WRAP;
+    double l1 = (-bb + sqrt(disc)) / (2.0 * aa), l2 = (-bb - sqrt(disc)) / (2.0 * aa);
+    if (!(0.0 < l1 && l1 < 1.0) || !(0.0 < l2 && l2 < 1.0)) return OSIM_NO_WRAP;
+    double q1[3], q2[3], t_best;  /* where the segment enters and leaves */
+    ow_axpy(p2, l1, p1p2, q1);
+    ow_axpy(p2, l2, p1p2, q2);
+    double fan = ow_ell_plane(dims, a, p1p2, q1, q2, method, c1, &t_best);
+    ow_set(r1, q1);
+    ow_set(r2, q2);
+    if (method != 2 || (t_best > 0.0 && t_best < 1.0)) {  /* start the tangent points from c1 */
+        ow_set(r1, c1);
+        ow_set(r2, c1);
+    }
+    if (sign != 0 && ow_sign(c1[axis] - 0.0) != sign) {  /* c1 to the quadrant's side */
+        double was = c1[axis];
+        c1[axis] = -c1[axis];
+        ow_set(r1, c1);
+        ow_set(r2, c1);
+        /* (OpenSim's fallback weight for "no fan" never applies: -inf - -inf is NaN) */
+        if (fan > 1.0) fan = 1.0;
+        if (fan > 0.0) {
+            double half = (was + c1[axis]) / 2.0, tc[3];
+            c1[axis] = c1[axis] + fan * (half - c1[axis]);
+            ow_set(tc, c1);
+            ow_ell_closest(dims, a, tc, c1, -1);
+        }
+    }
+    double pc[3], vs[3];  /* the wrapping plane through P1, P2 and c1 */
+    ow_sub(p1, c1, pc);
+    ow_cross(p1p2, pc, vs);
+    ow_unit_or_zero(vs, vs);
+    double vs4 = -ow_dot(vs, c1);
+    ow_ell_tangent(p1e, r1, p1, a, vs, vs4);
+    ow_ell_tangent(p2e, r2, p2, a, vs, vs4);
+    double len, w1[3], wn[3];
+    int pts = ow_ell_arc(r1, r2, a, vs, vs4, 0, factor, &len, w1, wn);
+    if (sign != 0 && pts > 2) {  /* a path leaving back towards P1 or P2: go the long way round */
+        double e1[3], e2[3], g1[3], g2[3];
+        ow_sub(p1, r1, e1); ow_unit_or_zero(e1, e1);
+        ow_sub(w1, r1, g1); ow_unit_or_zero(g1, g1);
+        ow_sub(p2, r2, e2); ow_unit_or_zero(e2, e2);
+        ow_sub(wn, r2, g2); ow_unit_or_zero(g2, g2);
+        if (ow_dot(e1, g1) > 0.0 || ow_dot(e2, g2) > 0.0) ow_ell_arc(r1, r2, a, vs, vs4, 1, factor, &len, w1, wn);
+    }
+    *arc = len / factor;
+    for (int i = 0; i < 3; i++) {
+        r1[i] /= factor;
+        r2[i] /= factor;
+    }
+    return OSIM_MANDATORY_WRAP;
+}
+
 #endif
