@@ -1,26 +1,37 @@
 /* OpenSim 4.6's wrapping of one straight path segment over a wrap object, reproduced step by step
- * (WrapCylinder::wrapLine with its spiral path, WrapSphere::wrapLine), for body/src/paths.c.
+ * (WrapCylinder::wrapLine with its spiral path, WrapSphere::wrapLine, WrapEllipsoid::wrapLine),
+ * for body/src/paths.c.
  *
  * Everything is in the wrap object's own frame: the cylinder's axis is z, centred on z = 0; the
- * sphere is centred on the origin. The caller moves P1, P2 into that frame (OpenSim's
- * WrapObject::wrapPathSegment) and the tangent points back out.
+ * sphere and the ellipsoid are centred on the origin. The caller moves P1, P2 into that frame
+ * (OpenSim's WrapObject::wrapPathSegment) and the tangent points back out.
  *
  * These are not geodesics: they are OpenSim's heuristics, kept bit for bit where it matters
  *  - cylinder: tangent points from the two end points' own planes normal to the axis, slid along
- *    the axis to a plane through P1, P2 and an "apex"; the arc is the helix between them;
+ *    the axis to a plane through P1, P2 and an "apex"; the arc is the helix between them; with a
+ *    quadrant and both ends off its side it wraps round that side even if the segment misses the
+ *    cylinder (unless both tangent points lie beyond its ends). With more than one PathWrap on
+ *    the path OpenSim then moves the tangent points towards tangency with the helix, 100 passes
+ *    at most: this often stops at the cap and can run far off (metres);
  *  - sphere: a wrap only when the straight segment cuts the sphere, whatever the quadrant; a far
- *    side wrap has a negative arc, -radius (2 pi - angle).
+ *    side wrap has a negative arc, -radius (2 pi - angle);
+ *  - ellipsoid: a wrap only when the segment cuts it; the plane through P1, P2 and a point c1 on
+ *    the surface (by the PathWrap's method) cuts the ellipsoid along the path, sampled every 1 mm
+ *    by rays from the plane's point on one coordinate axis; when that point lies outside the
+ *    ellipsoid some rays miss and the arc is NaN (OpenSim's path length too).
  *
- * OpenSim keeps the previous wrap's result in the PathWrap, but neither object depends on it: the
- * copy (WrapResult's operator=) resets its `factor` to NaN, so the previous r1, r2 arrive as NaN.
- * The cylinder always overwrites them; the sphere uses them only when the segment's line runs
- * through its centre (|unit(P1 - P2) x unit(P2)| < 1e-5): it then returns OSIM_WRAPPED with NaN
- * tangent points (and, their normals zeroed, an arc of radius pi / 2), a wrap OpenSim's
+ * OpenSim keeps the previous wrap's result in the PathWrap, but no object depends on it: the copy
+ * (WrapResult's operator=) resets its `factor` to NaN, so the previous r1, r2 arrive as NaN. The
+ * cylinder and the ellipsoid always overwrite them; the sphere uses them only when the segment's
+ * line runs through its centre (|unit(P1 - P2) x unit(P2)| < 1e-5): it then returns OSIM_WRAPPED
+ * with NaN tangent points (and, their normals zeroed, an arc of radius pi / 2), a wrap OpenSim's
  * GeometryPath never picks (its NaN length change is not below the minimum): the segment stays
- * straight. No call here depends on an earlier one.
+ * straight. The ellipsoid's previous c1 would stand only where a closest-point Newton search
+ * fails (an in/out argument here).
  *
  * Outputs r1, r2, arc mean something only when the result is OSIM_WRAPPED or OSIM_MANDATORY_WRAP.
- * Lengths are in metres (the spiral's 2 mm segments, like OpenSim's). C99 and libm; all static.
+ * Lengths are in metres (the spiral's 2 mm and the ellipsoid's 1 mm pieces, like OpenSim's).
+ * C99 and libm; all static.
  */
 #ifndef OSIM_WRAP_H
 #define OSIM_WRAP_H
@@ -35,6 +46,7 @@ enum { OSIM_NO_WRAP = 0, OSIM_INSIDE_RADIUS = 1, OSIM_WRAPPED = 2, OSIM_MANDATOR
 #define OW_DEG_L 1.745329251994329576923690768488612713e-2L    /* SimTK_DEGREE_TO_RADIAN */
 #define OW_MAX_ITERATIONS 100                                  /* the cylinder's tangency passes */
 #define OW_LINE_EPSILON 0.00001                                /* WrapMath's segment-plane test */
+#define OW_ROUNDOFF 0.0000000000002                            /* SimmMacros' ROUNDOFF_ERROR */
 
 static inline double ow_dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 static inline double ow_norm(const double *a) { return sqrt(ow_dot(a, a)); }
@@ -90,7 +102,7 @@ static int ow_intersect_lines(const double *p1, const double *p2, const double *
     double mag1 = ow_unit_or_zero(v1, v1), mag2 = ow_unit_or_zero(v2, v2);
     ow_cross(v1, v2, c);
     double den = ow_dot(c, c);
-    if (fabs(den) <= 0.0000000000002) {  /* SimmMacros' ROUNDOFF_ERROR */
+    if (fabs(den) <= OW_ROUNDOFF) {
         *s = *t = NAN;
         ow_nan(q1);
         ow_nan(q2);
@@ -448,7 +460,6 @@ arc_length:;
 #define OW_MU_BLEND_MAX 0.9      /* hybrid: all "Frans" (axis plane) above it */
 #define OW_FAN_SAMPLES 300
 #define OW_SV_BOUNDARY_BLEND 0.3
-#define OW_ROUNDOFF 0.0000000000002  /* SimmMacros' ROUNDOFF_ERROR */
 
 /* Closest point (x, y) to (u, v) on the ellipse (x/a)^2 + (y/b)^2 = 1 (Eberly, Graphics Gems IV:
  * Newton on the Lagrange parameter, up to 64 steps; points on an axis apart) */

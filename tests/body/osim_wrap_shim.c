@@ -12,3 +12,8 @@ EXPORT int shim_wrap_sphere(const double *p1, const double *p2, double radius, i
                             double *r2, double *arc) {
     return osim_wrap_sphere(p1, p2, radius, axis, sign, r1, r2, arc);
 }
+
+EXPORT int shim_wrap_ellipsoid(const double *p1, const double *p2, const double *dims, int axis, int sign,
+                               int method, double *c1, double *r1, double *r2, double *arc) {
+    return osim_wrap_ellipsoid(p1, p2, dims, axis, sign, method, c1, r1, r2, arc);
+}
