@@ -114,3 +114,41 @@ def finite(result: dict) -> bool:
     values = [v for p in result["poses"] for v in p["lengths"].values()]
     values += [v for p in result["poses"] for m in p.get("moment_arms", {}).values() for v in m.values()]
     return all(math.isfinite(v) for v in values)
+
+
+def forward(
+    path: Path | str, pose: dict[str, float], excitation: dict[str, float], activation: float, duration: float
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """OpenSim's forward simulation of the model file from `pose` at rest: each muscle at a constant
+    excitation (0 where not given), every activation starting at `activation` and its fibre at
+    equilibrium (equilibrateMuscles), integrated to `duration` with accuracy 1e-9. Returns the times
+    and each coordinate's values at them."""
+    model = osim.Model(str(path))
+    controller = osim.PrescribedController()
+    muscles = model.getMuscles()
+    for i in range(muscles.getSize()):
+        m = muscles.get(i)
+        controller.addActuator(m)
+        controller.prescribeControlForActuator(m.getName(), osim.Constant(excitation.get(m.getName(), 0.0)))
+    model.addController(controller)
+    state = model.initSystem()
+    for name, value in pose.items():
+        model.getCoordinateSet().get(name).setValue(state, float(value), False)
+    for i in range(muscles.getSize()):
+        muscles.get(i).setActivation(state, activation)
+    model.equilibrateMuscles(state)
+    manager = osim.Manager(model)
+    manager.setIntegratorAccuracy(1e-9)
+    state.setTime(0.0)
+    manager.initialize(state)
+    manager.integrate(duration)
+    table = manager.getStatesTable()
+    times = np.array(table.getIndependentColumn())
+    labels = list(table.getColumnLabels())
+    out = {}
+    cs = model.getCoordinateSet()
+    for i in range(cs.getSize()):
+        name = cs.get(i).getName()
+        column = table.getDependentColumn(next(k for k in labels if k.endswith(f"/{name}/value")))
+        out[name] = np.array([column[k] for k in range(column.size())])
+    return times, out

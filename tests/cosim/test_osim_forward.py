@@ -1,0 +1,89 @@
+"""The shipped upper-limb model driven by its six HillMuscle FMUs (scenario upper_limb_hill) against
+OpenSim's own forward simulation of the same file: constant excitations for 1 s from a raised pose.
+The platform co-simulates (tensions held over each communication step, DART's semi-implicit Euler
+at that step); both errors are first order in the step, and the joint angles converge to OpenSim's."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("opensim")
+
+from body import load_body  # noqa: E402
+from cosim.fmu_host import FmuHost  # noqa: E402
+from cosim.scenario import load_scenario, scenario_path  # noqa: E402
+from tests.body.osim_oracle import forward  # noqa: E402
+
+POSE = {
+    "elv_angle": math.pi / 2,
+    "shoulder_elv": math.radians(40),
+    "shoulder_rot": 0.0,
+    "elbow_flex": math.pi / 2,
+}
+EXCITATION = {
+    "biceps_long": 0.2,
+    "brachialis": 0.2,
+    "anterior_deltoid": 0.2,
+    "triceps_long": 0.02,
+    "posterior_deltoid": 0.02,
+    "pectoralis_clavicular": 0.02,
+}
+ACTIVATION = 0.05
+DURATION = 1.0
+
+
+def platform(step: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The master's loop in one process: the FMUs step from t_n with the body's lengths and speeds
+    at t_n, then the body steps with their tensions."""
+    sc = load_scenario(scenario_path("upper_limb_hill"))
+    sc = sc.model_copy(
+        update={
+            "step": step,
+            "muscles": sc.muscles.model_copy(update={"parameters": {"muscle": {"a_start": ACTIVATION}}}),
+        }
+    )
+    body = load_body(sc.body.model)
+    model = body.model
+    body.set_positions(model.positions(POSE))
+    host = FmuHost(sc, body.muscle_names)
+    L, v = body.muscle_state()
+    host.init({"L0": L.tolist(), "v0": v.tolist()})
+    drive = np.array([EXCITATION.get(m, 0.0) for m in body.muscle_names]) * sc.drive.supply_V
+    n_steps = int(round(DURATION / step))
+    q = np.empty((n_steps + 1, len(body.positions())))
+    q[0] = body.positions()
+    for n in range(n_steps):
+        T = host.tensions(n, drive, L, v)
+        body.step(T, step)
+        L, v = body.muscle_state()
+        q[n + 1] = body.positions()
+    coords = {c.name: q[:, model.dof_index(c)] / c.scale for c in model.coordinates}
+    return np.arange(n_steps + 1) * step, coords
+
+
+@pytest.fixture(scope="module")
+def opensim():
+    model = load_scenario(scenario_path("upper_limb_hill")).body.model  # the shipped .osim
+    return forward(model, POSE, EXCITATION, ACTIVATION, DURATION)
+
+
+def _worst(opensim, step: float) -> dict[str, float]:
+    times, want = opensim
+    t, got = platform(step)
+    return {c: math.degrees(np.max(np.abs(got[c] - np.interp(t, times, want[c])))) for c in want}
+
+
+def test_joint_angles_agree_with_opensim_and_converge(opensim):
+    """Within 2 degrees over 1 s at a 1 ms step (0.9 at most) while the arm's plane of elevation
+    swings 126 degrees, it rises to 89 degrees and the elbow flexes by 98 (the model has no joint
+    limits); at 3 ms (2.7 degrees) the error is about three times as large: first order, as DART's
+    integrator and the held tensions both are."""
+    fine, coarse = _worst(opensim, 0.001), _worst(opensim, 0.003)
+    _, want = opensim
+    assert math.degrees(np.ptp(want["elv_angle"])) > 100 and math.degrees(np.ptp(want["elbow_flex"])) > 90
+    assert all(e < 2.0 for e in fine.values()), fine
+    ratio = max(coarse.values()) / max(fine.values())
+    assert 2.0 < ratio < 4.5, (coarse, fine)
