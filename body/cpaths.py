@@ -91,6 +91,8 @@ class _Plan(Structure):
                 "w_qsign",
                 "w_rot",
                 "w_length",
+                "w_dims",
+                "w_method",
             )
         ]
     )

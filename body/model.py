@@ -213,22 +213,32 @@ class PathPoint(Strict):
 
 class Surface(Strict):
     """A wrap surface as OpenSim defines it, fixed to a bone: placed at `center` and turned by `rpy`
-    (its frame in the bone's); a cylinder runs along its z (`length` long), centred. `quadrant`
-    ('all', '+x', '-x', '+y', '-y', '+z', '-z') is the side the path must wrap over."""
+    (its frame in the bone's); a cylinder runs along its z (`length` long), centred; an ellipsoid's
+    `dimensions` are its semi-axes along its x, y, z. `quadrant` ('all', '+x', '-x', '+y', '-y',
+    '+z', '-z') is the side the path must wrap over."""
 
     bone: str = Field(min_length=1)
-    type: Literal["cylinder", "sphere"]
+    type: Literal["cylinder", "sphere", "ellipsoid"]
     center: Vec3 = (0.0, 0.0, 0.0)
     rpy: Vec3 = (0.0, 0.0, 0.0)
-    radius: Positive
+    radius: Positive | None = None
     length: Positive | None = None
+    dimensions: tuple[Positive, Positive, Positive] | None = None
     quadrant: Literal["all", "+x", "-x", "+y", "-y", "+z", "-z"] = "all"
 
     @model_validator(mode="after")
-    def _length(self):
-        if (self.type == "cylinder") != (self.length is not None):
-            raise ValueError("a cylinder needs 'length', a sphere takes none")
+    def _size(self):
+        need = {"cylinder": ("radius", "length"), "sphere": ("radius",), "ellipsoid": ("dimensions",)}[
+            self.type
+        ]
+        for f in ("radius", "length", "dimensions"):
+            if (getattr(self, f) is not None) != (f in need):
+                raise ValueError(f"a {self.type} takes {' and '.join(repr(n) for n in need)}, no more")
         return self
+
+    def size(self) -> float:
+        """Its radius, or an ellipsoid's mean semi-axis (for drawing its arcs)."""
+        return self.radius if self.dimensions is None else sum(self.dimensions) / 3
 
 
 class PathWrap(Strict):
@@ -238,6 +248,8 @@ class PathWrap(Strict):
 
     surface: Surface
     range: tuple[Annotated[int, Field(ge=1)], Annotated[int, Field(ge=1)]] | None = None
+    #: how an ellipsoid's wrap finds its arc, as OpenSim's PathWrap `method`
+    method: Literal["hybrid", "midpoint", "axial"] = "hybrid"
 
 
 class Hill(Strict):

@@ -65,8 +65,10 @@ def _entries(m):
             lo, hi = w.range or (1, len(m.path))
             if k and lo <= k <= hi - 1:
                 s = w.surface
-                axis = tuple(rpy_matrix(s.rpy)[:, 2]) if s.type == "cylinder" else None
-                wrap = Wrap(bone=s.bone, type=s.type, center=s.center, radius=s.radius, axis=axis)
+                cylinder = s.type == "cylinder"
+                axis = tuple(rpy_matrix(s.rpy)[:, 2]) if cylinder else None
+                kind = "cylinder" if cylinder else "sphere"  # the node layout's; the kernel knows better
+                wrap = Wrap(bone=s.bone, type=kind, center=s.center, radius=s.size(), axis=axis)
                 yield (PathPoint(wrap=wrap), i, k - 1, k)
         yield p
 
@@ -112,10 +114,13 @@ class _Imported:
         ints |= {k: np.zeros(n_wraps, dtype=np.int32) for k in ("w_single", "w_qaxis", "w_qsign")}
         ints["w_group"] = np.full(n_wraps, -1, dtype=np.int32)
         rot, length = np.tile(np.eye(3), (n_wraps, 1, 1)), np.zeros(n_wraps)
+        dims, ints["w_method"] = np.ones((n_wraps, 3)), np.zeros(n_wraps, dtype=np.int32)
         for w, (m, pw, group, a, b) in self.cand.items():
             nodes, s = self.points[m], pw.surface
             lo, hi = pw.range or (1, len(self.model.muscles[m].path))
-            ints["w_osim"][w] = 1 if s.type == "cylinder" else 2
+            ints["w_osim"][w] = {"cylinder": 1, "sphere": 2, "ellipsoid": 3}[s.type]
+            ints["w_method"][w] = ("hybrid", "midpoint", "axial").index(pw.method)
+            dims[w] = s.dimensions or (s.size(),) * 3
             ints["w_group"][w] = group
             ints["w_pa"][w], ints["w_pb"][w] = nodes[a], nodes[b]
             ints["w_first"][w], ints["w_last"][w] = nodes[lo - 1], nodes[hi - 1]
@@ -133,6 +138,7 @@ class _Imported:
             **ints,
             w_rot=rot.reshape(-1),
             w_length=length,
+            w_dims=dims.reshape(-1),
         )
 
 

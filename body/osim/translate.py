@@ -16,8 +16,10 @@ file, the element and what is supported.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
+from pydantic import ValidationError
 
 import body.osim.types as t
 from body.model import (
@@ -35,6 +37,7 @@ from body.model import (
     matrix_rpy,
 )
 from common.errors import InputError
+from common.yamlio import validation_error
 
 X, Y, Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
 #: The joints of fixed axes, as OpenSim defines them: per coordinate, rotation or translation and axis
@@ -53,7 +56,7 @@ SUPPORTED_JOINTS = (*STANDARD_AXES, "CustomJoint")
 #: Joints whose rotations' speeds are the angular velocity in the parent frame (Simbody's Ball, Free)
 SPIN_JOINTS = ("BallJoint", "FreeJoint")
 SUPPORTED_POINTS = ("PathPoint", "ConditionalPathPoint")
-SUPPORTED_WRAPS = ("WrapCylinder", "WrapSphere")
+SUPPORTED_WRAPS = ("WrapCylinder", "WrapSphere", "WrapEllipsoid")
 
 
 def to_body_model(m: t.OsimModel) -> BodyModel:
@@ -110,6 +113,12 @@ class _Translation:
         bones = [self.with_shape(b) for b in self.bones]
         g = np.asarray(m.gravity, dtype=float)
         up = "z" if abs(g[2]) > abs(g[1]) else "y"
+        try:
+            return self.body_model(m, up, bones, muscles)
+        except ValidationError as e:  # what the translation cannot express (the first fault)
+            raise validation_error(Path(m.file), e) from None
+
+    def body_model(self, m: t.OsimModel, up: str, bones: list, muscles: list) -> BodyModel:
         return BodyModel(
             name=m.name or "osim",
             gravity=m.gravity,
@@ -375,7 +384,7 @@ class _Translation:
             bone, X_ = self.in_bone(p.parent_frame)
             path.append(PathPoint(bone=self.bone_name(bone), at=X_.point(p.location), when=when))
             kept.append(k + 1)
-        wraps = []
+        wraps, spans = [], []
         for w in mu.path.wraps:
             o, frame = self.wrap_object(w.wrap_object)
             if not o.active:
@@ -393,7 +402,19 @@ class _Translation:
                         "expected its end points not to be conditional points on a locked coordinate",
                     )
                 rng = (lo, hi)
-            wraps.append(PathWrap(surface=self.surface(o, frame), range=rng))
+            where = f"ForceSet/{mu.type}[{mu.name}]/GeometryPath/PathWrapSet/PathWrap[{w.name}]"
+            method = w.method.lower()
+            if method not in ("hybrid", "midpoint", "axial"):
+                raise self.error(f"{where}/method", f"expected hybrid, midpoint or axial, got {w.method!r}")
+            lo, hi = rng or (1, len(path))
+            for other, (a, b) in spans:
+                if lo < b and a < hi:  # they share a segment
+                    raise self.error(
+                        f"{where}/range",
+                        f"PathWrap {other} may wrap a segment of its range: one PathWrap a segment (yet)",
+                    )
+            spans.append((w.name, (lo, hi)))
+            wraps.append(PathWrap(surface=self.surface(o, frame), range=rng, method=method))
         hill = Hill(
             F_max=mu.max_isometric_force,
             l_opt=mu.optimal_fiber_length,
@@ -419,6 +440,8 @@ class _Translation:
         common = dict(bone=self.bone_name(bone), center=tuple(X_.p), rpy=matrix_rpy(X_.R), quadrant=quadrant)
         if o.type == "WrapCylinder":
             return Surface(type="cylinder", radius=o.radius, length=o.length, **common)
+        if o.type == "WrapEllipsoid":
+            return Surface(type="ellipsoid", dimensions=o.dimensions, **common)
         return Surface(type="sphere", radius=o.radius, **common)
 
     def bone_name(self, bone: str) -> str:

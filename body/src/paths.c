@@ -40,11 +40,13 @@ typedef struct {
     const int *pt_prev, *pt_next;
     const int *c_node, *c_dof;
     const double *c_scale, *c_lo, *c_hi;
-    /* OpenSim wraps, per wrap: kind (0 the platform's, 1 cylinder, 2 sphere), its PathWrap's number,
+    /* OpenSim wraps, per wrap: kind (0 the platform's, 1 cylinder, 2 sphere, 3 ellipsoid), its PathWrap's number,
      * the segment's point nodes, the range's first and last point nodes, single (one PathWrap in the
      * path), quadrant axis and sign (0: all); the surface's rotation in its bone (W,3,3) and length */
     const int *w_osim, *w_group, *w_pa, *w_pb, *w_first, *w_last, *w_single, *w_qaxis, *w_qsign;
     const double *w_rot, *w_length;
+    const double *w_dims;  /* an ellipsoid's semi-axes (W,3) */
+    const int *w_method;   /* an ellipsoid's method: 0 hybrid, 1 midpoint, 2 axial */
 } Plan;
 
 static inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -266,10 +268,17 @@ static int osim_candidate(const Plan *P, int k, const double *R, const double *p
     matTvec(Rw, d, y1);
     for (int j = 0; j < 3; j++) d[j] = o->x[3 * b + j] - C[j];
     matTvec(Rw, d, y2);
-    int code = P->w_osim[k] == 1
-        ? osim_wrap_cylinder(y1, y2, P->w_radius[k], P->w_length[k], P->w_qaxis[k], P->w_qsign[k],
-                             P->w_single[k], r1, r2, &arc)
-        : osim_wrap_sphere(y1, y2, P->w_radius[k], P->w_qaxis[k], P->w_qsign[k], r1, r2, &arc);
+    int code, kind = P->w_osim[k];
+    if (kind == 1) {
+        code = osim_wrap_cylinder(y1, y2, P->w_radius[k], P->w_length[k], P->w_qaxis[k], P->w_qsign[k],
+                                  P->w_single[k], r1, r2, &arc);
+    } else if (kind == 2) {
+        code = osim_wrap_sphere(y1, y2, P->w_radius[k], P->w_qaxis[k], P->w_qsign[k], r1, r2, &arc);
+    } else {
+        double c1[3] = {NAN, NAN, NAN};  /* OpenSim's previous wrap reaches it as NaN (osim_wrap.h) */
+        code = osim_wrap_ellipsoid(y1, y2, P->w_dims + 3 * k, P->w_qaxis[k], P->w_qsign[k], P->w_method[k],
+                                   c1, r1, r2, &arc);
+    }
     if (code != OSIM_WRAPPED && code != OSIM_MANDATORY_WRAP) return code;
     double *T1 = o->x + 3 * t1, *T2 = T1 + 3;
     matvec(Rw, r1, T1);
@@ -318,8 +327,8 @@ static void osim_wraps(const Plan *P, const double *R, const double *p, Out *o) 
         while (k1 < P->n_wraps && P->w_osim[k1] && P->w_group[k1] == P->w_group[k0]) k1++;
         int best = -1;
         double least = INFINITY;
+        for (int k = k0; k < k1; k++) o->active[k] = 0.0;
         for (int k = k0; k < k1; k++) {
-            o->active[k] = 0.0;
             int code = osim_candidate(P, k, R, p, o);
             if (code != OSIM_WRAPPED && code != OSIM_MANDATORY_WRAP) continue;
             const double *A = o->x + 3 * P->w_pa[k], *B = o->x + 3 * P->w_pb[k], *T1 = o->x + 3 * P->w_t1[k], *T2 = T1 + 3;

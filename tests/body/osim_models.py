@@ -420,7 +420,7 @@ def linear_custom_model() -> osim.Model:
 
 def _muscle(m: osim.Model, name: str, points, wraps=()) -> None:
     """A DeGrooteFregly2016Muscle through (frame, location[, (coordinate, lo, hi)]) points and over
-    (wrap object, range or None) wraps."""
+    (wrap object, range or None[, method]) wraps."""
     mus = osim.DeGrooteFregly2016Muscle()
     mus.setName(name)
     path = mus.updGeometryPath()
@@ -436,10 +436,12 @@ def _muscle(m: osim.Model, name: str, points, wraps=()) -> None:
         point.set_location(v3(*at))
         _append(path, point, frame, coords)
     m.addForce(mus)
-    for k, (obj, rng) in enumerate(wraps):
+    for k, (obj, rng, *method) in enumerate(wraps):
         path.addPathWrap(m.getBodySet().get("upper").getWrapObject(obj))
         pw = path.updWrapSet().get(k)
         pw.setName(f"{name}_over_{obj}")
+        if method:
+            pw.set_method(method[0])
         if rng is not None:
             pw.set_range(0, rng[0])
             pw.set_range(1, rng[1])
@@ -457,14 +459,20 @@ def wrapped_arm_model() -> osim.Model:
     upper = m.getBodySet().get("upper")
     for cls, name, at, rot, size, quadrant in (
         ("WrapCylinder", "elbow_back", (-0.005, -0.3, 0.0), (0.0, 0.0, 0.1), (0.025, 0.12), "-x"),
+        ("WrapSphere", "elbow_ball", (0.0283, -0.2858, 0.0), (0.0, 0.0, 0.0), (0.02187,), "all"),
         ("WrapSphere", "elbow_front", (0.01, -0.29, 0.005), (0.2, 0.1, 0.0), (0.022,), "all"),
         ("WrapSphere", "shoulder_ball", (0.0, 0.2, 0.0), (0.0, 0.0, 0.0), (0.035,), "-x"),
+        ("WrapEllipsoid", "head", (0.0, 0.19, 0.0), (0.3, 0.0, 0.2), (0.03, 0.04, 0.025), "all"),
+        ("WrapEllipsoid", "head_front", (0.005, 0.2, 0.0), (0.0, 0.2, 0.0), (0.035, 0.03, 0.03), "+x"),
     ):
         w = getattr(osim, cls)()
         w.setName(name)
         w.set_translation(v3(*at))
         w.set_xyz_body_rotation(v3(*rot))
-        w.set_radius(size[0])
+        if cls == "WrapEllipsoid":
+            w.set_dimensions(v3(*size))
+        else:
+            w.set_radius(size[0])
         if cls == "WrapCylinder":
             w.set_length(size[1])
         w.set_quadrant(quadrant)
@@ -492,6 +500,18 @@ def wrapped_arm_model() -> osim.Model:
         ],
         [("elbow_back", (1, 3))],
     )
+    points = [
+        (up, (0.0207, -0.1605, 0.0084)),
+        (lower, (0.0152, 0.14, -0.0085)),
+        (lower, (-0.0009, -0.0681, -0.0073)),
+    ]
+    _muscle(m, "pronator", points, [("elbow_ball", None)])  # either of its segments wraps, by pose
+    for name, origin, insertion, obj, method in (
+        ("deltoid_hybrid", (0.06, 1.12, 0.0), (0.03, 0.05, 0.0), "head", "hybrid"),
+        ("deltoid_midpoint", (0.055, 1.11, 0.01), (0.028, 0.05, 0.005), "head", "midpoint"),
+        ("deltoid_axial", (0.07, 1.08, -0.02), (0.035, 0.06, -0.01), "head_front", "axial"),
+    ):
+        _muscle(m, name, [("/ground", origin), (up, insertion)], [(obj, None, method)])
     _muscle(
         m,
         "long_head",

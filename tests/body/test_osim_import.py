@@ -183,7 +183,7 @@ def test_a_yaml_model_has_coordinates_by_bone(tmp_path):
 @pytest.mark.parametrize(
     "builder, element",
     (
-        (om.wrap_model, "PathWrap[deltoid_over_egg]: wrapping over a WrapEllipsoid is not supported yet"),
+        (om.wrap_model, "PathWrap[deltoid_over_cyl_z]/range: PathWrap deltoid_over_egg may wrap a segment"),
         (
             om.path_points_model,
             "MovingPathPoint[moving]: supported path points: PathPoint, ConditionalPathPoint",
@@ -200,3 +200,39 @@ def test_what_cannot_be_imported_is_one_line_exit_2(tmp_path, builder, element):
     r = _cosim("body", "lengths", path)
     assert r.returncode == 2 and element in r.stderr, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+
+
+def test_wraps_and_conditional_points_agree_with_opensim(tmp_path):
+    """A muscle per case (tests/body/osim_models.py wrapped_arm_model): a cylinder with a quadrant
+    over a whole path of two segments, a sphere, a conditional point inside a wrap's range, a sphere
+    either of two segments wraps by pose, an ellipsoid by each method (one with a quadrant), two
+    PathWraps on two segments: at 300 random poses every length and moment arm is OpenSim's to
+    1e-10 m, and every case is seen both wrapping and not."""
+    import numpy as np
+
+    from body.dart_body import DartBody
+
+    path = om.save(om.wrapped_arm_model(), tmp_path / "wrapped.osim")
+    oracle = Oracle(path)
+    poses = oracle.random_poses(300, seed=11)
+    want = oracle.evaluate(poses)["poses"]
+    model = load_model(path)
+    got = path_geometry(model, poses)["poses"]
+    for w, g in zip(want, got):
+        for m, L in w["lengths"].items():
+            assert abs(g["lengths"][m] - L) < 1e-10, m
+            for c, r in w["moment_arms"][m].items():
+                assert abs(g["moment_arms"][m][c] - r) < 1e-10, (m, c)
+    body = DartBody(model)
+    active, absent = np.zeros(body.paths.n_wraps), 0
+    for pose in poses:
+        body.set_positions(model.positions(pose))
+        active += body.path_state().active
+        host = body.paths.kernel.views(body._now())[-1]
+        absent += bool((host != np.arange(len(host))).any())
+    group = body.paths.imported["w_group"]
+    per_wrap = [active[group == g].sum() for g in sorted(set(group))]
+    assert all(0 < a < len(poses) for a in per_wrap), per_wrap  # each PathWrap wraps at some poses only
+    pronator = active[np.array(body.paths.w_muscle) == body.muscle_names.index("pronator")]
+    assert (pronator > 20).all(), pronator  # each of its two segments, by pose
+    assert 20 < absent < 280

@@ -273,7 +273,7 @@ def test_cosim_body_check(files, tmp_path):
     assert s["coordinates"]["dof"] == 2 and s["bodies"] == ["upper", "lower"]
     # what the platform cannot import yet: the report, the JSON, then one line and exit 2
     assert r.returncode == 2 and "platform: cannot import it" in r.stdout and not s["platform"]["ok"]
-    assert len(r.stderr.strip().splitlines()) == 1 and "WrapEllipsoid is not supported yet" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "one PathWrap a segment (yet)" in r.stderr
 
 
 def test_cosim_body_check_says_what_the_platform_imports(tmp_path):
