@@ -14,7 +14,8 @@ A right arm on a thorax welded to the ground (OpenSim's axes: x forward, y up, z
 * six DeGrooteFregly2016Muscle: the anterior and the posterior deltoid, the clavicular head of
   pectoralis major, the long head of biceps (over the shoulder and the elbow, held off the distal
   humerus near full extension by a ConditionalPathPoint), brachialis, and the long head of triceps
-  (over the shoulder and the elbow), which wraps over a WrapCylinder behind the elbow once it flexes.
+  (over the shoulder and the elbow), which wraps over a WrapCylinder behind the elbow once it flexes;
+* CoordinateLimitForces: the elbow's range, and an elevation clear of the shoulder's singular ones.
 
 The default pose is a ready pose to reach from: the arm raised 30 degrees forward (in the sagittal
 plane), the elbow at 90 degrees. The shoulder's coordinates are singular where its axes line up: at an
@@ -90,6 +91,13 @@ COORDINATES = {
     "shoulder_rot": ((-90 * DEG, 60 * DEG), 0.0),
     "elbow_flex": ((0.0, 150 * DEG), 90 * DEG),
 }
+
+#: The joints' passive ranges (CoordinateLimitForce, degrees): the elbow's anatomical range, and an
+#: elevation kept clear of the shoulder's singular ones (the coordinates' ranges are wider)
+LIMITS = {"shoulder_elv": (15.0, 165.0), "elbow_flex": (0.0, 150.0)}
+LIMIT_STIFFNESS = 2.0  # N m per degree beyond a limit
+LIMIT_DAMPING = 0.05  # N m s per degree, beyond a limit
+LIMIT_TRANSITION = 5.0  # degrees over which the stiffness and damping ramp in
 
 # Hill parameters: Holzbaur, Murray & Delp (2005), "A model of the upper extremity for simulating
 # musculoskeletal surgery and analyzing neuromuscular control", Ann. Biomed. Eng. 33:829-840 (the
@@ -262,6 +270,11 @@ def _build(via: osim.Vec3 | None) -> osim.Model:
     wrap.setName("triceps_over_elbow")
     wrap.set_range(0, 3)  # from the distal humerus to the olecranon
     wrap.set_range(1, 4)
+    for name, (lo, hi) in LIMITS.items():
+        k, c, dq = LIMIT_STIFFNESS, LIMIT_DAMPING, LIMIT_TRANSITION
+        limit = osim.CoordinateLimitForce(name, hi, k, lo, k, c, dq)
+        limit.setName(f"{name}_limit")
+        model.addForce(limit)
     return model
 
 

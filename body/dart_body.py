@@ -107,6 +107,11 @@ class DartBody(Body):
             self._add(bone)
         self.skel.setSelfCollisionCheck(True)
         self.skel.setAdjacentBodyCheck(False)
+        self.limits = None
+        if model.limit_forces:
+            from body.limits import CoordinateLimits
+
+            self.limits = CoordinateLimits(model)
         self._filter = dart.collision.BodyNodeCollisionFilter()
         for a, b in model.no_collide:
             self._filter.addBodyNodePairToBlackList(
@@ -304,6 +309,10 @@ class DartBody(Body):
     def _advance(self, h, tau=None):
         """DART's step, after the joint friction impulses (for the velocities the step would reach
         without them) are added to the generalized forces (`tau`, as set) as impulse / h."""
+        if self.limits is not None:  # the coordinates' limit springs, at the state the step starts from
+            tau = self.skel.getForces() if tau is None else tau
+            tau = tau + self.limits.forces(self.skel.getPositions(), self.skel.getVelocities())
+            self.skel.setForces(tau)
         jf = self.joint_friction
         if jf is not None:
             skel = self.skel

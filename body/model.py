@@ -343,6 +343,20 @@ class Coordinate(Strict):
         return self
 
 
+class LimitForce(Strict):
+    """A spring and damper on a coordinate beyond its limits, as OpenSim's CoordinateLimitForce: the
+    stiffness (per coordinate unit) and the damping ramp in smoothly over `transition` past each
+    limit; SI units (rad or m)."""
+
+    coordinate: str = Field(min_length=1)
+    lower: Finite
+    upper: Finite
+    k_lower: Positive
+    k_upper: Positive
+    damping: NonNeg = 0.0
+    transition: Positive
+
+
 class BodyModel(Strict):
     name: str = Field(min_length=1)
     gravity: Vec3 = (0.0, 0.0, -9.81)
@@ -359,6 +373,7 @@ class BodyModel(Strict):
     coordinates: list[Coordinate] = Field(default_factory=list)
     #: Coordinates held at a value by name: locked ones, built into the joint frames
     locked: dict[str, Finite] = Field(default_factory=dict)
+    limit_forces: list[LimitForce] = Field(default_factory=list)
 
     @field_validator("bones")
     @classmethod
@@ -405,6 +420,12 @@ class BodyModel(Strict):
             if self.bones[names.index(h)].shape is None:
                 raise ValueError(f"task.hands[{k}]: a hand needs a shape, bone '{h}' has none")
         self._check_coordinates(names)
+        coords = {c.name: c for c in self.implied_coordinates()}
+        for k, f in enumerate(self.limit_forces):
+            if f.coordinate not in coords:
+                raise ValueError(f"limit_forces[{k}].coordinate: expected a coordinate, got '{f.coordinate}'")
+            if coords[f.coordinate].speed == "spin":
+                raise ValueError(f"limit_forces[{k}].coordinate: a ball or free joint's rotation takes none")
         return self
 
     def _coordinate_names(self) -> set[str]:

@@ -1,6 +1,6 @@
 # The OpenSim upper-limb model (body/models/upper_limb.osim) with its six Hill muscles as FMUs
 # (HillMuscle, their properties read from the file): from the ready pose the anterior deltoid raises
-# the arm while the biceps and brachialis flex the elbow; then the triceps extends it.
+# the arm while the biceps and brachialis flex the elbow into its limit; then the triceps extends it.
 name: upper_limb_hill
 step: 0.003
 duration: 3.0
@@ -38,7 +38,7 @@ drive:
       V: [0.05, 0.2, 0.2, 0.02, 0.02]
     triceps_long:
       t: [0.0, 1.4, 1.6, 3.0]
-      V: [0.02, 0.02, 0.1, 0.1]
+      V: [0.02, 0.02, 0.2, 0.2]
 logging:
   decimation: 5
   signals: [u, a, F, L]

@@ -350,7 +350,9 @@ class _Reader:
         constraints = tuple(
             c for c in (self.constraint(c, coords) for c in _objects(el.find("ConstraintSet"))) if c
         )
-        muscles = tuple(m for m in (self.force(f) for f in _objects(el.find("ForceSet"))) if m)
+        forces = [self.force(f, coords) for f in _objects(el.find("ForceSet"))]
+        muscles = tuple(f for f in forces if isinstance(f, t.Muscle))
+        limit_forces = tuple(f for f in forces if isinstance(f, t.CoordinateLimitForce))
         wraps = {w.name for f in self.frames.values() for w in f.wrap_objects}
         muscles = tuple(self.check_wraps(m, wraps) for m in muscles)
         for tag, what in (
@@ -380,6 +382,7 @@ class _Reader:
             joints=joints,
             constraints=constraints,
             muscles=muscles,
+            limit_forces=limit_forces,
             frames=dict(self.frames),
             dropped=tuple(self.dropped),
         )
@@ -624,8 +627,10 @@ class _Reader:
 
     # -- muscles ------------------------------------------------------------------------------------
 
-    def force(self, el: ET.Element) -> t.Muscle | None:
+    def force(self, el: ET.Element, coords: set[str]) -> t.Muscle | t.CoordinateLimitForce | None:
         where = f"ForceSet/{_label(el)}"
+        if el.tag == "CoordinateLimitForce":
+            return self.limit_force(el, where, coords)
         is_muscle = el.tag in CURVES or (
             el.find("max_isometric_force") is not None and el.find("optimal_fiber_length") is not None
         )
@@ -645,6 +650,26 @@ class _Reader:
             tendon_slack_length=self.number(el, "tendon_slack_length", where, 0.2),
             pennation_angle_at_optimal=self.number(el, "pennation_angle_at_optimal", where, 0.0),
             max_contraction_velocity=self.number(el, "max_contraction_velocity", where, 10.0),
+            applies_force=self.flag(el, "appliesForce", where, True),
+        )
+
+    def limit_force(self, el: ET.Element, where: str, coords: set[str]) -> t.CoordinateLimitForce:
+        name = self.text(el, "coordinate", where, "UNASSIGNED")
+        if name not in coords:
+            raise self.error(f"{where}/coordinate", f"expected a coordinate of the model, got {name!r}")
+        defaults = t.CoordinateLimitForce("", "")
+        numbers = (
+            "upper_stiffness",
+            "upper_limit",
+            "lower_stiffness",
+            "lower_limit",
+            "damping",
+            "transition",
+        )
+        return t.CoordinateLimitForce(
+            name=el.get("name", ""),
+            coordinate=name,
+            **{k: self.number(el, k, where, getattr(defaults, k)) for k in numbers},
             applies_force=self.flag(el, "appliesForce", where, True),
         )
 

@@ -29,6 +29,7 @@ from body.model import (
     Coordinate,
     Hill,
     Joint,
+    LimitForce,
     Muscle,
     PathPoint,
     PathWrap,
@@ -127,6 +128,7 @@ class _Translation:
             muscles=muscles,
             coordinates=self.coordinates,
             locked=self.locked,
+            limit_forces=self.limit_forces(),
         )
 
     # -- what can be imported ------------------------------------------------------------------------
@@ -364,6 +366,33 @@ class _Translation:
                 center=tuple(end / 2),
             )
         return b.model_copy(update={"shape": shape})
+
+    def limit_forces(self) -> list[LimitForce]:
+        """The CoordinateLimitForces of free coordinates, in SI: OpenSim takes degrees for a
+        coordinate of rotational motion type, its own units otherwise."""
+        motion = {c.name: c.motion_type for c in self.m.coordinates}
+        out = []
+        for f in self.m.limit_forces:
+            if not f.applies_force or f.coordinate in self.locked:
+                continue
+            if f.upper_stiffness <= 0 or f.lower_stiffness <= 0 or f.transition <= 0:
+                raise self.error(
+                    f"ForceSet/CoordinateLimitForce[{f.name}]",
+                    "expected positive stiffnesses and transition (OpenSim divides by them)",
+                )
+            w = math.pi / 180 if motion[f.coordinate] == "rotational" else 1.0
+            out.append(
+                LimitForce(
+                    coordinate=f.coordinate,
+                    lower=w * f.lower_limit,
+                    upper=w * f.upper_limit,
+                    k_lower=f.lower_stiffness / w,
+                    k_upper=f.upper_stiffness / w,
+                    damping=f.damping / w,
+                    transition=w * f.transition,
+                )
+            )
+        return out
 
     # -- muscles ------------------------------------------------------------------------------------
 

@@ -297,6 +297,22 @@ class Muscle:
     applies_force: bool = True
 
 
+@dataclass(frozen=True)
+class CoordinateLimitForce:
+    """A spring and damper on one coordinate beyond its limits, in the file's units: degrees and
+    N m/degree (N m s/degree) for a rotational coordinate, metres and N/m otherwise."""
+
+    name: str
+    coordinate: str
+    upper_stiffness: float = 1.0
+    upper_limit: float = 0.0
+    lower_stiffness: float = 1.0
+    lower_limit: float = 0.0
+    damping: float = 0.001
+    transition: float = 0.1
+    applies_force: bool = True
+
+
 # -- the model --------------------------------------------------------------------------------------
 
 
@@ -329,6 +345,7 @@ class OsimModel:
     joints: tuple[Joint, ...] = ()
     constraints: tuple[CoordinateCouplerConstraint, ...] = ()
     muscles: tuple[Muscle, ...] = ()
+    limit_forces: tuple[CoordinateLimitForce, ...] = ()
     frames: dict[str, Body | Ground | PhysicalOffsetFrame] = field(default_factory=dict, compare=False)
     dropped: tuple[Dropped, ...] = ()
 

@@ -735,6 +735,29 @@ def from_api(path: Path):
                 applies_force=mus.get_appliesForce(),
             )
         )
+    limits = []
+    for i in range(m.getForceSet().getSize()):
+        f = osim.CoordinateLimitForce.safeDownCast(m.getForceSet().get(i))
+        if f is not None:
+            prop = lambda k: osim.PropertyHelper.getValueDouble(f.getPropertyByName(k))  # noqa: E731
+            limits.append(
+                t.CoordinateLimitForce(
+                    name=f.getName(),
+                    coordinate=osim.PropertyHelper.getValueString(f.getPropertyByName("coordinate")),
+                    **{
+                        k: prop(k)
+                        for k in (
+                            "upper_stiffness",
+                            "upper_limit",
+                            "lower_stiffness",
+                            "lower_limit",
+                            "damping",
+                            "transition",
+                        )
+                    },
+                    applies_force=f.get_appliesForce(),
+                )
+            )
     ground = m.getGround()
     return t.OsimModel(
         file=str(path),
@@ -750,6 +773,7 @@ def from_api(path: Path):
         joints=tuple(joints),
         constraints=tuple(constraints),
         muscles=tuple(muscles),
+        limit_forces=tuple(limits),
     )
 
 

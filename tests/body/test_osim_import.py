@@ -236,3 +236,51 @@ def test_wraps_and_conditional_points_agree_with_opensim(tmp_path):
     pronator = active[np.array(body.paths.w_muscle) == body.muscle_names.index("pronator")]
     assert (pronator > 20).all(), pronator  # each of its two segments, by pose
     assert 20 < absent < 280
+
+
+def test_coordinate_limit_forces_are_opensims(tmp_path):
+    """CoordinateLimitForce on a rotational coordinate (degrees in the file) and on a translational
+    one: the platform's generalized force at 200 random positions and speeds, through and beyond
+    both limits' transitions, is OpenSim's calcLimitForce to 1e-9 relative."""
+    import numpy as np
+
+    from body.limits import CoordinateLimits
+
+    m = om.muscled_joint_model("SliderJoint")
+    for coord, lo, hi, k_lo, k_hi, c, trans in (
+        ("shoulder_coord_0", -30.0, 40.0, 5.0, 8.0, 0.02, 4.0),
+        ("elbow_q0", -0.05, 0.1, 2000.0, 3000.0, 30.0, 0.01),
+    ):
+        f = osim.CoordinateLimitForce(coord, hi, k_hi, lo, k_lo, c, trans)
+        f.setName(f"{coord}_limit")
+        m.addForce(f)
+    path = om.save(m, tmp_path / "limits.osim")
+    model = load_model(path)
+    limits = CoordinateLimits(model)
+    oracle = osim.Model(str(path))
+    state = oracle.initSystem()
+    forces = [
+        osim.CoordinateLimitForce.safeDownCast(oracle.getForceSet().get(f"{n}_limit"))
+        for n in ("shoulder_coord_0", "elbow_q0")
+    ]
+    coords = [oracle.getCoordinateSet().get(n) for n in ("shoulder_coord_0", "elbow_q0")]
+    rng = np.random.default_rng(5)
+    spans = [(np.radians(-40.0), np.radians(50.0)), (-0.07, 0.12)]
+    for _ in range(200):
+        q = [rng.uniform(*s) for s in spans]
+        qd = rng.normal(size=2)
+        for c, v, w in zip(coords, q, qd):
+            c.setValue(state, v, False)
+            c.setSpeedValue(state, w)
+        oracle.realizeVelocity(state)
+        pose = {"shoulder_coord_0": q[0], "elbow_q0": q[1]}
+        positions = np.array(model.positions(pose))
+        velocities = np.zeros_like(positions)
+        for name, w in zip(pose, qd):
+            c = next(k for k in model.coordinates if k.name == name)
+            velocities[model.dof_index(c)] = w * c.scale
+        tau = limits.forces(positions, velocities)
+        for f, name in zip(forces, pose):
+            c = next(k for k in model.coordinates if k.name == name)
+            want = f.calcLimitForce(state)
+            assert abs(tau[model.dof_index(c)] * c.scale - want) <= 1e-9 * max(1.0, abs(want)), (name, want)

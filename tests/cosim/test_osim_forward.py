@@ -78,12 +78,12 @@ def _worst(opensim, step: float) -> dict[str, float]:
 
 def test_joint_angles_agree_with_opensim_and_converge(opensim):
     """Within 2 degrees over 1 s at a 1 ms step (0.9 at most) while the arm's plane of elevation
-    swings 126 degrees, it rises to 89 degrees and the elbow flexes by 98 (the model has no joint
-    limits); at 3 ms (2.7 degrees) the error is about three times as large: first order, as DART's
+    swings 120 degrees, it rises to 83 and the elbow flexes into its limit (a CoordinateLimitForce);
+    at 3 ms (2.7 degrees) the error is about three times as large: first order, as DART's
     integrator and the held tensions both are."""
     fine, coarse = _worst(opensim, 0.001), _worst(opensim, 0.003)
     _, want = opensim
-    assert math.degrees(np.ptp(want["elv_angle"])) > 100 and math.degrees(np.ptp(want["elbow_flex"])) > 90
+    assert math.degrees(np.ptp(want["elv_angle"])) > 100 and math.degrees(want["elbow_flex"].max()) > 150
     assert all(e < 2.0 for e in fine.values()), fine
     ratio = max(coarse.values()) / max(fine.values())
     assert 2.0 < ratio < 4.5, (coarse, fine)
