@@ -360,8 +360,6 @@ class LimitForce(Strict):
 class BodyModel(Strict):
     name: str = Field(min_length=1)
     gravity: Vec3 = (0.0, 0.0, -9.81)
-    #: The world's up axis, for the viewer
-    up: Literal["y", "z"] = "z"
     bones: list[Bone] = Field(min_length=1)
     muscles: list[Muscle] = Field(default_factory=list)
     task: Task = Field(default_factory=Task)

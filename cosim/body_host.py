@@ -22,6 +22,8 @@ class BodyHost(Participant):
             target=scenario.body.target,
             seed=scenario.seed,
             friction=scenario.body.joint_friction,
+            task=scenario.body.task,
+            collide=scenario.body.collide,
         )
         self.h = scenario.step
 
@@ -40,7 +42,6 @@ class BodyHost(Participant):
                 None if b.shape is None else b.shape.model_dump(mode="json") | {"color": list(b.color)}
                 for b in self.body.model.bones
             ],
-            "up": self.body.model.up,
             "path_starts": self.body.paths.draw_starts.tolist(),  # muscle polylines, wrap arcs sampled
             "task": self._has_task(),
         }

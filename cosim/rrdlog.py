@@ -63,12 +63,7 @@ class RrdLogger:
         self._static(body_info)
 
     def _static(self, info: dict) -> None:
-        up = (
-            rr.ViewCoordinates.RIGHT_HAND_Y_UP
-            if info.get("up") == "y"
-            else rr.ViewCoordinates.RIGHT_HAND_Z_UP
-        )
-        rr.log("world", up, static=True, recording=self.rec)
+        rr.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True, recording=self.rec)
         for name, shape in zip(self.bones, info["shapes"]):
             if shape is None:
                 continue

@@ -12,7 +12,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
-from body.model import Target
+from body.model import Target, Task
 from common import yamlio
 from common.errors import InputError
 
@@ -89,6 +89,10 @@ class BodySpec(Strict):
     #: Joint Coulomb friction (DART): solved by body.joint_friction, or by DART's own LCP (slower;
     #: its impulses ignore the implicit dampers and springs, see body/joint_friction.py).
     joint_friction: Literal["solve", "dart"] = "solve"
+    #: The bones the task watches (head, hands), in place of the model's (e.g. an imported one's)
+    task: Task | None = None
+    #: Bones that collide besides the model's own (e.g. an imported model's hand, for the bottle)
+    collide: list[str] = Field(default_factory=list)
 
     @field_validator("model", mode="before")
     @classmethod
@@ -241,6 +245,15 @@ def load_scenario(path: Path, physics: bool = True, schema: type[Scenario] = Sce
         from body.pymunk_body import PymunkBody
 
         PymunkBody.check_planar(model, sc.body.model)
+    bones = [b.name for b in model.bones]
+    named = [("body.task.head", sc.body.task.head)] if sc.body.task else []
+    named += [(f"body.task.hands[{k}]", h) for k, h in enumerate(sc.body.task.hands if sc.body.task else ())]
+    named += [(f"body.collide[{k}]", b) for k, b in enumerate(sc.body.collide)]
+    for field_, bone in named:
+        if bone is not None and bone not in bones:
+            raise InputError(path, field_, f"expected a bone of model '{model.name}' ({', '.join(bones)})")
+        if bone is not None and model.bones[bones.index(bone)].shape is None:
+            raise InputError(path, field_, f"expected a bone with a shape; '{bone}' is a massless frame")
     muscles = [m.name for m in model.muscles]
     if not muscles:
         raise InputError(sc.body.model, "muscles", "expected at least one muscle in the body model")

@@ -5,7 +5,8 @@ joint's motion: the translations along their axes in the parent frame first, the
 about their axes one after the other (each axis turned by the rotations before it); between two of
 them a massless bone. A coordinate is its joint position times the |slope| of its linear function
 (the axis flipped for a negative slope); intercepts, constant axes and locked coordinates are built
-into the joint frames. A body's bone frame is its joint's child frame (after the chain), so its
+into the joint frames. The ground stands in the platform's z-up world (`standing`: OpenSim's y up
+becomes z). A body's bone frame is its joint's child frame (after the chain), so its
 centre of mass, inertia and path points are carried into that frame. Each body is drawn as a
 capsule from its joint to its children's joints (or through its centre of mass).
 
@@ -65,6 +66,24 @@ def to_body_model(m: t.OsimModel) -> BodyModel:
     return _Translation(m).model()
 
 
+def standing(gravity) -> np.ndarray:
+    """The rotation standing a model up in the platform's z-up world: OpenSim's y up (x forward, z
+    to the right) to z up, x kept forward; any other up (against gravity) turned the shortest way
+    onto z; none without gravity."""
+    g = np.asarray(gravity, dtype=float)
+    n = float(np.linalg.norm(g))
+    if n == 0.0:
+        return np.eye(3)
+    up = -g / n
+    if up[1] > 1 - 1e-9:
+        return np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+    v, c = np.cross(up, (0.0, 0.0, 1.0)), float(up[2])
+    if c < -1 + 1e-12:
+        return np.diag([1.0, -1.0, -1.0])
+    K = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return np.eye(3) + K + K @ K / (1 + c)
+
+
 def _rot(axis, angle: float) -> np.ndarray:
     a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
     K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
@@ -96,7 +115,8 @@ class _Frame:
 class _Translation:
     def __init__(self, m: t.OsimModel):
         self.m = m
-        self.bone_of: dict[str, tuple[str, _Frame]] = {"/ground": ("world", _Frame())}  # base -> bone, X
+        self.stand = _Frame(standing(m.gravity))  # the ground in the platform's z-up world
+        self.bone_of: dict[str, tuple[str, _Frame]] = {"/ground": ("world", self.stand)}  # base -> bone, X
         self.bones: list[Bone] = []
         self.coordinates: list[Coordinate] = []
         self.locked: dict[str, float] = {}
@@ -112,18 +132,15 @@ class _Translation:
             self.add_joint(j)
         muscles = [self.muscle(mu) for mu in m.muscles]
         bones = [self.with_shape(b) for b in self.bones]
-        g = np.asarray(m.gravity, dtype=float)
-        up = "z" if abs(g[2]) > abs(g[1]) else "y"
         try:
-            return self.body_model(m, up, bones, muscles)
+            return self.body_model(m, bones, muscles)
         except ValidationError as e:  # what the translation cannot express (the first fault)
             raise validation_error(Path(m.file), e) from None
 
-    def body_model(self, m: t.OsimModel, up: str, bones: list, muscles: list) -> BodyModel:
+    def body_model(self, m: t.OsimModel, bones: list, muscles: list) -> BodyModel:
         return BodyModel(
             name=m.name or "osim",
-            gravity=m.gravity,
-            up=up,
+            gravity=tuple(float(v) for v in self.stand.R @ np.asarray(m.gravity, dtype=float)),
             bones=bones,
             muscles=muscles,
             coordinates=self.coordinates,
