@@ -18,9 +18,10 @@ A right arm on a thorax welded to the ground (OpenSim's axes: x forward, y up, z
 * CoordinateLimitForces: the elbow's range, and an elevation clear of the shoulder's singular ones.
 
 The default pose is a ready pose to reach from: the arm raised 30 degrees forward (in the sagittal
-plane), the elbow at 90 degrees. The shoulder's coordinates are singular where its axes line up: at an
-elevation of 2.4 degrees its three axes fall in one plane, and near 0 and 180 degrees `elv_angle` and
-`shoulder_rot` turn about nearly the same axis; the ready pose keeps clear of both.
+plane) and turned out 60 degrees, the elbow at 90 degrees, the hand in front of the shoulder. The
+shoulder's coordinates are singular where its axes line up: at an elevation of 2.4 degrees its three
+axes fall in one plane, and near 0 and 180 degrees `elv_angle` and `shoulder_rot` turn about nearly
+the same axis; the ready pose keeps clear of both.
 The bones' display geometry is simple shapes (no mesh files).
 
     python bench/make_upper_limb_osim.py [--out body/models/upper_limb.osim]
@@ -88,7 +89,7 @@ WRIST = (0.0, -FOREARM, 0.0)  # the wrist's centre in the forearm's frame (origi
 COORDINATES = {
     "elv_angle": ((-90 * DEG, 130 * DEG), 90 * DEG),
     "shoulder_elv": ((0.0, 180 * DEG), 30 * DEG),
-    "shoulder_rot": ((-90 * DEG, 60 * DEG), 0.0),
+    "shoulder_rot": ((-90 * DEG, 60 * DEG), -60 * DEG),
     "elbow_flex": ((0.0, 150 * DEG), 90 * DEG),
 }
 

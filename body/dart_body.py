@@ -254,10 +254,8 @@ class DartBody(Body):
         """Compiled: the bones' kinematics and the path kernel's buffer at the present pose, from
         q and qd in one C call (fk and evaluate), computed once per pose."""
         if self._buf is None:
-            self._qd = self.skel.getVelocities()
-            self._kin, self._buf, self._finite, self._at = self.paths.kernel.state_at(
-                self.skel.getPositions(), self._qd
-            )
+            self._q, self._qd = self.skel.getPositions(), self.skel.getVelocities()
+            self._kin, self._buf, self._finite, self._at = self.paths.kernel.state_at(self._q, self._qd)
         return self._buf
 
     def _pose(self):
@@ -280,6 +278,8 @@ class DartBody(Body):
         buf = self._now()
         self._set_time_step(h)
         tau = k.generalized_forces(np.asarray(tension, dtype=float), buf, None, None, self._at)
+        if self.limits is not None:  # the coordinates' limit springs, at the state the step starts from
+            self.limits.add_to(tau, self._q, self._qd)
         self.skel.setForces(tau)
         self._advance(h, tau)
         self.moved()
@@ -297,8 +297,10 @@ class DartBody(Body):
             # one generalized force J^T (force, torque) instead of two dartpy calls per bone; DART
             # clears it (like external forces) after the step
             R, p = self._pose()
-            self.skel.setForces(k.joint_forces(R, p, force, torque))
+            self.skel.setForces(self._with_limits(k.joint_forces(R, p, force, torque)))
         else:
+            if self.limits is not None:
+                self.skel.setForces(self._with_limits(np.zeros(self.skel.getNumDofs())))
             zero = np.zeros(3)
             for node, f, t in zip(self.nodes, force, torque):
                 if f.any() or t.any():
@@ -306,13 +308,14 @@ class DartBody(Body):
                     node.addExtTorque(t, False)
         self._advance(h)
 
+    def _with_limits(self, tau: np.ndarray) -> np.ndarray:
+        if self.limits is not None:
+            self.limits.add_to(tau, self.skel.getPositions(), self.skel.getVelocities())
+        return tau
+
     def _advance(self, h, tau=None):
         """DART's step, after the joint friction impulses (for the velocities the step would reach
         without them) are added to the generalized forces (`tau`, as set) as impulse / h."""
-        if self.limits is not None:  # the coordinates' limit springs, at the state the step starts from
-            tau = self.skel.getForces() if tau is None else tau
-            tau = tau + self.limits.forces(self.skel.getPositions(), self.skel.getVelocities())
-            self.skel.setForces(tau)
         jf = self.joint_friction
         if jf is not None:
             skel = self.skel

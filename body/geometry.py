@@ -19,7 +19,7 @@ def path_geometry(model: BodyModel, poses: list[dict[str, float]]) -> dict:
     ValueError names a pose's coordinate that is not one of the model's free ones."""
     from body.dart_body import DartBody
 
-    body = DartBody(model)
+    body = DartBody(model, friction="dart")  # friction does not change the geometry
     coords = model.implied_coordinates()
     index = [model.dof_index(c) for c in coords]
     scale = np.array([c.scale for c in coords])

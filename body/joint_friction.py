@@ -67,16 +67,23 @@ def library() -> ctypes.CDLL:
     return _lib[0]
 
 
+def unsupported(model: BodyModel) -> str | None:
+    """Why the friction solver cannot take the model (a prismatic joint, inertia products), or None."""
+    for bone in model.bones:
+        if bone.joint.type == "prismatic" or (bone.inertia is not None and len(bone.inertia) == 6):
+            what = "a prismatic joint" if bone.joint.type == "prismatic" else "products of inertia"
+            takes = "weld, revolute and ball joints and principal inertias"
+            return f"bone {bone.name} has {what}: the friction solver takes {takes}"
+    return None
+
+
 class JointFriction:
     """The friction solve of one model's joint tree (its per-DOF state persists between steps)."""
 
     def __init__(self, model: BodyModel):
-        for bone in model.bones:
-            if bone.joint.type == "prismatic" or (bone.inertia is not None and len(bone.inertia) == 6):
-                raise ValueError(
-                    f"bone {bone.name}: the joint friction solver takes weld, revolute and ball joints "
-                    "and principal inertias (use DART's friction)"
-                )
+        why = unsupported(model)
+        if why is not None:
+            raise ValueError(f"{why} (use DART's friction)")
         tree = joint_tree(model)
         n, B = tree["n_dofs"], len(model.bones)
         per_dof = lambda f: np.ascontiguousarray(  # noqa: E731

@@ -14,31 +14,36 @@ import numpy as np
 from body.model import BodyModel
 
 
-def smooth_step(t: np.ndarray) -> np.ndarray:
+def smooth_step(t: float) -> float:
     """Simbody's step: 0 below 0, 1 above 1, 10 t^3 - 15 t^4 + 6 t^5 between."""
-    t = np.clip(t, 0.0, 1.0)
+    t = 0.0 if t < 0.0 else 1.0 if t > 1.0 else t
     return t * t * t * (10.0 + t * (6.0 * t - 15.0))
 
 
 class CoordinateLimits:
-    """The model's limit forces, evaluated from the skeleton's positions and velocities."""
+    """The model's limit forces, evaluated from the skeleton's positions and velocities (a plain loop:
+    a model has a few, and a step evaluates them once)."""
 
     def __init__(self, model: BodyModel):
         coords = {c.name: c for c in model.implied_coordinates()}
-        fs = model.limit_forces
-        self.dof = np.array([model.dof_index(coords[f.coordinate]) for f in fs], dtype=np.intp)
-        self.scale = np.array([coords[f.coordinate].scale for f in fs])
-        for k in ("lower", "upper", "k_lower", "k_upper", "damping", "transition"):
-            setattr(self, k, np.array([getattr(f, k) for f in fs]))
+        self.limits = [
+            (model.dof_index(coords[f.coordinate]), coords[f.coordinate].scale, f) for f in model.limit_forces
+        ]
 
     def forces(self, positions: np.ndarray, velocities: np.ndarray) -> np.ndarray:
         """Generalized forces (the skeleton's DOF) at joint positions and velocities."""
-        q = positions[self.dof] / self.scale
-        qd = velocities[self.dof] / self.scale
-        k_up = self.k_upper * smooth_step((q - self.upper) / self.transition)
-        k_low = self.k_lower * (1.0 - smooth_step((q - self.lower + self.transition) / self.transition))
-        f = -k_up * (q - self.upper) + k_low * (self.lower - q)
-        f -= self.damping * (k_up / self.k_upper + k_low / self.k_lower) * qd
-        tau = np.zeros(len(positions))
-        np.add.at(tau, self.dof, f / self.scale)
+        return self.add_to(np.zeros(len(positions)), positions, velocities)
+
+    def add_to(self, tau: np.ndarray, positions, velocities) -> np.ndarray:
+        """`tau` (the skeleton's DOF) plus the limit forces, in place; within every limit, untouched."""
+        for dof, scale, f in self.limits:
+            q = positions[dof] / scale
+            if f.lower < q < f.upper:
+                continue  # no stiffness, no damping
+            qd = velocities[dof] / scale
+            k_up = f.k_upper * smooth_step((q - f.upper) / f.transition)
+            k_low = f.k_lower * (1.0 - smooth_step((q - f.lower + f.transition) / f.transition))
+            force = -k_up * (q - f.upper) + k_low * (f.lower - q)
+            force -= f.damping * (k_up / f.k_upper + k_low / f.k_lower) * qd
+            tau[dof] += force / scale
         return tau

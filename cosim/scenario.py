@@ -254,6 +254,16 @@ def load_scenario(path: Path, physics: bool = True, schema: type[Scenario] = Sce
             raise InputError(path, field_, f"expected a bone of model '{model.name}' ({', '.join(bones)})")
         if bone is not None and model.bones[bones.index(bone)].shape is None:
             raise InputError(path, field_, f"expected a bone with a shape; '{bone}' is a massless frame")
+    if (
+        sc.body.engine == "dart"
+        and sc.body.joint_friction == "solve"
+        and any(b.joint.friction > 0 for b in model.bones)
+    ):
+        from body.joint_friction import unsupported
+
+        why = unsupported(model)
+        if why is not None:
+            raise InputError(path, "body.joint_friction", f"expected 'dart' for this model: {why}")
     muscles = [m.name for m in model.muscles]
     if not muscles:
         raise InputError(sc.body.model, "muscles", "expected at least one muscle in the body model")
@@ -281,6 +291,9 @@ def load_scenario(path: Path, physics: bool = True, schema: type[Scenario] = Sce
             )
     wiring = check_wiring(sc, path)
     slots = set(wiring.slots())
+    if "signals" not in sc.logging.model_fields_set:  # the defaults: those this chain carries
+        signals = [s for s in sc.logging.signals if SIGNALS[s][:2] in slots]
+        sc = sc.model_copy(update={"logging": sc.logging.model_copy(update={"signals": signals})})
     for k, name in enumerate(sc.logging.signals):
         if SIGNALS[name][:2] not in slots:
             raise InputError(

@@ -69,11 +69,19 @@ BENCHES = [
         ["--body", "planar", "--budget", "40", "--seeds", "0", "--methods", "learner", "cma", "--jobs", "1"],
         ["body", "budget", "methods", "runs"],
     ),
+    (
+        "osim_body.py",
+        ["--muscles", "8", "--duration", "0.05", "--repeat", "1"],
+        ["muscles", "import_s", "build_s", "rtf_osim", "rtf_yaml", "rtf_ratio"],
+    ),
 ]
+NEEDS = {"osim_body.py": "opensim"}  # a bench's extra (skipped without it)
 
 
 @pytest.mark.parametrize("script,args,keys", BENCHES, ids=[b[0] for b in BENCHES])
 def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
+    if script in NEEDS:
+        pytest.importorskip(NEEDS[script])
     out, small = tmp_path / "bench.json", tmp_path / "scenario" / "reach_learning_2d.yaml"
     if SMALL in args:
         small.parent.mkdir()
@@ -116,6 +124,8 @@ def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
             == data["bodies"]["planar"]["raw_ticks_per_episode"]
             == 30
         )
+    if script == "osim_body.py":
+        assert data["muscles"] == 8
     if script == "trial_loop.py":
         assert data["trials"] == 2 and data["steps"] > 0 and len(data["digest"]) == 16
     if script == "baselines.py":

@@ -81,7 +81,8 @@ def test_read_as_opensim_does_with_nothing_dropped_but_display_geometry():
     coords = {c.name: c for c in m.coordinates}
     assert list(coords) == COORDINATES and all(c.motion_type == "rotational" for c in coords.values())
     ready = {n: c.default_value for n, c in coords.items()}  # raised 30 degrees forward, elbow at 90
-    assert ready == pytest.approx(dict(zip(COORDINATES, (math.pi / 2, math.radians(30), 0.0, math.pi / 2))))
+    want = (math.pi / 2, math.radians(30), math.radians(-60), math.pi / 2)
+    assert ready == pytest.approx(dict(zip(COORDINATES, want)))
     assert coords["elbow_flex"].range == pytest.approx((0.0, math.radians(150)))
     assert [mu.name for mu in m.muscles] == MUSCLES
     assert {mu.type for mu in m.muscles} == {"DeGrooteFregly2016Muscle"}
