@@ -93,6 +93,7 @@ class _Plan(Structure):
                 "w_length",
                 "w_dims",
                 "w_method",
+                "axis2",
             )
         ]
     )
@@ -121,7 +122,7 @@ def library() -> ctypes.CDLL:
         return _lib[0]
 
 
-_JTYPES = {"weld": 0, "revolute": 1, "ball": 2, "prismatic": 3}
+_JTYPES = {"weld": 0, "revolute": 1, "ball": 2, "prismatic": 3, "universal": 4}
 
 
 def joint_tree(model) -> dict:
@@ -132,7 +133,7 @@ def joint_tree(model) -> dict:
     from body.model import rpy_matrix
 
     names = [b.name for b in model.bones]
-    parent, jtype, dof, R0, o, axis = [], [], [], [], [], []
+    parent, jtype, dof, R0, o, axis, axis2 = [], [], [], [], [], [], []
     n = 0
     for bone in model.bones:
         j = bone.joint
@@ -142,12 +143,23 @@ def joint_tree(model) -> dict:
         n += j.dofs
         R0.append(rpy_matrix(j.rpy))
         o.append(np.asarray(j.origin, dtype=float))
-        a = np.asarray(j.axis if j.type in ("revolute", "prismatic") else (0.0, 0.0, 1.0), dtype=float)
+        a = np.asarray(
+            j.axis if j.type in ("revolute", "prismatic", "universal") else (0.0, 0.0, 1.0), dtype=float
+        )
         axis.append(a / np.linalg.norm(a))
+        a2 = np.asarray(j.axis2 if j.type == "universal" else (1.0, 0.0, 0.0), dtype=float)
+        axis2.append(a2 / np.linalg.norm(a2))
     i32 = lambda a: np.ascontiguousarray(a, dtype=np.int32).reshape(-1)  # noqa: E731
     f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64).reshape(-1)  # noqa: E731
     return dict(
-        parent=i32(parent), jtype=i32(jtype), dof=i32(dof), R0=f64(R0), o=f64(o), axis=f64(axis), n_dofs=n
+        parent=i32(parent),
+        jtype=i32(jtype),
+        dof=i32(dof),
+        R0=f64(R0),
+        o=f64(o),
+        axis=f64(axis),
+        axis2=f64(axis2),
+        n_dofs=n,
     )
 
 

@@ -192,6 +192,7 @@ class DartBody(Body):
             "revolute": self.skel.createRevoluteJointAndBodyNodePair,
             "prismatic": self.skel.createPrismaticJointAndBodyNodePair,
             "ball": self.skel.createBallJointAndBodyNodePair,
+            "universal": self.skel.createUniversalJointAndBodyNodePair,
         }[j.type]
         joint, node = create(parent) if parent is not None else create()
         joint.setName(f"{bone.name}_joint")
@@ -202,6 +203,9 @@ class DartBody(Body):
         if j.type in ("revolute", "prismatic"):
             axis = np.array(j.axis, dtype=float)
             joint.setAxis(axis / np.linalg.norm(axis))
+        elif j.type == "universal":
+            joint.setAxis1(np.array(j.axis, dtype=float) / np.linalg.norm(j.axis))
+            joint.setAxis2(np.array(j.axis2, dtype=float) / np.linalg.norm(j.axis2))
         for d in range(j.dofs):
             q0 = j.q0 if isinstance(j.q0, float) else j.q0[d]
             joint.setPosition(d, float(q0))

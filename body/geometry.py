@@ -67,13 +67,15 @@ def spin_frames(model: BodyModel, body) -> list[tuple[list[int], list[int], np.n
                 groups.append([])
             groups[-1].append(k)
     for cols in groups:
-        axes = []
+        axes, F = [], None
         for k in cols:
             bone = model.bones[bones[coords[k].bone]]
-            parent = np.eye(3) if bone.parent == "world" else R[bones[bone.parent]]
-            frame = parent @ rpy_matrix(bone.joint.rpy)
-            if not axes:
-                F = frame
-            axes.append(frame @ (np.asarray(bone.joint.axis) / np.linalg.norm(bone.joint.axis)))
+            frame = (np.eye(3) if bone.parent == "world" else R[bones[bone.parent]]) @ rpy_matrix(
+                bone.joint.rpy
+            )
+            F = frame if F is None else F
+            second = bone.joint.type == "universal" and coords[k].dof == 1  # about axis2, in the bone's frame
+            axis = np.asarray(bone.joint.axis2 if second else bone.joint.axis, dtype=float)
+            axes.append((R[bones[bone.name]] if second else frame) @ (axis / np.linalg.norm(axis)))
         out.append((cols, [model.dof_index(coords[k]) for k in cols], np.array(axes).T, F))
     return out

@@ -70,8 +70,11 @@ def library() -> ctypes.CDLL:
 def unsupported(model: BodyModel) -> str | None:
     """Why the friction solver cannot take the model (a prismatic joint, inertia products), or None."""
     for bone in model.bones:
-        if bone.joint.type == "prismatic" or (bone.inertia is not None and len(bone.inertia) == 6):
-            what = "a prismatic joint" if bone.joint.type == "prismatic" else "products of inertia"
+        if bone.joint.type in ("prismatic", "universal") or (
+            bone.inertia is not None and len(bone.inertia) == 6
+        ):
+            moving = bone.joint.type in ("prismatic", "universal")
+            what = f"a {bone.joint.type} joint" if moving else "products of inertia"
             takes = "weld, revolute and ball joints and principal inertias"
             return f"bone {bone.name} has {what}: the friction solver takes {takes}"
     return None

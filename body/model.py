@@ -76,12 +76,14 @@ class Shape(Strict):
 
 class Joint(Strict):
     """`revolute` turns about `axis`, `prismatic` slides along it (the joint frame's); a `ball`'s
-    position is a rotation vector."""
+    position is a rotation vector; a `universal` turns about `axis`, then about `axis2` as that
+    first turn leaves it."""
 
-    type: Literal["weld", "revolute", "prismatic", "ball"]
+    type: Literal["weld", "revolute", "prismatic", "ball", "universal"]
     origin: Vec3 = (0.0, 0.0, 0.0)
     rpy: Vec3 = (0.0, 0.0, 0.0)
     axis: Vec3 | None = None
+    axis2: Vec3 | None = None
     lower: Finite | None = None
     upper: Finite | None = None
     q0: tuple[Finite, ...] | Finite = 0.0
@@ -91,18 +93,22 @@ class Joint(Strict):
 
     @model_validator(mode="after")
     def _axis(self):
-        if self.type in ("revolute", "prismatic"):
-            if self.axis is None:
-                raise ValueError(f"a {self.type} joint needs 'axis'")
-            if math.hypot(*self.axis) < 1e-9:
-                raise ValueError("expected a non-zero axis")
+        if self.type in ("revolute", "prismatic", "universal"):
+            for name in ("axis", "axis2") if self.type == "universal" else ("axis",):
+                v = getattr(self, name)
+                if v is None:
+                    raise ValueError(f"a {self.type} joint needs '{name}'")
+                if math.hypot(*v) < 1e-9:
+                    raise ValueError(f"expected a non-zero {name}")
+        if self.axis2 is not None and self.type != "universal":
+            raise ValueError("only a universal joint takes 'axis2'")
         if self.lower is not None and self.upper is not None and self.lower >= self.upper:
             raise ValueError(f"expected lower < upper, got lower={self.lower}, upper={self.upper}")
         return self
 
     @property
     def dofs(self) -> int:
-        return {"weld": 0, "revolute": 1, "prismatic": 1, "ball": 3}[self.type]
+        return {"weld": 0, "revolute": 1, "prismatic": 1, "ball": 3, "universal": 2}[self.type]
 
 
 class Bone(Strict):
@@ -588,6 +594,9 @@ def rest_kinematics(model: BodyModel):
             Rj = axis_angle_matrix(axis / np.linalg.norm(axis) * q[0])
         elif j.type == "ball":
             Rj = axis_angle_matrix(np.broadcast_to(q, (3,)))
+        elif j.type == "universal":
+            a1, a2 = (np.asarray(a, dtype=float) / np.linalg.norm(a) for a in (j.axis, j.axis2))
+            Rj = axis_angle_matrix(a1 * q[0]) @ axis_angle_matrix(a2 * q[1])
         elif j.type == "prismatic":
             origin = origin + rpy_matrix(j.rpy) @ (
                 np.asarray(j.axis, dtype=float) / np.linalg.norm(j.axis) * q[0]

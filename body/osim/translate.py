@@ -291,50 +291,79 @@ class _Translation:
                 chain.append((kind, axis, None, 0.0, intercept + slope * c.default_value))
             else:
                 chain.append((kind, axis, c, slope, intercept))
-        last = max((k for k, e in enumerate(chain) if e[2] is not None), default=-1)
         child = self.m.base_of(j.child_frame)
-        for k, (kind, axis, c, slope, value) in enumerate(chain):
-            # a constant, or the intercept after the joint's motion (about or along the same axis)
-            step = _Frame(_rot(axis, value)) if kind == "rotation" else _Frame(p=axis * value)
-            if c is None:
-                X_ = X_ @ step
-                continue
-            name = child.name if k == last else self.unique(f"{j.name}_{c.name}")
-            scale = abs(slope)
+        specs, rest = self.joint_specs(chain, X_, j.type in SPIN_JOINTS)
+        for k, (frame, kind, axes, dofs) in enumerate(specs):
+            last = k == len(specs) - 1
+            name = child.name if last else self.unique(f"{j.name}_{dofs[0][0].name}")
+            q0 = tuple(scale * c.default_value for c, scale, _ in dofs)
             joint = Joint(
-                type="revolute" if kind == "rotation" else "prismatic",
-                origin=tuple(X_.p),
-                rpy=matrix_rpy(X_.R),
-                axis=tuple(axis * math.copysign(1.0, slope)),  # slope * q about axis: |slope| q about this
-                q0=scale * c.default_value,
+                type=kind,
+                origin=tuple(frame.p),
+                rpy=matrix_rpy(frame.R),
+                axis=tuple(axes[0]),
+                axis2=tuple(axes[1]) if kind == "universal" else None,
+                q0=q0 if kind == "universal" else q0[0],
             )
-            motion = "rotational" if kind == "rotation" else "translational"
-            self.coordinates.append(
-                Coordinate(
-                    name=c.name,
-                    bone=name,
-                    scale=scale,
-                    motion=motion,
-                    default=c.default_value,
-                    range=c.range,
-                    clamped=c.clamped,
-                    speed="spin" if j.type in SPIN_JOINTS and kind == "rotation" else "rate",
+            for d, (c, scale, speed) in enumerate(dofs):
+                motion = "translational" if kind == "prismatic" else "rotational"
+                self.coordinates.append(
+                    Coordinate(
+                        name=c.name,
+                        bone=name,
+                        dof=d,
+                        scale=scale,
+                        motion=motion,
+                        default=c.default_value,
+                        range=c.range,
+                        clamped=c.clamped,
+                        speed=speed,
+                    )
                 )
-            )
-            if k == last:
-                body_joint = joint
+            if last:
+                self.add_body(child, parent_bone, joint, rest)
             else:
                 self.bones.append(Bone(name=name, parent=parent_bone, joint=joint, mass=0.0))
                 parent_bone = name
-            X_ = step
-        if last < 0:
-            weld = Joint(type="weld", origin=tuple(X_.p), rpy=matrix_rpy(X_.R))
+        if not specs:
+            weld = Joint(type="weld", origin=tuple(rest.p), rpy=matrix_rpy(rest.R))
             self.add_body(child, parent_bone, weld, _Frame())
-        else:
-            self.add_body(child, parent_bone, body_joint, X_)
         self.joint_origin.setdefault(self.m.base_of(j.parent_frame).name, []).append(
             self.in_bone(j.parent_frame)[1].p
         )
+
+    @staticmethod
+    def joint_specs(chain: list, X_: _Frame, spin: bool) -> tuple[list, _Frame]:
+        """The DART joints of one OpenSim joint's chain, each (frame in the previous, type, axes,
+        [(coordinate, scale, speed)]), and the frame the body sits in after the last of them.
+
+        Translations (in the parent frame) come first, one prismatic joint each. Then the rotations:
+        a constant turn C before a coordinate's turn is moved after it, C R(a, q) = R(C a, q) C, so
+        the coordinates' turns follow one another about turned axes, two to a universal joint, and
+        every constant (and intercept) ends up in the body's frame."""
+        specs = []
+        for kind, axis, c, slope, value in chain:
+            if kind != "translation":
+                continue
+            if c is None:
+                X_ = X_ @ _Frame(p=axis * value)
+                continue
+            specs.append((X_, "prismatic", [axis * math.copysign(1.0, slope)], [(c, abs(slope), "rate")]))
+            X_ = _Frame(p=axis * value)  # the intercept, along the same axis
+        turns, P = [], np.eye(3)
+        for kind, axis, c, slope, value in chain:
+            if kind != "rotation":
+                continue
+            if c is not None:
+                turns.append(
+                    (P @ axis * math.copysign(1.0, slope), (c, abs(slope), "spin" if spin else "rate"))
+                )
+            P = P @ _rot(axis, value)
+        for k in range(0, len(turns), 2):
+            pair = turns[k : k + 2]
+            kind = "universal" if len(pair) == 2 else "revolute"
+            specs.append((X_ if k == 0 else _Frame(), kind, [a for a, _ in pair], [d for _, d in pair]))
+        return specs, (_Frame() if turns else X_) @ _Frame(P)
 
     def unique(self, name: str) -> str:
         taken = {b.name for b in self.bones} | {b.name for b in self.m.bodies} | {"world"}

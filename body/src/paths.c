@@ -31,7 +31,7 @@ typedef struct {
     const int *w_t1, *w_bone, *w_cyl, *w_muscle, *draw_index;
     const double *local, *w_center, *w_axis, *w_radius;
     /* joint tree (for cp_fk and cp_joint_forces) */
-    const int *parent, *jtype, *dof;  /* jtype: 0 weld, 1 revolute, 2 ball, 3 prismatic */
+    const int *parent, *jtype, *dof;  /* jtype: 0 weld, 1 revolute, 2 ball, 3 prismatic, 4 universal */
     const double *R0, *o, *axis;      /* joint frame in the parent: rotation (B,3,3), origin (B,3); axis (B,3) */
     double *work;                     /* (N,3) scratch for node velocities / forces */
     /* conditional points: node, DOF, joint position per coordinate unit, range; per node the point
@@ -47,6 +47,7 @@ typedef struct {
     const double *w_rot, *w_length;
     const double *w_dims;  /* an ellipsoid's semi-axes (W,3) */
     const int *w_method;   /* an ellipsoid's method: 0 hybrid, 1 midpoint, 2 axial */
+    const double *axis2;   /* a universal joint's second axis (B,3), after its first turn */
 } Plan;
 
 static inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -125,6 +126,16 @@ EXPORT void cp_fk(const Plan *P, const double *q, const double *qd, double *R, d
         } else if (P->jtype[i] == 2) {
             expmap(q + d, Rj);
             s[0] = qd[d]; s[1] = qd[d + 1]; s[2] = qd[d + 2];
+        } else if (P->jtype[i] == 4) {  /* R(a1, q0) R(a2, q1); its spin in the child frame */
+            const double *a1 = P->axis + 3 * i, *a2 = P->axis2 + 3 * i;
+            double v1[3] = {a1[0] * q[d], a1[1] * q[d], a1[2] * q[d]};
+            double v2[3] = {a2[0] * q[d + 1], a2[1] * q[d + 1], a2[2] * q[d + 1]};
+            double R1[9], R2[9], b[3];
+            expmap(v1, R1);
+            expmap(v2, R2);
+            matmul(R1, R2, Rj);
+            matTvec(R2, a1, b);  /* the first axis in the child frame */
+            for (int j = 0; j < 3; j++) s[j] = b[j] * qd[d] + a2[j] * qd[d + 1];
         }
         if (P->jtype[i] == 3) {  /* slides along the axis of the joint frame */
             double a[3];
@@ -468,6 +479,15 @@ EXPORT void cp_joint_forces(const Plan *P, const double *R, const double *p, dou
             double a[3];
             matvec(R + 9 * i, P->axis + 3 * i, a);
             tau[d] = dot3(a, F);
+        } else if (P->jtype[i] == 4) {  /* the first axis in the joint frame, the second in the child's */
+            double a[3], Rpj[9];
+            int k = P->parent[i];
+            if (k < 0) memcpy(Rpj, P->R0 + 9 * i, sizeof Rpj);
+            else matmul(R + 9 * k, P->R0 + 9 * i, Rpj);
+            matvec(Rpj, P->axis + 3 * i, a);
+            tau[d] = dot3(a, N);
+            matvec(R + 9 * i, P->axis2 + 3 * i, a);
+            tau[d + 1] = dot3(a, N);
         }
         int k = P->parent[i];
         if (k < 0) continue;

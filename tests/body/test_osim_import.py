@@ -120,7 +120,9 @@ def test_coordinates_follow_the_file(files):
     with pytest.raises(ValueError, match="el_carry is locked"):
         model.positions({"el_carry": 0.1})
     massless = [b.name for b in model.bones if b.mass == 0]
-    assert massless == ["ground", "shoulder_sh_slide", "shoulder_sh_plane", "shoulder_sh_elv"]
+    assert massless == ["ground", "shoulder_sh_slide", "shoulder_sh_plane"]  # a slide, a universal joint
+    kinds = [b.joint.type for b in model.bones]
+    assert kinds == ["weld", "prismatic", "universal", "revolute", "revolute"]
 
 
 def _cosim(*args, cwd=None):

@@ -281,11 +281,11 @@ def test_cosim_body_check_says_what_the_platform_imports(tmp_path):
     model = Path(__file__).resolve().parents[2] / "body" / "models" / "upper_limb.osim"
     r = cosim("body", "check", str(model), "--json", str(out))
     assert r.returncode == 0, r.stderr
-    assert "platform: 6 bones (2 massless, between a joint's axes), 4 DOF, 6 muscles" in r.stdout
+    assert "platform: 5 bones (1 massless, between a joint's axes), 4 DOF, 6 muscles" in r.stdout
     assert json.loads(out.read_text())["platform"] == {
         "ok": True,
-        "bones": 6,
-        "massless": 2,
+        "bones": 5,
+        "massless": 1,
         "dof": 4,
         "muscles": 6,
         "conditional_points": 1,
