@@ -96,6 +96,30 @@ class _Plan(Structure):
                 "axis2",
             )
         ]
+        + [("n_move", c_int)]
+        + [
+            (k, c_void_p)
+            for k in (
+                "mv_node",
+                "mv_dof",
+                "mv_curve",
+                "mv_first",
+                "mv_last",
+                "mv_muscle",
+                "mv_scale",
+                "mv_lo",
+                "mv_hi",
+                "mv_R",
+                "mv_o",
+                "cv_start",
+                "cv_n",
+                "cv_knots",
+                "cv_coef",
+                "cv_before",
+                "cv_after",
+                "node_wrap",
+            )
+        ]
     )
 
 
@@ -229,12 +253,16 @@ class Kernel:
             paths.arc_samples,
             paths.n_draw,
             n_cond=len(paths.imported["c_node"]),
+            n_move=len(paths.imported["mv_node"]),
             **ptr,
         )
         self.ref = ctypes.addressof(self.plan)
         self.size = self.lib.cp_buffer_size(self.ref)
         N, S, M, W = len(paths.bone), len(paths.seg_a), paths.n_muscles, paths.n_wraps
-        offs = np.cumsum([0, 3 * N, 3 * N, 3 * S, M, M, W, 3 * W, 3 * W, 3 * W, 3 * W, W, W, W, W, W, N])
+        V = len(paths.imported["mv_node"])
+        offs = np.cumsum(
+            [0, 3 * N, 3 * N, 3 * S, M, M, W, 3 * W, 3 * W, 3 * W, 3 * W, W, W, W, W, W, N, 3 * V]
+        )
         self._slices = [(int(a), int(b)) for a, b in zip(offs[:-1], offs[1:])]
         self._shapes = [
             (N, 3),
@@ -253,6 +281,7 @@ class Kernel:
             (W,),
             (W,),
             (N,),
+            (V, 3),
         ]
         self.B = B
         self._fk, self._eval, self._wrench = self.lib.cp_fk, self.lib.cp_evaluate, self.lib.cp_wrench
@@ -277,7 +306,7 @@ class Kernel:
 
     def evaluate(self, R, p, v, w):
         """The raw output buffer and its views: x, r, u, length, speed, active, C, e1, e2, n, th1, phi,
-        h1, h2, arc_len, host."""
+        h1, h2, arc_len, host, dP/dq."""
         buf = self.buffer(R, p, v, w)
         return buf, self.views(buf)
 
@@ -307,9 +336,13 @@ class Kernel:
         self._eval(self.ref, a, a + 72 * self.B, a + 96 * self.B, a + 120 * self.B, _addr(buf))
         return buf
 
+    def hosts(self, buf: np.ndarray) -> np.ndarray:
+        """Each node's host in a buffer: itself, or (an absent conditional point) the point it sits on."""
+        return self.views(buf)[15]
+
     def _no_conditions(self) -> None:
-        if self.plan.n_cond:
-            raise ValueError("conditional path points need the joint positions: evaluate with state(q, qd)")
+        if self.plan.n_cond or self.plan.n_move:
+            raise ValueError("conditional and moving path points need the joint positions: use state(q, qd)")
 
     def views(self, buf: np.ndarray) -> list[np.ndarray]:
         """The arrays of an output buffer (evaluate's order), as views."""
@@ -343,6 +376,10 @@ class Kernel:
         return buf[a:b], buf[b:c]
 
     def wrench(self, tension: np.ndarray, buf: np.ndarray):
+        if self.plan.n_move:
+            raise ValueError(
+                "a moving point's pull along its coordinate is no bone's wrench: use generalized_forces"
+            )
         t = _f64(tension)
         if t.shape != (self.plan.n_muscles,):
             raise ValueError(f"expected {self.plan.n_muscles} tensions, got shape {t.shape}")

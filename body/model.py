@@ -198,22 +198,63 @@ class Condition(Strict):
     range: tuple[Finite, Finite]
 
 
+class Curve(Strict):
+    """A function of one coordinate, as OpenSim's: `constant` (value), `linear` (slope, intercept),
+    `piecewise_linear` or `spline` (OpenSim's SimmSpline, a cubic through the knots x, y); beyond
+    the knots each goes on straight with its end slope."""
+
+    type: Literal["constant", "linear", "piecewise_linear", "spline"]
+    value: Finite = 0.0
+    slope: Finite = 0.0
+    intercept: Finite = 0.0
+    x: list[Finite] = Field(default_factory=list)
+    y: list[Finite] = Field(default_factory=list)
+
+    @model_validator(mode="after")
+    def _knots(self):
+        if self.type in ("piecewise_linear", "spline"):
+            if len(self.x) < 2 or len(self.x) != len(self.y):
+                raise ValueError("expected at least two knots, as many x as y")
+            if any(b <= a for a, b in zip(self.x, self.x[1:])):
+                raise ValueError("expected increasing x")
+        return self
+
+
+class Moving(Strict):
+    """A path point's location in its bone, each component a curve of one coordinate (OpenSim's
+    MovingPathPoint: the coordinate clamped to `range` for the location, not for its slope)."""
+
+    coordinate: str = Field(min_length=1)
+    x: Curve
+    y: Curve
+    z: Curve
+    range: tuple[Finite, Finite] | None = None
+    #: the curves' frame in the bone's (where the model file's frame is not the bone's)
+    origin: Vec3 = (0.0, 0.0, 0.0)
+    rpy: Vec3 = (0.0, 0.0, 0.0)
+
+
 class PathPoint(Strict):
-    """A point the cable passes (origin, via point/pulley, insertion: `bone` + `at`, in the path
-    only `when` its condition holds, if it has one), or a `wrap` surface it wraps around when the
-    straight line between its neighbours would cut through it."""
+    """A point the cable passes (origin, via point/pulley, insertion: `bone` + `at`, or `moving`
+    with a coordinate; in the path only `when` its condition holds, if it has one), or a `wrap`
+    surface it wraps around when the straight line between its neighbours would cut through it."""
 
     bone: str | None = Field(default=None, min_length=1)
     at: Vec3 | None = None
+    moving: Moving | None = None
     when: Condition | None = None
     wrap: Wrap | None = None
 
     @model_validator(mode="after")
     def _kind(self):
-        if self.wrap is None and (self.bone is None or self.at is None):
-            raise ValueError("expected a point {bone, at} or a {wrap: {bone, type, center, radius}}")
+        if self.wrap is None and (self.bone is None or (self.at is None) == (self.moving is None)):
+            raise ValueError(
+                "expected a point {bone, at}, {bone, moving} or a {wrap: {bone, type, center, radius}}"
+            )
         if self.wrap is not None and (self.bone is not None or self.at is not None or self.when is not None):
             raise ValueError("expected either a point {bone, at} or a wrap, not both")
+        if self.moving is not None and self.when is not None:
+            raise ValueError("a moving point takes no condition")
         return self
 
 
@@ -407,6 +448,11 @@ class BodyModel(Strict):
                 )
                 if bone not in names:
                     raise ValueError(f"muscles[{i}].{field}: expected one of the bones, got '{bone}'")
+                if p.moving is not None and p.moving.coordinate not in self._coordinate_names():
+                    got = p.moving.coordinate
+                    raise ValueError(
+                        f"muscles[{i}].path[{k}].moving.coordinate: expected a coordinate, got '{got}'"
+                    )
                 if p.when is not None and p.when.coordinate not in self._coordinate_names():
                     got = p.when.coordinate
                     raise ValueError(

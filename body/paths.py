@@ -81,12 +81,13 @@ class _Imported:
         self.coords = {c.name: c for c in model.implied_coordinates()}
         self.points: list[list[int]] = []  # per muscle, its point nodes
         self.cond: list[tuple] = []
+        self.moving: list[tuple] = []  # (node, muscle, Moving)
         self.cand: dict[int, tuple] = {}  # wrap index -> (muscle, PathWrap, its number, point a, point b)
         self.groups: dict[tuple[int, int], int] = {}
 
     @property
     def any(self) -> bool:
-        return bool(self.cond or self.cand)
+        return bool(self.cond or self.cand or self.moving)
 
     def point(self, node: int, muscle: int, p) -> None:
         while len(self.points) <= muscle:
@@ -95,15 +96,18 @@ class _Imported:
         if p.when is not None:
             c = self.coords[p.when.coordinate]
             self.cond.append((node, self.model.dof_index(c), c.scale, *p.when.range))
+        if p.moving is not None:
+            self.moving.append((node, muscle, p.moving))
 
     def candidate(self, t1: int, w: int, entry, i: int, a: int, b: int) -> None:
         m = len(self.points) - 1
         group = self.groups.setdefault((m, i), len(self.groups))
         self.cand[w] = (m, self.model.muscles[m].wraps[i], group, a, b)
 
-    def arrays(self, n_nodes: int, n_wraps: int) -> dict[str, np.ndarray]:
+    def arrays(self, n_nodes: int, w_t1: list[int], starts: list[int]) -> dict[str, np.ndarray]:
         from body.model import rpy_matrix
 
+        n_wraps = len(w_t1)
         prev, nxt = np.full(n_nodes, -1), np.full(n_nodes, -1)
         for nodes in self.points:
             for j, node in enumerate(nodes):
@@ -139,7 +143,48 @@ class _Imported:
             w_rot=rot.reshape(-1),
             w_length=length,
             w_dims=dims.reshape(-1),
+            **self.moving_arrays(n_nodes, w_t1, starts),
         )
+
+    def moving_arrays(self, n_nodes: int, w_t1: list[int], starts: list[int]) -> dict[str, np.ndarray]:
+        """The plan of the moving points and of their curves' cubic pieces (body.curves)."""
+        from body.curves import table
+        from body.model import rpy_matrix
+
+        node_wrap = np.full(n_nodes, -1, dtype=np.int32)
+        for k, t1 in enumerate(w_t1):
+            node_wrap[t1] = node_wrap[t1 + 1] = k
+        ints = {k: [] for k in ("mv_node", "mv_dof", "mv_curve", "mv_first", "mv_last", "mv_muscle")}
+        reals = {k: [] for k in ("mv_scale", "mv_lo", "mv_hi", "mv_R", "mv_o")}
+        curves = {k: [] for k in ("cv_start", "cv_n", "cv_knots", "cv_coef", "cv_before", "cv_after")}
+        for node, muscle, mv in self.moving:
+            c = self.coords[mv.coordinate]
+            lo, hi = mv.range or (-np.inf, np.inf)
+            ints["mv_node"].append(node)
+            ints["mv_dof"].append(self.model.dof_index(c))
+            ints["mv_first"].append(starts[muscle])
+            ints["mv_last"].append(starts[muscle + 1] - 1)
+            ints["mv_muscle"].append(muscle)
+            reals["mv_scale"].append(c.scale)
+            reals["mv_lo"].append(lo)
+            reals["mv_hi"].append(hi)
+            reals["mv_R"].append(rpy_matrix(mv.rpy).reshape(-1))
+            reals["mv_o"].append(mv.origin)
+            for curve in (mv.x, mv.y, mv.z):
+                knots, coefs, before, after = table(curve)
+                ints["mv_curve"].append(len(curves["cv_n"]))
+                curves["cv_start"].append(sum(curves["cv_n"]))
+                curves["cv_n"].append(len(knots))
+                curves["cv_knots"].append(knots)
+                curves["cv_coef"].append(coefs.reshape(-1))
+                curves["cv_before"].append(before)
+                curves["cv_after"].append(after)
+        out = {k: np.array(v, dtype=np.int32) for k, v in ints.items()}
+        out |= {k: np.array(v, dtype=float).reshape(-1) for k, v in reals.items()}
+        out |= {k: np.array(curves[k], dtype=np.int32) for k in ("cv_start", "cv_n")}
+        out |= {k: np.concatenate(curves[k]) if curves[k] else np.zeros(0) for k in ("cv_knots", "cv_coef")}
+        out |= {k: np.array(curves[k], dtype=float) for k in ("cv_before", "cv_after")}
+        return out | {"node_wrap": node_wrap}
 
 
 class MusclePaths:
@@ -166,9 +211,10 @@ class MusclePaths:
                     p = p[0]
                 if p.wrap is None:
                     imp.point(len(node_bone), m_i, p)
-                    fixed.append(len(node_bone))
+                    if p.moving is None:
+                        fixed.append(len(node_bone))
                     node_bone.append(bones.index(p.bone))
-                    node_local.append(p.at)
+                    node_local.append(p.at or (0.0, 0.0, 0.0))
                     continue
                 w = p.wrap
                 w_node.append(len(node_bone))  # T1; T2 follows; A before, B after
@@ -180,7 +226,9 @@ class MusclePaths:
                 w_muscle.append(m_i)
                 node_bone += [bones.index(w.bone)] * 2
                 node_local += [(0.0, 0.0, 0.0)] * 2
-        self.imported = imp.arrays(len(node_bone), len(w_node))
+        starts.append(len(node_bone))
+        self.imported = imp.arrays(len(node_bone), w_node, starts)
+        starts.pop()
         self.names = [m.name for m in model.muscles]
         self.n_bones = len(bones)
         self.bone = np.array(node_bone, dtype=np.intp)
@@ -246,7 +294,7 @@ class MusclePaths:
 
     def from_buffer(self, buf: np.ndarray) -> PathState:
         """The path state in a compiled kernel's output buffer (its arrays are views of it)."""
-        x, r, u, length, speed, active, C, e1, e2, n, th1, phi, h1, h2, _, _ = self.kernel.views(buf)
+        x, r, u, length, speed, active, C, e1, e2, n, th1, phi, h1, h2, *_ = self.kernel.views(buf)
         return PathState(
             x,
             r,
@@ -282,6 +330,7 @@ class MusclePaths:
             h2,
             np.zeros(W),
             np.arange(len(s.x), dtype=float),
+            np.zeros(3 * len(self.imported["mv_node"])),
         ]
         return np.concatenate(
             [np.ravel(a) for a in parts] + [np.zeros(max(self.kernel.size, 1) - self.kernel.size)]

@@ -28,9 +28,11 @@ from body.model import (
     Bone,
     Condition,
     Coordinate,
+    Curve,
     Hill,
     Joint,
     LimitForce,
+    Moving,
     Muscle,
     PathPoint,
     PathWrap,
@@ -57,7 +59,7 @@ STANDARD_AXES = {
 SUPPORTED_JOINTS = (*STANDARD_AXES, "CustomJoint")
 #: Joints whose rotations' speeds are the angular velocity in the parent frame (Simbody's Ball, Free)
 SPIN_JOINTS = ("BallJoint", "FreeJoint")
-SUPPORTED_POINTS = ("PathPoint", "ConditionalPathPoint")
+SUPPORTED_POINTS = ("PathPoint", "ConditionalPathPoint", "MovingPathPoint")
 SUPPORTED_WRAPS = ("WrapCylinder", "WrapSphere", "WrapEllipsoid")
 
 
@@ -457,7 +459,10 @@ class _Translation:
                 else:
                     when = Condition(coordinate=name, range=p.range)
             bone, X_ = self.in_bone(p.parent_frame)
-            path.append(PathPoint(bone=self.bone_name(bone), at=X_.point(p.location), when=when))
+            if p.type == "MovingPathPoint":
+                path.append(self.moving_point(mu, p, self.bone_name(bone), X_))
+            else:
+                path.append(PathPoint(bone=self.bone_name(bone), at=X_.point(p.location), when=when))
             kept.append(k + 1)
         wraps, spans = [], []
         for w in mu.path.wraps:
@@ -498,6 +503,58 @@ class _Translation:
             v_max=mu.max_contraction_velocity,
         )
         return Muscle(name=mu.name, path=path, wraps=wraps, hill=hill)
+
+    def moving_point(self, mu: t.Muscle, p: t.MovingPathPoint, bone: str, X_: _Frame) -> PathPoint:
+        """A MovingPathPoint: its three curves of its coordinate in the frame it is given in (the
+        coordinate clamped to its range, as OpenSim does); on a locked coordinate, a fixed point."""
+        from body.curves import evaluate
+
+        where = f"ForceSet/{mu.type}[{mu.name}]/GeometryPath/PathPointSet/MovingPathPoint[{p.name}]"
+        names = {c.rsplit("/", 1)[-1] for c in (p.x_coordinate, p.y_coordinate, p.z_coordinate) if c}
+        if len(names) > 1:
+            raise self.error(where, "expected one coordinate for x, y and z, as OpenSim does")
+        curves = [
+            self.curve(f, f"{where}/{axis}_location", bool(c))
+            for f, c, axis in zip(
+                (p.x_location, p.y_location, p.z_location),
+                (p.x_coordinate, p.y_coordinate, p.z_coordinate),
+                "xyz",
+            )
+        ]
+        coord = {c.name: c for c in self.m.coordinates}.get(next(iter(names), ""))
+        if coord is None or coord.name in self.locked:
+            value = self.locked.get(coord.name, 0.0) if coord else 0.0
+            value = min(max(value, coord.range[0]), coord.range[1]) if coord else 0.0
+            return PathPoint(bone=bone, at=X_.point([evaluate(c, value)[0] for c in curves]))
+        moving = Moving(
+            coordinate=coord.name,
+            x=curves[0],
+            y=curves[1],
+            z=curves[2],
+            range=coord.range,
+            origin=tuple(X_.p),
+            rpy=matrix_rpy(X_.R),
+        )
+        return PathPoint(bone=bone, moving=moving)
+
+    def curve(self, f, where: str, of_coordinate: bool) -> Curve:
+        """An OpenSim function as a Curve (without a coordinate: its value at 0, as OpenSim takes it)."""
+        from body.curves import evaluate
+
+        scale = 1.0
+        while isinstance(f, t.MultiplierFunction):
+            scale, f = scale * f.scale, f.function
+        if isinstance(f, t.Constant):
+            c = Curve(type="constant", value=scale * f.value)
+        elif isinstance(f, t.LinearFunction):
+            c = Curve(type="linear", slope=scale * f.slope, intercept=scale * f.intercept)
+        elif isinstance(f, (t.SimmSpline, t.PiecewiseLinearFunction)):
+            kind = "piecewise_linear" if isinstance(f, t.PiecewiseLinearFunction) else "spline"
+            c = Curve(type=kind, x=list(f.x), y=[scale * v for v in f.y])
+        else:
+            supported = "Constant, LinearFunction, SimmSpline, NaturalCubicSpline, PiecewiseLinearFunction"
+            raise self.error(where, f"supported functions: {supported} (and MultiplierFunctions of them)")
+        return c if of_coordinate else Curve(type="constant", value=evaluate(c, 0.0)[0])
 
     def wrap_object(self, name: str) -> tuple[t.WrapObject, str]:
         """A wrap object by name and the path of the frame (body, ground, offset frame) it is on."""

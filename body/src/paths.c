@@ -10,13 +10,16 @@
  *
  * The evaluate output is one float64 buffer, laid out as (see body/cpaths.py, which owns the
  * layout): x (N,3) | r (N,3) | u (S,3) | length (M) | speed (M) | active (W, 0/1) |
- * C, e1, e2, n (W,3 each) | th1, phi, h1, h2 (W each) | arc_len (W) | host (N).
+ * C, e1, e2, n (W,3 each) | th1, phi, h1, h2 (W each) | arc_len (W) | host (N) | dP/dq (V,3).
  *
  * Imported (OpenSim) paths add conditional points, in the path only while a coordinate is in a
  * range (an absent one sits on its host, the active point before it, and passes it its velocity and
  * force), and OpenSim's wraps: each PathWrap has a candidate wrap in every segment of its range; of
  * the valid ones OpenSim's rule picks one (the first the straight line cuts, else the one that
  * lengthens the path least), computed by OpenSim's algorithms (osim_wrap.h); the others lie idle.
+ * A moving point's location in its bone is a curve of a coordinate (cubic pieces, as OpenSim's
+ * functions); its pull along the coordinate is a generalized force, from the neighbours on other
+ * bones only, as OpenSim's GeometryPath produces it.
  */
 #include <math.h>
 #include <string.h>
@@ -48,6 +51,16 @@ typedef struct {
     const double *w_dims;  /* an ellipsoid's semi-axes (W,3) */
     const int *w_method;   /* an ellipsoid's method: 0 hybrid, 1 midpoint, 2 axial */
     const double *axis2;   /* a universal joint's second axis (B,3), after its first turn */
+    /* moving points: node, DOF, joint position per coordinate unit, the clamp range, the curves of
+     * x, y, z (3 each) and their frame in the bone (R 9, origin 3 each), the muscle's first and
+     * last node; curves: first knot, knot count, knots, coefficients (4 a piece), end slopes; per
+     * node its wrap (-1: a point) */
+    int n_move;
+    const int *mv_node, *mv_dof, *mv_curve, *mv_first, *mv_last, *mv_muscle;
+    const double *mv_scale, *mv_lo, *mv_hi, *mv_R, *mv_o;
+    const int *cv_start, *cv_n;
+    const double *cv_knots, *cv_coef, *cv_before, *cv_after;
+    const int *node_wrap;
 } Plan;
 
 static inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -162,7 +175,7 @@ EXPORT void cp_fk(const Plan *P, const double *q, const double *qd, double *R, d
 }
 
 /* output buffer offsets */
-typedef struct { double *x, *r, *u, *length, *speed, *active, *C, *e1, *e2, *n, *th1, *phi, *h1, *h2, *arc_len, *host; } Out;
+typedef struct { double *x, *r, *u, *length, *speed, *active, *C, *e1, *e2, *n, *th1, *phi, *h1, *h2, *arc_len, *host, *dpdq; } Out;
 
 static Out layout(const Plan *P, double *buf) {
     int N = P->n_nodes, S = P->n_seg, M = P->n_muscles, W = P->n_wraps;
@@ -170,12 +183,53 @@ static Out layout(const Plan *P, double *buf) {
     o.x = buf; o.r = o.x + 3 * N; o.u = o.r + 3 * N; o.length = o.u + 3 * S; o.speed = o.length + M;
     o.active = o.speed + M; o.C = o.active + W; o.e1 = o.C + 3 * W; o.e2 = o.e1 + 3 * W; o.n = o.e2 + 3 * W;
     o.th1 = o.n + 3 * W; o.phi = o.th1 + W; o.h1 = o.phi + W; o.h2 = o.h1 + W; o.arc_len = o.h2 + W;
-    o.host = o.arc_len + W;
+    o.host = o.arc_len + W; o.dpdq = o.host + N;
     return o;
 }
 
 EXPORT int cp_buffer_size(const Plan *P) {
-    return 7 * P->n_nodes + 3 * P->n_seg + 2 * P->n_muscles + 18 * P->n_wraps;
+    return 7 * P->n_nodes + 3 * P->n_seg + 2 * P->n_muscles + 18 * P->n_wraps + 3 * P->n_move;
+}
+
+/* A curve's value (slope = 0) or slope (slope = 1) at x: its cubic piece, or straight beyond its knots. */
+static double curve_at(const Plan *P, int c, double x, int slope) {
+    const double *k = P->cv_knots + P->cv_start[c];
+    const double *a = P->cv_coef + 4 * (P->cv_start[c] - c);  /* n - 1 pieces per curve */
+    int n = P->cv_n[c];
+    if (x < k[0]) return slope ? P->cv_before[c] : a[0] + (x - k[0]) * P->cv_before[c];
+    if (x > k[n - 1]) {
+        const double *e = a + 4 * (n - 2);
+        double t = k[n - 1] - k[n - 2], y = e[0] + t * (e[1] + t * (e[2] + t * e[3]));
+        return slope ? P->cv_after[c] : y + (x - k[n - 1]) * P->cv_after[c];
+    }
+    int lo = 0, hi = n - 2;  /* the piece x lies in */
+    while (lo < hi) {
+        int mid = (lo + hi + 1) / 2;
+        if (k[mid] <= x) lo = mid; else hi = mid - 1;
+    }
+    const double *e = a + 4 * lo;
+    double t = x - k[lo];
+    return slope ? e[1] + t * (2.0 * e[2] + 3.0 * t * e[3]) : e[0] + t * (e[1] + t * (e[2] + t * e[3]));
+}
+
+/* Moving points: their positions, and dP/dq (world) into the buffer. */
+static void place_moving(const Plan *P, const double *q, const double *R, const double *p, Out *o) {
+    for (int m = 0; m < P->n_move; m++) {
+        int i = P->mv_node[m], b = P->node_bone[i];
+        double value = q[P->mv_dof[m]] / P->mv_scale[m], f[3], df[3], loc[3], dloc[3];
+        double clamped = value < P->mv_lo[m] ? P->mv_lo[m] : value > P->mv_hi[m] ? P->mv_hi[m] : value;
+        for (int j = 0; j < 3; j++) {
+            f[j] = curve_at(P, P->mv_curve[3 * m + j], clamped, 0);
+            df[j] = curve_at(P, P->mv_curve[3 * m + j], value, 1);  /* as OpenSim: the slope unclamped */
+        }
+        matvec(P->mv_R + 9 * m, f, loc);
+        matvec(P->mv_R + 9 * m, df, dloc);
+        for (int j = 0; j < 3; j++) loc[j] += P->mv_o[3 * m + j];
+        double *x = o->x + 3 * i;
+        matvec(R + 9 * b, loc, x);
+        for (int j = 0; j < 3; j++) x[j] += p[3 * b + j];
+        matvec(R + 9 * b, dloc, o->dpdq + 3 * m);
+    }
 }
 
 /* Conditional points: every node its own host, then each absent point on the nearest present
@@ -362,15 +416,16 @@ static void osim_wraps(const Plan *P, const double *R, const double *p, Out *o) 
     }
 }
 
-static void evaluate(const Plan *P, const double *q, const double *R, const double *p, const double *v,
-                     const double *w, double *buf);
+static void evaluate(const Plan *P, const double *q, const double *qd, const double *R, const double *p,
+                     const double *v, const double *w, double *buf);
 
 EXPORT void cp_evaluate(const Plan *P, const double *R, const double *p, const double *v, const double *w, double *buf) {
-    evaluate(P, NULL, R, p, v, w, buf);
+    evaluate(P, NULL, NULL, R, p, v, w, buf);
 }
 
-static void evaluate(const Plan *P, const double *q, const double *R, const double *p, const double *v,
-                     const double *w, double *buf) {
+/* q, qd: the joint positions and velocities (NULL: no conditional or moving points to place). */
+static void evaluate(const Plan *P, const double *q, const double *qd, const double *R, const double *p,
+                     const double *v, const double *w, double *buf) {
     Out o = layout(P, buf);
     const int *nb = P->node_bone;
     for (int f = 0; f < P->n_fixed; f++) {
@@ -379,6 +434,7 @@ static void evaluate(const Plan *P, const double *q, const double *R, const doub
         matvec(R + 9 * b, P->local + 3 * f, x);
         x[0] += p[3 * b]; x[1] += p[3 * b + 1]; x[2] += p[3 * b + 2];
     }
+    if (q) place_moving(P, q, R, p, &o);
     place_hosts(P, q, &o);
     for (int c = 0; c < P->n_cond; c++) {
         int i = P->c_node[c], h = (int)o.host[i];
@@ -394,6 +450,10 @@ static void evaluate(const Plan *P, const double *q, const double *R, const doub
         for (int j = 0; j < 3; j++) r[j] = o.x[3 * i + j] - p[3 * b + j];
         cross3(w + 3 * b, r, c);
         for (int j = 0; j < 3; j++) xd[3 * i + j] = v[3 * b + j] + c[j];
+    }
+    for (int m = 0; qd && m < P->n_move; m++) {  /* a moving point moves in its bone too */
+        double rate = qd[P->mv_dof[m]] / P->mv_scale[m];
+        for (int j = 0; j < 3; j++) xd[3 * P->mv_node[m] + j] += o.dpdq[3 * m + j] * rate;
     }
     for (int c = 0; c < P->n_cond; c++) {  /* an absent point rides on its host */
         int i = P->c_node[c], h = (int)o.host[i];
@@ -529,8 +589,34 @@ EXPORT int cp_state(const Plan *P, int n, const double *q, const double *qd, dou
     for (int i = 0; i < n; i++) finite &= isfinite(q[i]) && isfinite(qd[i]);
     double *R = kin, *p = kin + 9 * B, *v = kin + 12 * B, *w = kin + 15 * B;
     cp_fk(P, q, qd, R, p, v, w);
-    evaluate(P, q, R, p, v, w, buf);
+    evaluate(P, q, qd, R, p, v, w, buf);
     return finite;
+}
+
+/* Whether node i is in the path now: a present point, or a tangent point of a wrap that wraps. */
+static int present(const Plan *P, const Out *o, int i) {
+    int k = P->node_wrap[i];
+    return k >= 0 ? o->active[k] != 0.0 : (int)o->host[i] == i;
+}
+
+/* Each moving point's pull along its coordinate, dP/dq . f, f from its path neighbours on other
+ * bones (as OpenSim's GeometryPath produces it), added to tau. */
+static void moving_forces(const Plan *P, const double *tension, const double *buf, double *tau) {
+    Out o = layout((const Plan *)P, (double *)buf);
+    for (int m = 0; m < P->n_move; m++) {
+        int i = P->mv_node[m], b = P->node_bone[i];
+        double T = tension[P->mv_muscle[m]], f[3] = {0, 0, 0}, u[3];
+        if (!(T > 0)) continue;
+        for (int side = -1; side <= 1; side += 2) {
+            int j = i + side;
+            while (j >= P->mv_first[m] && j <= P->mv_last[m] && !present(P, &o, j)) j += side;
+            if (j < P->mv_first[m] || j > P->mv_last[m] || P->node_bone[j] == b) continue;
+            double d[3] = {o.x[3 * j] - o.x[3 * i], o.x[3 * j + 1] - o.x[3 * i + 1], o.x[3 * j + 2] - o.x[3 * i + 2]};
+            unit3(d, u);
+            for (int k = 0; k < 3; k++) f[k] += T * u[k];  /* towards either neighbour */
+        }
+        tau[P->mv_dof[m]] += dot3(o.dpdq + 3 * m, f) / P->mv_scale[m];
+    }
 }
 
 /* cp_wrench then cp_joint_forces in one call: tau (n_dofs) from tensions; force/torque are scratch (B,3). */
@@ -538,4 +624,5 @@ EXPORT void cp_generalized(const Plan *P, const double *tension, const double *b
                            double *force, double *torque, double *tau) {
     cp_wrench(P, tension, buf, force, torque);
     cp_joint_forces(P, R, p, force, torque, tau);
+    moving_forces(P, tension, buf, tau);
 }

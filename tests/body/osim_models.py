@@ -521,6 +521,88 @@ def wrapped_arm_model() -> osim.Model:
     return m
 
 
+def moving_points_model() -> osim.Model:
+    """Moving points: one whose next point is on its own bone (OpenSim then takes no pull along its
+    coordinate from that segment), one on a turned offset frame, curves of each kind (a SimmSpline,
+    a piecewise linear function, a MultiplierFunction of a line, a constant), and a conditional
+    point beside one."""
+    m = pin_arm("moving_points")
+    for joint, lo, hi in (("shoulder", -1.0, 1.0), ("elbow", -0.3, 2.3)):
+        c = m.getJointSet().get(joint).upd_coordinates(0)
+        c.setRangeMin(lo)
+        c.setRangeMax(hi)
+    upper = m.getBodySet().get("upper")
+    site = osim.PhysicalOffsetFrame("site", upper, osim.Transform(v3(0.02, -0.2, 0.01)))
+    site.set_orientation(v3(0.3, -0.2, 0.5))
+    upper.addComponent(site)
+
+    def moving(name, frame, coordinate, fx, fy, fz):
+        p = osim.MovingPathPoint()
+        p.setName(name)
+        p.set_x_location(fx)
+        p.set_y_location(fy)
+        p.set_z_location(fz)
+        coords = {f"{a}_coordinate": coordinate for a in "xyz"}
+        return p, frame, coords
+
+    pwl = osim.PiecewiseLinearFunction()
+    for x, y in ((-0.3, 0.12), (0.5, 0.1), (1.5, 0.08), (2.3, 0.09)):
+        pwl.addPoint(x, y)
+    inner = osim.LinearFunction(0.01, 0.005)
+    inner.thisown = False  # the MultiplierFunction owns it
+    muscles = {
+        "patellar": [
+            (osim.PathPoint(), "/ground", (0.05, 1.1, 0.02)),
+            (osim.PathPoint(), "/bodyset/upper", (0.04, -0.25, 0.0)),
+            moving(
+                "patellar_moving",
+                "/bodyset/lower",
+                "/jointset/elbow/r",
+                spline((-0.3, 0.4, 1.2, 2.3), (0.03, 0.04, 0.035, 0.02)),
+                pwl,
+                osim.MultiplierFunction(inner, 1.5),
+            ),
+            (osim.PathPoint(), "/bodyset/lower", (0.02, -0.05, 0.0)),  # on the moving point's bone
+        ],
+        "sited": [
+            moving(
+                "sited_moving",
+                "/bodyset/upper/site",
+                "/jointset/shoulder/q",
+                spline((-1.0, 0.0, 1.0), (0.0, 0.01, 0.0)),
+                osim.Constant(0.02),
+                osim.LinearFunction(-0.01, 0.0),
+            ),
+            (
+                osim.ConditionalPathPoint(),
+                "/bodyset/upper",
+                (0.03, -0.28, 0.01),
+                ("/jointset/elbow/r", -0.3, 1.0),
+            ),
+            (osim.PathPoint(), "/bodyset/lower", (0.025, 0.1, 0.0)),
+        ],
+    }
+    for name, points in muscles.items():
+        mus = osim.DeGrooteFregly2016Muscle()
+        mus.setName(name)
+        path = mus.updGeometryPath()
+        for k, entry in enumerate(points):
+            if isinstance(entry[0], osim.MovingPathPoint):
+                point, frame, coords = entry
+            else:
+                point, frame, at, *cond = entry
+                point.setName(f"{name}_{k}")
+                point.set_location(v3(*at))
+                coords = {}
+                if cond:
+                    point.setRangeMin(cond[0][1])
+                    point.setRangeMax(cond[0][2])
+                    coords = {"coordinate": cond[0][0]}
+            _append(path, point, frame, coords)
+        m.addForce(mus)
+    return m
+
+
 # -- the same model as OpenSim holds it, in body.osim's types -----------------------------------------
 
 

@@ -182,13 +182,21 @@ def test_a_yaml_model_has_coordinates_by_bone(tmp_path):
         assert abs(arms[names[1]] + (g[1]["lengths"][m] - g[2]["lengths"][m]) / (2 * h)) < 1e-7
 
 
+def polynomial_point(m):
+    """The model with its moving point's x a polynomial (which the platform does not take)."""
+    mus = osim.Muscle.safeDownCast(m.getForceSet().get("flexor"))
+    p = osim.MovingPathPoint.safeDownCast(mus.updGeometryPath().updPathPointSet().get("moving"))
+    p.set_x_location(osim.PolynomialFunction(osim.Vector([0.001, 0.02])))
+    return m
+
+
 @pytest.mark.parametrize(
     "builder, element",
     (
         (om.wrap_model, "PathWrap[deltoid_over_cyl_z]/range: PathWrap deltoid_over_egg may wrap a segment"),
         (
-            om.path_points_model,
-            "MovingPathPoint[moving]: supported path points: PathPoint, ConditionalPathPoint",
+            lambda: polynomial_point(om.path_points_model()),
+            "MovingPathPoint[moving]/x_location: supported functions",
         ),
         (om.custom_joint_model, "CoordinateCouplerConstraint[patella_coupler]: coupled coordinates"),
         (
@@ -230,7 +238,7 @@ def test_wraps_and_conditional_points_agree_with_opensim(tmp_path):
     for pose in poses:
         body.set_positions(model.positions(pose))
         active += body.path_state().active
-        host = body.paths.kernel.views(body._now())[-1]
+        host = body.paths.kernel.hosts(body._now())
         absent += bool((host != np.arange(len(host))).any())
     group = body.paths.imported["w_group"]
     per_wrap = [active[group == g].sum() for g in sorted(set(group))]

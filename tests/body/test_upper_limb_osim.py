@@ -215,6 +215,6 @@ def test_the_platform_imports_it_as_opensim_computes_it(oracle):
     for pose in poses:
         body.set_positions(model.positions(pose))
         wrapped += bool(body.path_state().active.any())
-        host = body.paths.kernel.views(body._now())[-1]
+        host = body.paths.kernel.hosts(body._now())
         absent += bool((host != np.arange(len(host))).any())
     assert 20 < wrapped < 180 and 20 < absent < 180, (wrapped, absent)
