@@ -107,11 +107,15 @@ class DartBody(Body):
             self._add(bone)
         self.skel.setSelfCollisionCheck(True)
         self.skel.setAdjacentBodyCheck(False)
-        self.limits = None
+        self.limits = self.couplers = None
         if model.limit_forces:
             from body.limits import CoordinateLimits
 
             self.limits = CoordinateLimits(model)
+        if model.couplers:
+            from body.couplers import Couplers
+
+            self.couplers = Couplers(model)
         self._filter = dart.collision.BodyNodeCollisionFilter()
         for a, b in model.no_collide:
             self._filter.addBodyNodePairToBlackList(
@@ -284,6 +288,8 @@ class DartBody(Body):
         tau = k.generalized_forces(np.asarray(tension, dtype=float), buf, None, None, self._at)
         if self.limits is not None:  # the coordinates' limit springs, at the state the step starts from
             self.limits.add_to(tau, self._q, self._qd)
+        if self.couplers is not None:
+            tau = self.couplers.forces(self.skel, tau, h)
         self.skel.setForces(tau)
         self._advance(h, tau)
         self.moved()
@@ -310,6 +316,8 @@ class DartBody(Body):
                 if f.any() or t.any():
                     node.addExtForce(f, zero, False, True)
                     node.addExtTorque(t, False)
+        if self.couplers is not None:  # the impulse for every force set, external ones included
+            self.skel.setForces(self.couplers.forces(self.skel, self.skel.getForces(), h))
         self._advance(h)
 
     def _with_limits(self, tau: np.ndarray) -> np.ndarray:

@@ -23,6 +23,8 @@ def path_geometry(model: BodyModel, poses: list[dict[str, float]]) -> dict:
     coords = model.implied_coordinates()
     index = [model.dof_index(c) for c in coords]
     scale = np.array([c.scale for c in coords])
+    column = {c.name: k for k, c in enumerate(coords)}
+    free = [k for k, c in enumerate(coords) if c.name not in {x.dependent for x in model.couplers}]
     names = body.muscle_names
     out = []
     for k, pose in enumerate(poses):
@@ -41,11 +43,13 @@ def path_geometry(model: BodyModel, poses: list[dict[str, float]]) -> dict:
             arms[m] = tau[index] * scale
             for cols, dofs, W, F in spins:  # the three rates' forces -> the torque, in the parent frame
                 arms[m, cols] = F.T @ np.linalg.solve(W.T, tau[dofs])
+            for c in model.couplers:  # a coupled coordinate moves with its independent one
+                arms[m, column[c.independent]] += c.slope * arms[m, column[c.dependent]]
         out.append(
             {
                 "lengths": {n: float(v) for n, v in zip(names, lengths)},
                 "moment_arms": {
-                    n: {c.name: float(a) for c, a in zip(coords, row)} for n, row in zip(names, arms)
+                    n: {coords[k].name: float(row[k]) for k in free} for n, row in zip(names, arms)
                 },
             }
         )

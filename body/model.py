@@ -404,6 +404,16 @@ class LimitForce(Strict):
     transition: Positive
 
 
+class Coupler(Strict):
+    """One coordinate held at a line of another, `dependent = slope * independent + intercept` (OpenSim's
+    CoordinateCouplerConstraint of a linear function): a constraint on the skeleton's motion."""
+
+    dependent: str = Field(min_length=1)
+    independent: str = Field(min_length=1)
+    slope: Finite
+    intercept: Finite = 0.0
+
+
 class BodyModel(Strict):
     name: str = Field(min_length=1)
     gravity: Vec3 = (0.0, 0.0, -9.81)
@@ -419,6 +429,7 @@ class BodyModel(Strict):
     #: Coordinates held at a value by name: locked ones, built into the joint frames
     locked: dict[str, Finite] = Field(default_factory=dict)
     limit_forces: list[LimitForce] = Field(default_factory=list)
+    couplers: list[Coupler] = Field(default_factory=list)
 
     @field_validator("bones")
     @classmethod
@@ -471,6 +482,24 @@ class BodyModel(Strict):
                 raise ValueError(f"task.hands[{k}]: a hand needs a shape, bone '{h}' has none")
         self._check_coordinates(names)
         coords = {c.name: c for c in self.implied_coordinates()}
+        seen = set()
+        for k, c in enumerate(self.couplers):
+            for field_, name in (("dependent", c.dependent), ("independent", c.independent)):
+                if name not in coords:
+                    raise ValueError(f"couplers[{k}].{field_}: expected a coordinate, got '{name}'")
+                if coords[name].speed == "spin":
+                    raise ValueError(
+                        f"couplers[{k}].{field_}: a ball or free joint's rotation cannot be coupled"
+                    )
+            if (
+                c.dependent in seen
+                or c.dependent == c.independent
+                or c.independent in {x.dependent for x in self.couplers}
+            ):
+                raise ValueError(
+                    f"couplers[{k}].dependent: expected a coordinate coupled once, to a free one"
+                )
+            seen.add(c.dependent)
         for k, f in enumerate(self.limit_forces):
             if f.coordinate not in coords:
                 raise ValueError(f"limit_forces[{k}].coordinate: expected a coordinate, got '{f.coordinate}'")
@@ -545,15 +574,32 @@ class BodyModel(Strict):
                 )
         return out
 
+    def free_coordinates(self) -> list[Coordinate]:
+        """The coordinates a pose may set: all but those a coupler holds."""
+        held = {c.dependent for c in self.couplers}
+        return [c for c in self.implied_coordinates() if c.name not in held]
+
     def positions(self, pose: dict[str, float]) -> list[float]:
         """The skeleton's joint positions at a pose: coordinate values by name (others at their
-        defaults; a clamped one clamped to its range, as OpenSim sets it). Raises ValueError on a
-        name that is not a free coordinate."""
+        defaults, a coupled one at its coupler's line; a clamped one clamped to its range, as
+        OpenSim sets it). Raises ValueError on a name that is not a free coordinate."""
         coords = {c.name: c for c in self.implied_coordinates()}
+        held = {c.dependent: c for c in self.couplers}
         for name in pose:
-            if name not in coords:
-                why = "is locked" if name in self.locked else "is not a coordinate of the model"
-                raise ValueError(f"{name} {why} (coordinates: {', '.join(coords)})")
+            if name not in coords or name in held:
+                why = (
+                    "is locked"
+                    if name in self.locked
+                    else f"is coupled to {held[name].independent}"
+                    if name in held
+                    else "is not a coordinate of the model"
+                )
+                free = ", ".join(c.name for c in self.free_coordinates())
+                raise ValueError(f"{name} {why} (coordinates: {free})")
+        pose = dict(pose)
+        for c in self.couplers:
+            indep = pose.get(c.independent, coords[c.independent].default)
+            pose[c.dependent] = c.slope * indep + c.intercept
         q = [
             float(v)
             for b in self.bones

@@ -28,6 +28,7 @@ from body.model import (
     Bone,
     Condition,
     Coordinate,
+    Coupler,
     Curve,
     Hill,
     Joint,
@@ -140,26 +141,45 @@ class _Translation:
             raise validation_error(Path(m.file), e) from None
 
     def body_model(self, m: t.OsimModel, bones: list, muscles: list) -> BodyModel:
+        couplers = self.couplers()
+        bones, coordinates = self.assembled(bones, couplers)
         return BodyModel(
             name=m.name or "osim",
             gravity=tuple(float(v) for v in self.stand.R @ np.asarray(m.gravity, dtype=float)),
             bones=bones,
             muscles=muscles,
-            coordinates=self.coordinates,
+            coordinates=coordinates,
             locked=self.locked,
             limit_forces=self.limit_forces(),
+            couplers=couplers,
         )
+
+    def assembled(self, bones: list[Bone], couplers: list[Coupler]) -> tuple[list[Bone], list[Coordinate]]:
+        """The bones and coordinates with each coupled coordinate's default on its coupler's line, as
+        OpenSim assembles the default pose."""
+        coords = {c.name: c for c in self.coordinates}
+        for c in couplers:
+            dep = coords[c.dependent]
+            coords[c.dependent] = dep.model_copy(
+                update={"default": c.slope * coords[c.independent].default + c.intercept}
+            )
+        by_bone = {b.name: i for i, b in enumerate(bones)}
+        for c in couplers:
+            dep = coords[c.dependent]
+            i = by_bone[dep.bone]
+            j = bones[i].joint
+            q0 = list(j.q0) if isinstance(j.q0, tuple) else [j.q0]
+            q0[dep.dof] = dep.scale * dep.default
+            bones[i] = bones[i].model_copy(
+                update={"joint": j.model_copy(update={"q0": tuple(q0) if len(q0) > 1 else q0[0]})}
+            )
+        return bones, list(coords.values())
 
     # -- what can be imported ------------------------------------------------------------------------
 
     def check_supported(self) -> None:
         m = self.m
-        for c in m.constraints:
-            if c.enforced:
-                raise self.error(
-                    f"ConstraintSet/CoordinateCouplerConstraint[{c.name}]",
-                    "coupled coordinates are not supported yet",
-                )
+
         for j in m.joints:
             where = f"JointSet/{j.type}[{j.name}]"
             if j.type not in SUPPORTED_JOINTS:
@@ -414,6 +434,33 @@ class _Translation:
                 center=tuple(end / 2),
             )
         return b.model_copy(update={"shape": shape})
+
+    def couplers(self) -> list[Coupler]:
+        """The enforced CoordinateCouplerConstraints: a line (scaled) of one free coordinate."""
+        out = []
+        for c in self.m.constraints:
+            if not c.enforced:
+                continue
+            where = f"ConstraintSet/CoordinateCouplerConstraint[{c.name}]"
+            f, scale = c.coupled_coordinates_function, c.scale_factor
+            while isinstance(f, t.MultiplierFunction):
+                scale, f = scale * f.scale, f.function
+            if len(c.independent_coordinate_names) != 1 or not isinstance(f, (t.LinearFunction, t.Constant)):
+                raise self.error(
+                    f"{where}/coupled_coordinates_function",
+                    "supported: a LinearFunction of one independent coordinate (a spline is not yet)",
+                )
+            names = (c.dependent_coordinate_name, c.independent_coordinate_names[0])
+            for name in names:
+                if name in self.locked:
+                    raise self.error(where, f"expected free coordinates, got the locked {name}")
+            slope, intercept = (f.slope, f.intercept) if isinstance(f, t.LinearFunction) else (0.0, f.value)
+            out.append(
+                Coupler(
+                    dependent=names[0], independent=names[1], slope=scale * slope, intercept=scale * intercept
+                )
+            )
+        return out
 
     def limit_forces(self) -> list[LimitForce]:
         """The CoordinateLimitForces of free coordinates, in SI: OpenSim takes degrees for a

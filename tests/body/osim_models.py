@@ -521,6 +521,42 @@ def wrapped_arm_model() -> osim.Model:
     return m
 
 
+def coupled_model() -> osim.Model:
+    """pin_arm with a finger on the lower body, its PinJoint's angle `f` coupled to the elbow's by a
+    line (a scaled LinearFunction), and a muscle over the elbow and the finger."""
+    m = pin_arm("coupled")
+    for joint, lo, hi in (("shoulder", -1.0, 1.0), ("elbow", -0.3, 2.3)):
+        c = m.getJointSet().get(joint).upd_coordinates(0)
+        c.setRangeMin(lo)
+        c.setRangeMax(hi)
+    lower = m.getBodySet().get("lower")
+    finger = body("finger", 0.3, (0.0, -0.04, 0.0), (0.001, 0.0005, 0.001, 0.0, 0.0, 0.0))
+    m.addBody(finger)
+    m.addJoint(
+        osim.PinJoint("knuckle", lower, v3(0, -0.15, 0), v3(0, 0, 0.2), finger, v3(0, 0.0, 0), v3(0, 0, 0))
+    )
+    m.getJointSet().get("knuckle").upd_coordinates(0).setName("f")
+    c = osim.CoordinateCouplerConstraint()
+    c.setName("finger_follows_elbow")
+    names = osim.ArrayStr()
+    names.append("r")
+    c.setIndependentCoordinateNames(names)
+    c.setDependentCoordinateName("f")
+    c.setFunction(osim.LinearFunction(0.6, 0.1))
+    osim.PropertyHelper.setValueDouble(0.8, c.updPropertyByName("scale_factor"))
+    m.addConstraint(c)
+    return with_muscles(
+        m,
+        {
+            "digit_flexor": [
+                ("/bodyset/upper", (0.03, -0.2, 0.0)),
+                ("/bodyset/lower", (0.025, 0.05, 0.0)),
+                ("/bodyset/finger", (0.01, -0.06, 0.0)),
+            ]
+        },
+    )
+
+
 def moving_points_model() -> osim.Model:
     """Moving points: one whose next point is on its own bone (OpenSim then takes no pull along its
     coordinate from that segment), one on a turned offset frame, curves of each kind (a SimmSpline,

@@ -16,7 +16,7 @@ osim = pytest.importorskip("opensim")
 from body import load_model  # noqa: E402
 from body.geometry import path_geometry  # noqa: E402
 from tests.body import osim_models as om  # noqa: E402
-from tests.body.osim_oracle import Oracle  # noqa: E402
+from tests.body.osim_oracle import Oracle, forward  # noqa: E402
 
 KINDS = ("WeldJoint", "PinJoint", "SliderJoint", "UniversalJoint", "GimbalJoint", "PlanarJoint")
 #: Joints whose rotations' speeds are angular velocity (moment arms: torques in the parent frame)
@@ -198,7 +198,10 @@ def polynomial_point(m):
             lambda: polynomial_point(om.path_points_model()),
             "MovingPathPoint[moving]/x_location: supported functions",
         ),
-        (om.custom_joint_model, "CoordinateCouplerConstraint[patella_coupler]: coupled coordinates"),
+        (
+            om.custom_joint_model,
+            "CustomJoint[knee]/SpatialTransform/translation1/function: supported: a Linear",
+        ),
         (
             lambda: om.joint_model("BallJoint"),
             "Coordinate[elbow_q1]/locked: a locked rotation of a BallJoint",
@@ -294,3 +297,52 @@ def test_coordinate_limit_forces_are_opensims(tmp_path):
             c = next(k for k in model.coordinates if k.name == name)
             want = f.calcLimitForce(state)
             assert abs(tau[model.dof_index(c)] * c.scale - want) <= 1e-9 * max(1.0, abs(want)), (name, want)
+
+
+def test_coupled_coordinates_agree_with_opensim(tmp_path):
+    """A finger's angle held on a line of the elbow's (a CoordinateCouplerConstraint, scaled): lengths
+    and moment arms about the free coordinates (the coupling counted) at 100 poses are OpenSim's to
+    1e-10 m; a pose may not set the coupled coordinate."""
+    path = om.save(om.coupled_model(), tmp_path / "coupled.osim")
+    oracle = Oracle(path)
+    poses = oracle.random_poses(100, seed=17)
+    want = oracle.evaluate(poses)["poses"]
+    model = load_model(path)
+    got = path_geometry(model, poses)["poses"]
+    for w, g in zip(want, got):
+        assert set(g["moment_arms"]["digit_flexor"]) == {"q", "r"}
+        assert abs(g["lengths"]["digit_flexor"] - w["lengths"]["digit_flexor"]) < 1e-10
+        for c, r in w["moment_arms"]["digit_flexor"].items():
+            assert abs(g["moment_arms"]["digit_flexor"][c] - r) < 1e-10, c
+    with pytest.raises(ValueError, match="f is coupled to r"):
+        model.positions({"f": 0.2})
+
+
+def test_coupled_pendulum_moves_as_opensims(tmp_path):
+    """Under gravity alone, the arm with its coupled finger swings as OpenSim's forward simulation
+    (accuracy 1e-9) to 0.25 degrees over 1 s at a 3 ms step and 0.08 at 1 ms, the finger held on
+    its line to 1e-12 at every step."""
+    import numpy as np
+
+    from body.dart_body import DartBody
+
+    m = om.coupled_model()
+    m.updForceSet().remove(0)  # no muscle: gravity and the coupler
+    path = om.save(m, tmp_path / "pendulum.osim")
+    pose = {"q": 0.3, "r": 0.5}
+    times, want = forward(path, dict(pose, f=0.8 * (0.6 * 0.5 + 0.1)), {}, 0.0, 1.0)
+    model = load_model(path)
+    for h, tol in ((0.003, 0.25), (0.001, 0.08)):
+        body = DartBody(model)
+        body.set_positions(model.positions(pose))
+        q = [body.positions().copy()]
+        for _ in range(int(round(1.0 / h))):
+            body.step(np.zeros(0), h)
+            q.append(body.positions().copy())
+        q, t = np.array(q), np.arange(len(q)) * h
+        assert max(abs(body.couplers.violation(x)).max() for x in q) < 1e-12
+        for c in model.coordinates:
+            err = np.degrees(
+                np.abs(q[:, model.dof_index(c)] / c.scale - np.interp(t, times, want[c.name])).max()
+            )
+            assert err < tol, (h, c.name, err)
