@@ -4,17 +4,17 @@ factor of the shipped upper limb against its hand-written twin.
 * import: `body.load_model` (read the XML, translate) and building the DART body, of a model made
   here with the `opensim` API: the shipped upper limb with its muscles copied until there are
   `--muscles` of them (each copy's points shifted a little).
-* real time: the shipped upper limb (upper_limb.osim: a three-axis shoulder as a chain of three
-  DART joints and two massless bones, OpenSim's wraps and a conditional point) and its twin written
-  in the platform's own YAML (a ball shoulder, fixed points, the triceps over an inline cylinder):
-  the same DOF, bones that move, muscles, and the same Hill muscle FMUs, stepped in one process for
-  `--duration` s. The twin's paths are the platform's own, not OpenSim's: the figure compares the
-  cost of what the import builds.
+* real time: the shipped upper limb (upper_limb.osim: its three-axis shoulder a universal and a
+  revolute DART joint with a massless bone between) and its twin written in the platform's own
+  YAML: the same bones, paths, Hill muscle FMUs and elbow limit, a ball for the shoulder. Both are
+  stepped in one process for `--duration` s, back to back, `--repeat` times; also the body's step
+  alone, at a fixed tension.
 
     python bench/osim_body.py [--muscles 50] [--duration 3] [--repeat 5] [--json out.json]
 
 JSON: `import_s` (median), `import_all_s`, `build_s`, `muscles`, `rtf_osim`, `rtf_yaml` (medians),
-`rtf_ratio` (osim / yaml, the median of the runs' ratios, each pair run back to back), `repeat`,
+`rtf_ratio` (osim / yaml, the median of the runs' ratios, each pair run back to back),
+`body_step_us_osim`, `body_step_us_yaml`, `body_step_ratio` (yaml µs / osim µs), `repeat`,
 `duration_s`.
 """
 
@@ -33,7 +33,6 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from body import load_body, load_model  # noqa: E402
-from body.model import rpy_matrix  # noqa: E402
 from common.files import write_json  # noqa: E402
 from cosim.fmu_host import FmuHost  # noqa: E402
 from cosim.scenario import load_scenario, scenario_path  # noqa: E402
@@ -80,7 +79,9 @@ def timed_import(path: Path, repeat: int) -> tuple[list[float], float, int]:
 
 
 def yaml_twin(out: Path) -> Path:
-    """The upper limb as a platform YAML model: a ball shoulder, its bones, its muscles' points."""
+    """The upper limb as a platform YAML model: the same bones, paths (points, conditional point,
+    OpenSim's wrap), Hill properties and elbow limit, but a ball for the shoulder's three axes (and
+    so no limit on its elevation)."""
     import yaml
 
     m = load_model(OSIM)
@@ -90,26 +91,16 @@ def yaml_twin(out: Path) -> Path:
     humerus = next(b for b in bones if b["name"] == "humerus")
     humerus["parent"] = first["parent"]
     humerus["joint"] = {"type": "ball", "origin": first["joint"].get("origin", [0, 0, 0])}
-    for b in bones:
-        b.pop("collide", None)
-    muscles = []
-    for mu in data["muscles"]:
-        path = [{"bone": p["bone"], "at": p["at"]} for p in mu["path"]]
-        if mu.get("wraps"):
-            s = mu["wraps"][0]["surface"]
-            lo, hi = mu["wraps"][0].get("range", (1, len(path)))
-            axis = [float(x) for x in rpy_matrix(s.get("rpy", [0, 0, 0]))[:, 2]]
-            center = s.get("center", [0, 0, 0])
-            wrap = {
-                "bone": s["bone"],
-                "type": "cylinder",
-                "center": center,
-                "radius": s["radius"],
-                "axis": axis,
-            }
-            path.insert(lo, {"wrap": wrap})
-        muscles.append({"name": mu["name"], "path": path})
-    doc = {"name": "upper_limb_yaml", "gravity": data["gravity"], "bones": bones, "muscles": muscles}
+    elbow = next(c for c in data["coordinates"] if c["name"] == "elbow_flex")
+    coordinates = [elbow | {"bone": "forearm"}]
+    doc = {
+        "name": "upper_limb_yaml",
+        "gravity": data["gravity"],
+        "bones": bones,
+        "muscles": data["muscles"],
+        "coordinates": coordinates,
+        "limit_forces": [f for f in data.get("limit_forces", []) if f["coordinate"] == "elbow_flex"],
+    }
     out.write_text(yaml.safe_dump(doc, sort_keys=False))
     return out
 
@@ -133,6 +124,18 @@ def rtf(model: Path, duration: float) -> float:
     return duration / (time.perf_counter() - t0)
 
 
+def body_step_us(model: Path, steps: int) -> float:
+    """µs a body step takes alone, at 10 N in every muscle, from the ready pose."""
+    body = load_body(model)
+    body.reset()
+    tension = np.full(body.n_muscles, 10.0)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        body.step(tension, 0.003)
+        body.muscle_state()
+    return (time.perf_counter() - t0) / steps * 1e6
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--muscles", type=int, default=50, help="muscles of the imported model (default 50)")
@@ -144,12 +147,15 @@ def main() -> None:
         big = many_muscles(a.muscles, Path(tmp) / "many.osim")
         times, build_s, n = timed_import(big, a.repeat)
         twin = yaml_twin(Path(tmp) / "upper_limb.yaml")
-        ratios, rtf_o, rtf_y = [], [], []
+        ratios, rtf_o, rtf_y, body_o, body_y = [], [], [], [], []
+        steps = max(1, int(round(a.duration / 0.003)))
         for _ in range(a.repeat):
             o, y = rtf(OSIM, a.duration), rtf(twin, a.duration)
             rtf_o.append(o)
             rtf_y.append(y)
             ratios.append(o / y)
+            body_o.append(body_step_us(OSIM, steps))
+            body_y.append(body_step_us(twin, steps))
     out = {
         "muscles": n,
         "import_s": statistics.median(times),
@@ -158,12 +164,17 @@ def main() -> None:
         "rtf_osim": statistics.median(rtf_o),
         "rtf_yaml": statistics.median(rtf_y),
         "rtf_ratio": statistics.median(ratios),
+        "body_step_us_osim": statistics.median(body_o),
+        "body_step_us_yaml": statistics.median(body_y),
+        "body_step_ratio": statistics.median([y / o for o, y in zip(body_o, body_y)]),
         "repeat": a.repeat,
         "duration_s": a.duration,
     }
     print(f"import of {n} muscles: {out['import_s']:.3f} s (median of {a.repeat}); DART body {build_s:.3f} s")
     rtfs = f"upper_limb.osim x{out['rtf_osim']:.1f}, its YAML twin x{out['rtf_yaml']:.1f}"
     print(f"real time: {rtfs}, ratio {out['rtf_ratio']:.2f}")
+    bodies = f"{out['body_step_us_osim']:.1f} µs against {out['body_step_us_yaml']:.1f}"
+    print(f"a body step alone: {bodies} (speed ratio {out['body_step_ratio']:.2f})")
     if a.json:
         write_json(a.json, out)
 

@@ -14,7 +14,7 @@ body:
   task: {hands: [hand]}
   collide: [hand, forearm]
   target:
-    zone_center: [0.42, -0.05, 1.22]
+    zone_center: [0.45, -0.07, 1.18]
     zone_radius: 0.08
 muscles:
   chain:
@@ -31,7 +31,7 @@ drive:
 logging:
   rrd: false
 learning:
-  presentations: 300
+  presentations: 600
   workers: 1
   batch: 1
   seeds: random

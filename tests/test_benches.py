@@ -72,7 +72,7 @@ BENCHES = [
     (
         "osim_body.py",
         ["--muscles", "8", "--duration", "0.05", "--repeat", "1"],
-        ["muscles", "import_s", "build_s", "rtf_osim", "rtf_yaml", "rtf_ratio"],
+        ["muscles", "import_s", "build_s", "rtf_osim", "rtf_yaml", "rtf_ratio", "body_step_ratio"],
     ),
 ]
 NEEDS = {"osim_body.py": "opensim"}  # a bench's extra (skipped without it)
