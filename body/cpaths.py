@@ -131,6 +131,7 @@ def library() -> ctypes.CDLL:
             for fn, args in (
                 ("cp_fk", [vp] * 7),
                 ("cp_evaluate", [vp] * 6),
+                ("cp_evaluate_q", [vp] * 8),
                 ("cp_wrench", [vp] * 5),
                 ("cp_joint_forces", [vp] * 6),
                 ("cp_draw", [vp] * 3),
@@ -310,9 +311,11 @@ class Kernel:
         buf = self.buffer(R, p, v, w)
         return buf, self.views(buf)
 
-    def buffer(self, R, p, v, w) -> np.ndarray:
-        """The raw output buffer alone (evaluate without the views: a step reads it as it is)."""
-        self._no_conditions()
+    def buffer(self, R, p, v, w, q=None, qd=None) -> np.ndarray:
+        """The raw output buffer alone (evaluate without the views: a step reads it as it is); the
+        joint positions and velocities q, qd place conditional and moving points (needed if any)."""
+        if q is None:
+            self._no_conditions()
         R, p, v, w = _f64(R), _f64(p), _f64(v), _f64(w)
         if (
             R.shape != (self.B, 3, 3)
@@ -322,7 +325,15 @@ class Kernel:
         ):
             raise ValueError(f"expected R (B,3,3) and p, v, w (B,3) with B = {self.B}")
         buf = np.empty(max(self.size, 1))
-        self._eval(self.ref, _addr(R), _addr(p), _addr(v), _addr(w), _addr(buf))
+        if q is None:
+            self._eval(self.ref, _addr(R), _addr(p), _addr(v), _addr(w), _addr(buf))
+            return buf
+        q, qd = _f64(q), _f64(np.zeros_like(q) if qd is None else qd)
+        if len(q) != self.n_dofs or len(qd) != self.n_dofs:
+            raise ValueError(f"expected q and qd of {self.n_dofs} DOFs")
+        self.lib.cp_evaluate_q(
+            self.ref, _addr(q), _addr(qd), _addr(R), _addr(p), _addr(v), _addr(w), _addr(buf)
+        )
         return buf
 
     def buffer_at(self, kin: np.ndarray) -> np.ndarray:

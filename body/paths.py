@@ -272,10 +272,13 @@ class MusclePaths:
     def n_wraps(self) -> int:
         return len(self.w_radius)
 
-    def evaluate(self, R: np.ndarray, p: np.ndarray, v: np.ndarray, w: np.ndarray) -> PathState:
-        """Lengths and speeds from bone rotations R (B,3,3), origins p, origin velocities v, spins w."""
+    def evaluate(
+        self, R: np.ndarray, p: np.ndarray, v: np.ndarray, w: np.ndarray, q=None, qd=None
+    ) -> PathState:
+        """Lengths and speeds from bone rotations R (B,3,3), origins p, origin velocities v, spins w
+        (and the joint positions and velocities q, qd, for conditional and moving points)."""
         if self.kernel is not None:
-            return self.from_buffer(self.kernel.buffer(R, p, v, w))
+            return self.from_buffer(self.kernel.buffer(R, p, v, w, q, qd))
         b = self.bone
         x = np.empty((len(b), 3))
         x[self.fixed] = np.einsum("pij,pj->pi", R[b[self.fixed]], self.local) + p[b[self.fixed]]

@@ -313,7 +313,7 @@ def _pretension_overrides(sc: Scenario, model, wiring, path: Path) -> Scenario:
     from body.paths import MusclePaths
 
     paths = MusclePaths(model)
-    L0 = dict(zip(paths.names, paths.evaluate(*rest_kinematics(model)).length))
+    L0 = dict(zip(paths.names, paths.evaluate(*rest_kinematics(model), q=model.positions({})).length))
     cable = [e for e, m in wiring.elements.items() if "L_rest" in wiring.variables[m]]
     if len(cable) != 1:
         raise InputError(

@@ -423,6 +423,12 @@ EXPORT void cp_evaluate(const Plan *P, const double *R, const double *p, const d
     evaluate(P, NULL, NULL, R, p, v, w, buf);
 }
 
+/* cp_evaluate at joint positions q and velocities qd, for the conditional and moving points. */
+EXPORT void cp_evaluate_q(const Plan *P, const double *q, const double *qd, const double *R, const double *p,
+                          const double *v, const double *w, double *buf) {
+    evaluate(P, q, qd, R, p, v, w, buf);
+}
+
 /* q, qd: the joint positions and velocities (NULL: no conditional or moving points to place). */
 static void evaluate(const Plan *P, const double *q, const double *qd, const double *R, const double *p,
                      const double *v, const double *w, double *buf) {

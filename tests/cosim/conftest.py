@@ -17,7 +17,11 @@ def write_variant(folder: Path, base: str = "single_muscle", name: str = "varian
     """A shipped scenario rewritten into `folder` with absolute model paths; `a__b=v` sets a.b
     (None drops it)."""
     data = yaml.safe_load((SCENARIOS / f"{base}.yaml").read_text())
-    data["body"]["model"] = str(ROOT / "body" / "models" / f"{data['body']['model']}.yaml")
+    models = ROOT / "body" / "models"
+    name = data["body"]["model"]
+    data["body"]["model"] = str(
+        next(p for p in (models / f"{name}.yaml", models / f"{name}.osim") if p.is_file())
+    )
     if data.get("learning", {}).get("seeds"):
         data["learning"]["seeds"] = str(ROOT / "body" / "models" / data["learning"]["seeds"])
     for dotted, value in changes.items():

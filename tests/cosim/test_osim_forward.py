@@ -87,3 +87,24 @@ def test_joint_angles_agree_with_opensim_and_converge(opensim):
     assert all(e < 2.0 for e in fine.values()), fine
     ratio = max(coarse.values()) / max(fine.values())
     assert 2.0 < ratio < 4.5, (coarse, fine)
+
+
+def test_the_robot_chain_drives_an_imported_model(tmp_path, scenario_file):
+    """The motor, gearbox and cable chain on the imported upper limb, a cable pretensioned from the
+    model's rest lengths (its conditional point placed at the ready pose): the run completes and
+    the pretensioned biceps starts at its pretension."""
+    from cosim.master import run
+
+    path = scenario_file(
+        "upper_limb_hill",
+        muscles={
+            "parameters": {"gearbox": {"N": 53, "eta": 0.6}, "cable": {"k": 5000, "c": 20}},
+            "rest_length": "auto",
+        },
+        body__pretension_N={"biceps_long": 5.0},
+        drive={"supply_V": 12, "waveforms": {"biceps_long": {"t": [0.0, 0.3], "V": [0.0, 6.0]}}},
+        duration=0.3,
+        logging={"rrd": False},
+    )
+    s = run(load_scenario(path), tmp_path, progress=False)
+    assert s["status"] == "completed" and s["muscle_peak_tension_N"]["biceps_long"] >= 5.0
