@@ -16,7 +16,9 @@ TINY = 1e-7  # OpenSim's TINY_NUMBER: the least interval between knots
 
 
 def table(curve: Curve) -> tuple[np.ndarray, np.ndarray, float, float]:
-    """(knots (n), coefficients (n-1, 4), slope before, slope after)."""
+    """(knots (n), coefficients (n-1, 4), slope before, slope after); not of a composite."""
+    if curve.type == "composite":
+        raise ValueError("a composite curve has no table of cubic pieces")
     if curve.type == "constant":
         return np.array([0.0, 1.0]), np.array([[curve.value, 0.0, 0.0, 0.0]]), 0.0, 0.0
     if curve.type == "linear":
@@ -76,6 +78,10 @@ def simm_spline(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, n
 
 def evaluate(curve: Curve, x: float) -> tuple[float, float]:
     """The curve's value and slope at x (the reference the path kernel's C is checked against)."""
+    if curve.type == "composite":
+        y, dy = evaluate(curve.inner, x)
+        z, dz = evaluate(curve.outer, y)
+        return z, dz * dy
     knots, coefs, before, after = table(curve)
     if x < knots[0]:
         return float(coefs[0, 0] + (x - knots[0]) * before), float(before)

@@ -43,8 +43,9 @@ def path_geometry(model: BodyModel, poses: list[dict[str, float]]) -> dict:
             arms[m] = tau[index] * scale
             for cols, dofs, W, F in spins:  # the three rates' forces -> the torque, in the parent frame
                 arms[m, cols] = F.T @ np.linalg.solve(W.T, tau[dofs])
-            for c in model.couplers:  # a coupled coordinate moves with its independent one
-                arms[m, column[c.independent]] += c.slope * arms[m, column[c.dependent]]
+            for c in reversed(model.couplers):  # a coupled coordinate moves with its independent one
+                slope = c.at(q[index[column[c.independent]]] / scale[column[c.independent]])[1]
+                arms[m, column[c.independent]] += slope * arms[m, column[c.dependent]]
         out.append(
             {
                 "lengths": {n: float(v) for n, v in zip(names, lengths)},

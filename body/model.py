@@ -201,17 +201,21 @@ class Condition(Strict):
 class Curve(Strict):
     """A function of one coordinate, as OpenSim's: `constant` (value), `linear` (slope, intercept),
     `piecewise_linear` or `spline` (OpenSim's SimmSpline, a cubic through the knots x, y); beyond
-    the knots each goes on straight with its end slope."""
+    the knots each goes on straight with its end slope. `composite`: `outer` of `inner`."""
 
-    type: Literal["constant", "linear", "piecewise_linear", "spline"]
+    type: Literal["constant", "linear", "piecewise_linear", "spline", "composite"]
     value: Finite = 0.0
     slope: Finite = 0.0
     intercept: Finite = 0.0
     x: list[Finite] = Field(default_factory=list)
     y: list[Finite] = Field(default_factory=list)
+    outer: Curve | None = None
+    inner: Curve | None = None
 
     @model_validator(mode="after")
     def _knots(self):
+        if self.type == "composite" and (self.outer is None or self.inner is None):
+            raise ValueError("a composite needs 'outer' and 'inner'")
         if self.type in ("piecewise_linear", "spline"):
             if len(self.x) < 2 or len(self.x) != len(self.y):
                 raise ValueError("expected at least two knots, as many x as y")
@@ -405,13 +409,19 @@ class LimitForce(Strict):
 
 
 class Coupler(Strict):
-    """One coordinate held at a line of another, `dependent = slope * independent + intercept` (OpenSim's
-    CoordinateCouplerConstraint of a linear function): a constraint on the skeleton's motion."""
+    """One coordinate held at a curve of another, `dependent = function(independent)` (OpenSim's
+    CoordinateCouplerConstraint, or a CustomJoint's axis driven by a function of a coordinate): a
+    constraint on the skeleton's motion."""
 
     dependent: str = Field(min_length=1)
     independent: str = Field(min_length=1)
-    slope: Finite
-    intercept: Finite = 0.0
+    function: Curve
+
+    def at(self, x: float) -> tuple[float, float]:
+        """The dependent coordinate's value and its derivative when the independent one is x."""
+        from body.curves import evaluate
+
+        return evaluate(self.function, x)
 
 
 class BodyModel(Strict):
@@ -599,7 +609,7 @@ class BodyModel(Strict):
         pose = dict(pose)
         for c in self.couplers:
             indep = pose.get(c.independent, coords[c.independent].default)
-            pose[c.dependent] = c.slope * indep + c.intercept
+            pose[c.dependent] = c.at(indep)[0]
         q = [
             float(v)
             for b in self.bones

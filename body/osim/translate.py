@@ -124,6 +124,9 @@ class _Translation:
         self.coordinates: list[Coordinate] = []
         self.locked: dict[str, float] = {}
         self.joint_origin: dict[str, list[np.ndarray]] = {}  # body -> its children's joints, in its bone
+        self.axis_couplers: list[Coupler] = []  # the axes a function of a coordinate drives
+        self.virtual: set[str] = set()  # coordinates of no DOF: their couplers' composites drive axes
+        self.hidden: dict[str, tuple[str, str]] = {}  # their coordinates: name -> (kind, joint)
 
     def error(self, element: str, expected: str) -> InputError:
         return InputError(self.m.file, element, expected)
@@ -160,9 +163,7 @@ class _Translation:
         coords = {c.name: c for c in self.coordinates}
         for c in couplers:
             dep = coords[c.dependent]
-            coords[c.dependent] = dep.model_copy(
-                update={"default": c.slope * coords[c.independent].default + c.intercept}
-            )
+            coords[c.dependent] = dep.model_copy(update={"default": c.at(coords[c.independent].default)[0]})
         by_bone = {b.name: i for i, b in enumerate(bones)}
         for c in couplers:
             dep = coords[c.dependent]
@@ -251,7 +252,13 @@ class _Translation:
 
     def axes(self, j: t.Joint) -> list[tuple[str, tuple, str | None, float, float]]:
         """(rotation|translation, axis, coordinate or None, slope, intercept) in OpenSim's order of
-        composition: translations (in the parent frame), then rotations (one after the other)."""
+        composition: translations (in the parent frame), then rotations (one after the other).
+
+        A coordinate's own DOF is the first axis it drives by a line. Any other axis a coordinate
+        drives (by a spline, say, or by a second line) gets a coordinate of its own, `<joint>_<axis>`,
+        held on that function of the driving coordinate by a coupler (`self.axis_couplers`)."""
+        from body.curves import evaluate
+
         where = f"JointSet/{j.type}[{j.name}]"
         if j.type != "CustomJoint":
             std = [
@@ -259,46 +266,69 @@ class _Translation:
                 for (kind, axis), c in zip(STANDARD_AXES[j.type], j.coordinates)
             ]
             return [a for a in std if a[0] == "translation"] + [a for a in std if a[0] == "rotation"]
-        out, used = [], {}
+        own = {}  # coordinate -> the axis that is its DOF
+        for a in j.spatial_transform:
+            f = self.linear(a.function)
+            if a.coordinates and isinstance(f, t.LinearFunction) and f.slope != 0.0:
+                own.setdefault(a.coordinates[0], a.name)
+        out = []
         for a in j.spatial_transform:
             here = f"{where}/SpatialTransform/{a.name}"
             kind = "rotation" if a.name.startswith("rotation") else "translation"
-            f = a.function
-            if isinstance(f, t.MultiplierFunction) and isinstance(f.function, (t.Constant, t.LinearFunction)):
-                inner = f.function
-                f = (
-                    t.Constant(f.scale * inner.value)
-                    if isinstance(inner, t.Constant)
-                    else t.LinearFunction((f.scale * inner.slope, f.scale * inner.intercept))
-                )
-            if isinstance(f, t.Constant) or not a.coordinates:
-                value = f.value if isinstance(f, t.Constant) else 0.0
-                if not isinstance(f, t.Constant) and not isinstance(f, t.LinearFunction):
-                    raise self.error(f"{here}/function", "expected a LinearFunction or a Constant")
-                out.append((kind, a.axis, None, 0.0, value))
-                continue
-            if not isinstance(f, t.LinearFunction):
-                raise self.error(
-                    f"{here}/function",
-                    f"supported: a LinearFunction or a Constant of one coordinate, got {type(f).__name__}",
-                )
-            if len(a.coordinates) != 1:
+            if len(a.coordinates) > 1:
                 raise self.error(f"{here}/coordinates", f"expected one coordinate, got {len(a.coordinates)}")
+            if not a.coordinates:  # OpenSim takes the function at 0
+                out.append((kind, a.axis, None, 0.0, self.curve(a.function, f"{here}/function", False).value))
+                continue
             c = a.coordinates[0]
-            if c in used:
-                raise self.error(
-                    f"{here}/coordinates", f"coordinate {c} drives {used[c]} already: one axis per coordinate"
-                )
-            used[c] = a.name
-            out.append((kind, a.axis, c, f.slope, f.intercept))
+            if own.get(c) == a.name:
+                f = self.linear(a.function)
+                out.append((kind, a.axis, c, f.slope, f.intercept))
+                continue
+            function = self.curve(a.function, f"{here}/function", True)
+            driver = next((k for k in j.coordinates if k.name == c), None)
+            if driver is not None and driver.locked:  # a constant: the function at the locked value
+                out.append((kind, a.axis, None, 0.0, evaluate(function, driver.default_value)[0]))
+                continue
+            if c not in own:  # a coordinate of no DOF of its own: the one a coupler makes it
+                held = self.constraint_of(c)
+                if held is None:
+                    raise self.error(
+                        f"{here}/function",
+                        f"expected a line of {c} on one of the joint's axes, or a coupler of it",
+                    )
+                self.virtual.add(c)
+                c, function = held[0], Curve(type="composite", outer=function, inner=held[1])
+            hidden = f"{j.name}_{a.name}"
+            self.axis_couplers.append(Coupler(dependent=hidden, independent=c, function=function))
+            self.hidden[hidden] = (kind, j.name)
+            out.append((kind, a.axis, hidden, 1.0, 0.0))
         return [a for a in out if a[0] == "translation"] + [a for a in out if a[0] == "rotation"]
+
+    @staticmethod
+    def linear(f):
+        """A function as a LinearFunction or a Constant where it is one (a MultiplierFunction of
+        one included), else as it is."""
+        scale = 1.0
+        while isinstance(f, t.MultiplierFunction):
+            scale, f = scale * f.scale, f.function
+        if isinstance(f, t.LinearFunction):
+            return t.LinearFunction((scale * f.slope, scale * f.intercept))
+        if isinstance(f, t.Constant):
+            return t.Constant(scale * f.value)
+        return f
 
     def add_joint(self, j: t.Joint) -> None:
         parent_bone, X_ = self.in_bone(j.parent_frame)
+        axes = self.axes(j)
         coords = {c.name: c for c in j.coordinates}
+        for name, (kind, joint) in self.hidden.items():
+            if joint == j.name:
+                motion = "rotational" if kind == "rotation" else "translational"
+                coords[name] = t.Coordinate(name=name, joint=joint, motion_type=motion)
         where = f"JointSet/{j.type}[{j.name}]"
         chain = []  # (kind, unit axis, free coordinate or None, slope, value: the intercept or the constant)
-        for kind, axis, cname, slope, intercept in self.axes(j):
+        for kind, axis, cname, slope, intercept in axes:
             axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
             c = coords.get(cname)
             if c is not None and slope == 0.0:
@@ -337,7 +367,7 @@ class _Translation:
                         scale=scale,
                         motion=motion,
                         default=c.default_value,
-                        range=c.range,
+                        range=None if c.name in self.hidden else c.range,
                         clamped=c.clamped,
                         speed=speed,
                     )
@@ -436,31 +466,38 @@ class _Translation:
         return b.model_copy(update={"shape": shape})
 
     def couplers(self) -> list[Coupler]:
-        """The enforced CoordinateCouplerConstraints: a line (scaled) of one free coordinate."""
+        """The enforced CoordinateCouplerConstraints (a curve, scaled, of one free coordinate), then
+        the couplers of the joints' axes that a function drives (`axes`)."""
         out = []
         for c in self.m.constraints:
-            if not c.enforced:
+            if not c.enforced or c.dependent_coordinate_name in self.virtual:
                 continue
             where = f"ConstraintSet/CoordinateCouplerConstraint[{c.name}]"
-            f, scale = c.coupled_coordinates_function, c.scale_factor
-            while isinstance(f, t.MultiplierFunction):
-                scale, f = scale * f.scale, f.function
-            if len(c.independent_coordinate_names) != 1 or not isinstance(f, (t.LinearFunction, t.Constant)):
+            if len(c.independent_coordinate_names) != 1:
                 raise self.error(
-                    f"{where}/coupled_coordinates_function",
-                    "supported: a LinearFunction of one independent coordinate (a spline is not yet)",
+                    f"{where}/independent_coordinate_names", "expected one independent coordinate"
                 )
             names = (c.dependent_coordinate_name, c.independent_coordinate_names[0])
             for name in names:
                 if name in self.locked:
                     raise self.error(where, f"expected free coordinates, got the locked {name}")
-            slope, intercept = (f.slope, f.intercept) if isinstance(f, t.LinearFunction) else (0.0, f.value)
-            out.append(
-                Coupler(
-                    dependent=names[0], independent=names[1], slope=scale * slope, intercept=scale * intercept
-                )
-            )
-        return out
+            f = t.MultiplierFunction(c.coupled_coordinates_function, c.scale_factor)
+            function = self.curve(f, f"{where}/coupled_coordinates_function", True)
+            out.append(Coupler(dependent=names[0], independent=names[1], function=function))
+        return out + self.axis_couplers
+
+    def constraint_of(self, name: str) -> tuple[str, Curve] | None:
+        """The independent coordinate and the curve of the enforced coupler that holds `name`."""
+        for c in self.m.constraints:
+            if (
+                c.enforced
+                and c.dependent_coordinate_name == name
+                and len(c.independent_coordinate_names) == 1
+            ):
+                where = f"ConstraintSet/CoordinateCouplerConstraint[{c.name}]/coupled_coordinates_function"
+                f = t.MultiplierFunction(c.coupled_coordinates_function, c.scale_factor)
+                return c.independent_coordinate_names[0], self.curve(f, where, True)
+        return None
 
     def limit_forces(self) -> list[LimitForce]:
         """The CoordinateLimitForces of free coordinates, in SI: OpenSim takes degrees for a

@@ -557,6 +557,77 @@ def coupled_model() -> osim.Model:
     )
 
 
+def spline_knee_model() -> osim.Model:
+    """A knee as gait models have it: its rotation a line of knee_angle, a second rotation and two
+    translations splines of it (one a MultiplierFunction); a patella whose every axis is a spline of
+    `beta`, and beta held on a spline of knee_angle by a CoordinateCouplerConstraint (so beta has no
+    DOF of its own); muscles over the knee and onto the patella."""
+    m = base_model("spline_knee", ("thigh", "shank", "patella"))
+    thigh, shank, patella = (m.getBodySet().get(n) for n in ("thigh", "shank", "patella"))
+    m.addJoint(osim.PinJoint("hip", m.getGround(), v3(0, 1, 0), v3(0, 0, 0), thigh, v3(0, 0, 0), v3(0, 0, 0)))
+    m.getJointSet().get("hip").upd_coordinates(0).setName("hip_flexion")
+    knee = osim.SpatialTransform()
+    _axis(knee, 0, ("knee_angle",), (0, 0, 1), osim.LinearFunction(1.0, 0.0))
+    _axis(knee, 1, ("knee_angle",), (1, 0, 0), spline((-2.0, -1.0, 0.0, 0.3), (0.05, 0.03, 0.0, -0.01)))
+    _axis(knee, 2, (), (0, 1, 0), osim.Constant(0.0))
+    _axis(
+        knee,
+        3,
+        ("knee_angle",),
+        (1, 0, 0),
+        spline((-2.0, -1.0, -0.5, 0.0, 0.3), (-0.004, 0.001, 0.002, 0.003, 0.0025)),
+    )
+    inner = spline((-2.0, -1.0, 0.0, 0.3), (-0.41, -0.395, -0.39, -0.392))
+    inner.thisown = False  # the MultiplierFunction owns it
+    _axis(knee, 4, ("knee_angle",), (0, 1, 0), osim.MultiplierFunction(inner, 0.98))
+    _axis(knee, 5, (), (0, 0, 1), osim.Constant(0.0))
+    m.addJoint(
+        osim.CustomJoint("knee", thigh, v3(0, -0.02, 0), v3(0, 0, 0), shank, v3(0, 0, 0), v3(0, 0, 0), knee)
+    )
+    pat = osim.SpatialTransform()
+    _axis(pat, 0, ("beta",), (0, 0, 1), spline((-2.0, -1.0, 0.0, 0.3), (-1.2, -0.7, 0.0, 0.15)))
+    _axis(pat, 1, (), (0, 1, 0), osim.Constant(0.0))
+    _axis(pat, 2, (), (1, 0, 0), osim.Constant(0.0))
+    _axis(pat, 3, ("beta",), (1, 0, 0), spline((-2.0, -1.0, 0.0, 0.3), (0.02, 0.035, 0.05, 0.052)))
+    _axis(pat, 4, ("beta",), (0, 1, 0), spline((-2.0, -1.0, 0.0, 0.3), (-0.43, -0.41, -0.4, -0.398)))
+    _axis(pat, 5, (), (0, 0, 1), osim.Constant(0.0))
+    m.addJoint(
+        osim.CustomJoint(
+            "patellofemoral", thigh, v3(0, 0, 0), v3(0, 0, 0), patella, v3(0, 0, 0), v3(0, 0, 0), pat
+        )
+    )
+    for joint, name, lo, hi, default in (
+        ("hip", "hip_flexion", -0.5, 1.5, 0.2),
+        ("knee", "knee_angle", -2.0, 0.3, -0.4),
+    ):
+        c = m.getJointSet().get(joint).upd_coordinates(0)
+        c.setRangeMin(lo)
+        c.setRangeMax(hi)
+        c.setDefaultValue(default)
+    beta = m.getJointSet().get("patellofemoral").upd_coordinates(0)
+    beta.setRangeMin(-2.0)
+    beta.setRangeMax(0.3)
+    c = osim.CoordinateCouplerConstraint()
+    c.setName("patella_follows_knee")
+    names = osim.ArrayStr()
+    names.append("knee_angle")
+    c.setIndependentCoordinateNames(names)
+    c.setDependentCoordinateName("beta")
+    c.setFunction(spline((-2.0, -1.0, 0.0, 0.3), (-2.0, -0.95, 0.0, 0.31)))
+    m.addConstraint(c)
+    return with_muscles(
+        m,
+        {
+            "vastus": [("/bodyset/thigh", (0.03, -0.2, 0.0)), ("/bodyset/patella", (0.01, 0.02, 0.0))],
+            "patellar_ligament": [
+                ("/bodyset/patella", (0.0, -0.03, 0.0)),
+                ("/bodyset/shank", (0.04, -0.45, 0.0)),
+            ],
+            "biceps_femoris": [("/ground", (-0.05, 1.0, 0.02)), ("/bodyset/shank", (-0.03, -0.47, 0.0))],
+        },
+    )
+
+
 def moving_points_model() -> osim.Model:
     """Moving points: one whose next point is on its own bone (OpenSim then takes no pull along its
     coordinate from that segment), one on a turned offset frame, curves of each kind (a SimmSpline,

@@ -119,7 +119,8 @@ def finite(result: dict) -> bool:
 def forward(
     path: Path | str, pose: dict[str, float], excitation: dict[str, float], activation: float, duration: float
 ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """OpenSim's forward simulation of the model file from `pose` at rest: each muscle at a constant
+    """OpenSim's forward simulation of the model file from `pose` at rest (coupled coordinates on their
+    constraints): each muscle at a constant
     excitation (0 where not given), every activation starting at `activation` and its fibre at
     equilibrium (equilibrateMuscles), integrated to `duration` with accuracy 1e-9. Returns the times
     and each coordinate's values at them."""
@@ -132,7 +133,19 @@ def forward(
         controller.prescribeControlForActuator(m.getName(), osim.Constant(excitation.get(m.getName(), 0.0)))
     model.addController(controller)
     state = model.initSystem()
-    for name, value in pose.items():
+    values = dict(pose)
+    constraints = model.getConstraintSet()
+    for i in range(constraints.getSize()):  # the coupled coordinates on their constraints, as set_pose
+        c = osim.CoordinateCouplerConstraint.safeDownCast(constraints.get(i))
+        if c is not None and c.get_isEnforced():
+            names = c.getIndependentCoordinateNames()
+            indep = [
+                values.get(names.get(k), model.getCoordinateSet().get(names.get(k)).getDefaultValue())
+                for k in range(names.getSize())
+            ]
+            scale = osim.PropertyHelper.getValueDouble(c.getPropertyByName("scale_factor"))
+            values[c.getDependentCoordinateName()] = scale * c.getFunction().calcValue(osim.Vector(indep))
+    for name, value in values.items():
         model.getCoordinateSet().get(name).setValue(state, float(value), False)
     for i in range(muscles.getSize()):
         muscles.get(i).setActivation(state, activation)

@@ -200,7 +200,7 @@ def polynomial_point(m):
         ),
         (
             om.custom_joint_model,
-            "CustomJoint[knee]/SpatialTransform/translation1/function: supported: a Linear",
+            "CustomJoint[knee]/SpatialTransform/translation3/function: supported functions",
         ),
         (
             lambda: om.joint_model("BallJoint"),
@@ -346,3 +346,49 @@ def test_coupled_pendulum_moves_as_opensims(tmp_path):
                 np.abs(q[:, model.dof_index(c)] / c.scale - np.interp(t, times, want[c.name])).max()
             )
             assert err < tol, (h, c.name, err)
+
+
+def test_a_spline_knee_and_a_coupled_patella_agree_with_opensim(tmp_path):
+    """The knee of gait models (spline_knee_model: a rotation and two translations splines of the
+    knee angle, a patella whose axes are splines of a coordinate a spline coupler holds): geometry at
+    100 poses is OpenSim's to 1e-10 m, and, without muscles, the leg swings under gravity as in
+    OpenSim's forward simulation, to 0.5 degrees over 1 s at 3 ms and 0.15 at 1 ms, every function
+    held to 1e-4 (m or rad)."""
+    import numpy as np
+
+    from body.dart_body import DartBody
+
+    path = om.save(om.spline_knee_model(), tmp_path / "knee.osim")
+    oracle = Oracle(path)
+    poses = oracle.random_poses(100, seed=19)
+    want = oracle.evaluate(poses)["poses"]
+    model = load_model(path)
+    got = path_geometry(model, poses)["poses"]
+    for w, g in zip(want, got):
+        for m, L in w["lengths"].items():
+            assert abs(g["lengths"][m] - L) < 1e-10, m
+            for c, r in w["moment_arms"][m].items():
+                assert abs(g["moment_arms"][m][c] - r) < 1e-10, (m, c)
+    assert {c.name for c in model.free_coordinates()} == {"hip_flexion", "knee_angle"}
+    m = om.spline_knee_model()
+    while m.getForceSet().getSize():
+        m.updForceSet().remove(0)
+    path = om.save(m, tmp_path / "leg.osim")
+    pose = {"hip_flexion": 0.6, "knee_angle": -0.8}
+    times, want = forward(path, pose, {}, 0.0, 1.0)
+    model = load_model(path)
+    for h, tol in ((0.003, 0.5), (0.001, 0.15)):
+        body = DartBody(model)
+        body.set_positions(model.positions(pose))
+        q = [body.positions().copy()]
+        for _ in range(int(round(1.0 / h))):
+            body.step(np.zeros(0), h)
+            q.append(body.positions().copy())
+        q, t = np.array(q), np.arange(len(q)) * h
+        assert max(abs(body.couplers.violation(x)).max() for x in q) < 1e-4
+        for name in pose:
+            c = next(k for k in model.coordinates if k.name == name)
+            err = np.degrees(
+                np.abs(q[:, model.dof_index(c)] / c.scale - np.interp(t, times, want[name])).max()
+            )
+            assert err < tol, (h, name, err)

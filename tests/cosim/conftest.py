@@ -17,10 +17,9 @@ def write_variant(folder: Path, base: str = "single_muscle", name: str = "varian
     """A shipped scenario rewritten into `folder` with absolute model paths; `a__b=v` sets a.b
     (None drops it)."""
     data = yaml.safe_load((SCENARIOS / f"{base}.yaml").read_text())
-    models = ROOT / "body" / "models"
-    name = data["body"]["model"]
+    models, model = ROOT / "body" / "models", data["body"]["model"]
     data["body"]["model"] = str(
-        next(p for p in (models / f"{name}.yaml", models / f"{name}.osim") if p.is_file())
+        next(p for p in (models / f"{model}.yaml", models / f"{model}.osim") if p.is_file())
     )
     if data.get("learning", {}).get("seeds"):
         data["learning"]["seeds"] = str(ROOT / "body" / "models" / data["learning"]["seeds"])
