@@ -1,4 +1,5 @@
-"""Curves (body.model.Curve) as tables of cubic pieces, evaluated as OpenSim evaluates its functions.
+"""Curves (body.model.Curve, read by its fields) as tables of cubic pieces, evaluated as OpenSim
+evaluates its functions.
 
 A table is knots x_0 < ... < x_(n-1) and, for each interval k, coefficients (y, b, c, d) of
 y + b t + c t^2 + d t^3 with t = x - x_k; before x_0 and after x_(n-1) the curve goes on straight
@@ -10,12 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from body.model import Curve
-
 TINY = 1e-7  # OpenSim's TINY_NUMBER: the least interval between knots
 
 
-def table(curve: Curve) -> tuple[np.ndarray, np.ndarray, float, float]:
+def table(curve) -> tuple[np.ndarray, np.ndarray, float, float]:
     """(knots (n), coefficients (n-1, 4), slope before, slope after); not of a composite."""
     if curve.type == "composite":
         raise ValueError("a composite curve has no table of cubic pieces")
@@ -76,7 +75,7 @@ def simm_spline(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, n
     return b, c, d
 
 
-def evaluate(curve: Curve, x: float) -> tuple[float, float]:
+def evaluate(curve, x: float) -> tuple[float, float]:
     """The curve's value and slope at x (the reference the path kernel's C is checked against)."""
     if curve.type == "composite":
         y, dy = evaluate(curve.inner, x)
