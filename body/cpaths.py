@@ -96,6 +96,7 @@ class _Plan(Structure):
                 "axis2",
             )
         ]
+        + [("w_off", c_void_p)]
         + [("n_move", c_int)]
         + [
             (k, c_void_p)
@@ -120,6 +121,8 @@ class _Plan(Structure):
                 "node_wrap",
             )
         ]
+        + [("n_iter", c_int), ("n_ipath", c_int)]
+        + [(k, c_void_p) for k in ("im_first", "im_npts", "im_wrap0", "im_nwraps", "im_muscle", "im_path0")]
     )
 
 
@@ -255,14 +258,16 @@ class Kernel:
             paths.n_draw,
             n_cond=len(paths.imported["c_node"]),
             n_move=len(paths.imported["mv_node"]),
+            n_iter=len(paths.imported["im_first"]),
+            n_ipath=self.n_ipath(paths),
             **ptr,
         )
         self.ref = ctypes.addressof(self.plan)
         self.size = self.lib.cp_buffer_size(self.ref)
         N, S, M, W = len(paths.bone), len(paths.seg_a), paths.n_muscles, paths.n_wraps
-        V = len(paths.imported["mv_node"])
+        V, I = len(paths.imported["mv_node"]), self.n_ipath(paths)  # noqa: E741
         offs = np.cumsum(
-            [0, 3 * N, 3 * N, 3 * S, M, M, W, 3 * W, 3 * W, 3 * W, 3 * W, W, W, W, W, W, N, 3 * V]
+            [0, 3 * N, 3 * N, 3 * S, M, M, W, 3 * W, 3 * W, 3 * W, 3 * W, W, W, W, W, W, N, 3 * V, I, 3 * I]
         )
         self._slices = [(int(a), int(b)) for a, b in zip(offs[:-1], offs[1:])]
         self._shapes = [
@@ -283,6 +288,8 @@ class Kernel:
             (W,),
             (N,),
             (V, 3),
+            (I,),
+            (I, 3),
         ]
         self.B = B
         self._fk, self._eval, self._wrench = self.lib.cp_fk, self.lib.cp_evaluate, self.lib.cp_wrench
@@ -346,6 +353,11 @@ class Kernel:
         a = _addr(kin)
         self._eval(self.ref, a, a + 72 * self.B, a + 96 * self.B, a + 120 * self.B, _addr(buf))
         return buf
+
+    @staticmethod
+    def n_ipath(paths) -> int:
+        """The buffer's room for the iterated muscles' paths: their points and tangent points."""
+        return int(sum(paths.imported["im_npts"]) + 2 * sum(paths.imported["im_nwraps"]))
 
     def hosts(self, buf: np.ndarray) -> np.ndarray:
         """Each node's host in a buffer: itself, or (an absent conditional point) the point it sits on."""

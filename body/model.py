@@ -301,6 +301,8 @@ class PathWrap(Strict):
     range: tuple[Annotated[int, Field(ge=1)], Annotated[int, Field(ge=1)]] | None = None
     #: how an ellipsoid's wrap finds its arc, as OpenSim's PathWrap `method`
     method: Literal["hybrid", "midpoint", "axial"] = "hybrid"
+    #: an inactive wrap never wraps, but counts as OpenSim counts it (one wrap or several, passes)
+    active: bool = True
 
 
 class Hill(Strict):
@@ -523,7 +525,6 @@ class BodyModel(Strict):
     def _check_wraps(self, i: int, m: Muscle, names: list[str]) -> None:
         if m.wraps and any(p.wrap is not None for p in m.path):
             raise ValueError(f"muscles[{i}]: expected inline wraps or 'wraps', not both")
-        covered: dict[int, int] = {}  # segment -> the wrap that may wrap it
         for k, w in enumerate(m.wraps):
             if w.surface.bone not in names:
                 raise ValueError(
@@ -533,13 +534,6 @@ class BodyModel(Strict):
             if not lo <= hi <= len(m.path):
                 n = len(m.path)
                 raise ValueError(f"muscles[{i}].wraps[{k}].range: expected 1 <= start <= end <= {n}")
-            for seg in range(lo - 1, hi - 1):
-                if seg in covered:
-                    raise ValueError(
-                        f"muscles[{i}].wraps[{k}].range: the segment from point {seg + 1} to {seg + 2} is in "
-                        f"wraps[{covered[seg]}]'s range too: one wrap per segment is supported"
-                    )
-                covered[seg] = k
 
     def _check_coordinates(self, names: list[str]) -> None:
         seen, held = set(), set()

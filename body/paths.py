@@ -55,21 +55,31 @@ QUADRANTS = {"all": (0, 0), "+x": (0, 1), "-x": (0, -1), "+y": (1, 1), "-y": (1,
 QUADRANTS |= {"+z": (2, 1), "-z": (2, -1)}
 
 
-def _entries(m):
-    """A muscle's path entries, each OpenSim path wrap's candidate (entry, wrap, segment's points)
-    before the second point of each segment of its range."""
+def shares_segments(m) -> bool:
+    """Whether two of a muscle's OpenSim path wraps may wrap one segment (then it is iterated)."""
+    spans = [w.range or (1, len(m.path)) for w in m.wraps if w.active]
+    return any(max(a[0], b[0]) < min(a[1], b[1]) for k, a in enumerate(spans) for b in spans[k + 1 :])
+
+
+def _wrap_entry(w):
+    """A path wrap as a layout entry: its tangent nodes on its surface's bone."""
     from body.model import PathPoint, Wrap, rpy_matrix
 
+    s = w.surface
+    cylinder = s.type == "cylinder"
+    axis = tuple(rpy_matrix(s.rpy)[:, 2]) if cylinder else None
+    kind = "cylinder" if cylinder else "sphere"  # the node layout's; the kernel knows better
+    return PathPoint(wrap=Wrap(bone=s.bone, type=kind, center=s.center, radius=s.size(), axis=axis))
+
+
+def _entries(m):
+    """A muscle's path entries, each OpenSim path wrap's candidate (entry, wrap, segment's points)
+    before the second point of each segment of its range; an iterated muscle's points alone."""
     for k, p in enumerate(m.path):
-        for i, w in enumerate(m.wraps):
+        for i, w in enumerate(m.wraps if not shares_segments(m) else ()):
             lo, hi = w.range or (1, len(m.path))
-            if k and lo <= k <= hi - 1:
-                s = w.surface
-                cylinder = s.type == "cylinder"
-                axis = tuple(rpy_matrix(s.rpy)[:, 2]) if cylinder else None
-                kind = "cylinder" if cylinder else "sphere"  # the node layout's; the kernel knows better
-                wrap = Wrap(bone=s.bone, type=kind, center=s.center, radius=s.size(), axis=axis)
-                yield (PathPoint(wrap=wrap), i, k - 1, k)
+            if k and lo <= k <= hi - 1 and w.active:
+                yield (_wrap_entry(w), i, k - 1, k)
         yield p
 
 
@@ -82,6 +92,7 @@ class _Imported:
         self.points: list[list[int]] = []  # per muscle, its point nodes
         self.cond: list[tuple] = []
         self.moving: list[tuple] = []  # (node, muscle, Moving)
+        self.iter: list[tuple] = []  # (muscle, first node, points, first wrap, wraps): iterated
         self.cand: dict[int, tuple] = {}  # wrap index -> (muscle, PathWrap, its number, point a, point b)
         self.groups: dict[tuple[int, int], int] = {}
 
@@ -99,10 +110,13 @@ class _Imported:
         if p.moving is not None:
             self.moving.append((node, muscle, p.moving))
 
-    def candidate(self, t1: int, w: int, entry, i: int, a: int, b: int) -> None:
+    def candidate(self, t1: int, w: int, entry, i: int, a: int | None, b: int | None) -> None:
         m = len(self.points) - 1
-        group = self.groups.setdefault((m, i), len(self.groups))
-        self.cand[w] = (m, self.model.muscles[m].wraps[i], group, a, b)
+        group = -1 if a is None else self.groups.setdefault((m, i), len(self.groups))  # -1: iterated
+        self.cand[w] = (m, self.model.muscles[m].wraps[i], group, a or 0, b or 0)
+
+    def iterated(self, muscle: int, first: int, n_points: int, first_wrap: int) -> None:
+        self.iter.append((muscle, first, n_points, first_wrap, len(self.model.muscles[muscle].wraps)))
 
     def arrays(self, n_nodes: int, w_t1: list[int], starts: list[int]) -> dict[str, np.ndarray]:
         from body.model import rpy_matrix
@@ -117,6 +131,7 @@ class _Imported:
         ints = {k: np.zeros(n_wraps, dtype=np.int32) for k in ("w_osim", "w_pa", "w_pb", "w_first", "w_last")}
         ints |= {k: np.zeros(n_wraps, dtype=np.int32) for k in ("w_single", "w_qaxis", "w_qsign")}
         ints["w_group"] = np.full(n_wraps, -1, dtype=np.int32)
+        ints["w_off"] = np.zeros(n_wraps, dtype=np.int32)
         rot, length = np.tile(np.eye(3), (n_wraps, 1, 1)), np.zeros(n_wraps)
         dims, ints["w_method"] = np.ones((n_wraps, 3)), np.zeros(n_wraps, dtype=np.int32)
         for w, (m, pw, group, a, b) in self.cand.items():
@@ -126,9 +141,10 @@ class _Imported:
             ints["w_method"][w] = ("hybrid", "midpoint", "axial").index(pw.method)
             dims[w] = s.dimensions or (s.size(),) * 3
             ints["w_group"][w] = group
-            ints["w_pa"][w], ints["w_pb"][w] = nodes[a], nodes[b]
+            ints["w_pa"][w], ints["w_pb"][w] = (nodes[a], nodes[b]) if group >= 0 else (0, 0)
             ints["w_first"][w], ints["w_last"][w] = nodes[lo - 1], nodes[hi - 1]
-            ints["w_single"][w] = len(self.model.muscles[m].wraps) == 1
+            ints["w_single"][w] = len(self.model.muscles[m].wraps) == 1  # inactive ones count
+            ints["w_off"][w] = not pw.active
             ints["w_qaxis"][w], ints["w_qsign"][w] = QUADRANTS[s.quadrant]
             rot[w], length[w] = rpy_matrix(s.rpy), s.length or 0.0
         return dict(
@@ -144,7 +160,20 @@ class _Imported:
             w_length=length,
             w_dims=dims.reshape(-1),
             **self.moving_arrays(n_nodes, w_t1, starts),
+            **self.iterated_arrays(),
         )
+
+    def iterated_arrays(self) -> dict[str, np.ndarray]:
+        """The plan of the iterated muscles: per muscle its first node, points, first wrap, wraps,
+        index and the start of its path in the buffer."""
+        cols = list(zip(*self.iter)) if self.iter else [()] * 5
+        caps = [n + 2 * w for _, _, n, _, w in self.iter]
+        out = {
+            k: np.array(v, dtype=np.int32)
+            for k, v in zip(("im_muscle", "im_first", "im_npts", "im_wrap0", "im_nwraps"), cols)
+        }
+        out["im_path0"] = np.array(np.cumsum([0] + caps)[:-1], dtype=np.int32)
+        return out
 
     def moving_arrays(self, n_nodes: int, w_t1: list[int], starts: list[int]) -> dict[str, np.ndarray]:
         """The plan of the moving points and of their curves' cubic pieces (body.curves)."""
@@ -201,9 +230,14 @@ class MusclePaths:
         imp = _Imported(model)
         for m_i, m in enumerate(model.muscles):
             starts.append(len(node_bone))
-            for k, p in enumerate(_entries(m)):
-                if k:  # a straight segment from the previous node (a point, or a wrap's T2) to this
-                    # entry's first
+            iterated = shares_segments(m)
+            entries = list(_entries(m))
+            if iterated:  # its wraps' tangent nodes after its points, its segments the kernel's to find
+                imp.iterated(m_i, len(node_bone), len(m.path), len(w_node))
+                entries += [(_wrap_entry(w), i, None, None) for i, w in enumerate(m.wraps)]
+            for k, p in enumerate(entries):
+                if k and not iterated:  # a straight segment from the previous node (a point, or a
+                    # wrap's T2) to this entry's first
                     seg_a.append(len(node_bone) - 1)
                     seg_m.append(m_i)
                 if isinstance(p, tuple):  # a candidate of an OpenSim path wrap (imported models)
@@ -334,6 +368,8 @@ class MusclePaths:
             np.zeros(W),
             np.arange(len(s.x), dtype=float),
             np.zeros(3 * len(self.imported["mv_node"])),
+            np.full(int(sum(self.imported["im_npts"]) + 2 * sum(self.imported["im_nwraps"])), -1.0),
+            np.zeros(3 * int(sum(self.imported["im_npts"]) + 2 * sum(self.imported["im_nwraps"]))),
         ]
         return np.concatenate(
             [np.ravel(a) for a in parts] + [np.zeros(max(self.kernel.size, 1) - self.kernel.size)]

@@ -548,11 +548,9 @@ class _Translation:
             else:
                 path.append(PathPoint(bone=self.bone_name(bone), at=X_.point(p.location), when=when))
             kept.append(k + 1)
-        wraps, spans = [], []
+        wraps = []
         for w in mu.path.wraps:
             o, frame = self.wrap_object(w.wrap_object)
-            if not o.active:
-                continue
             rng = None
             if w.range[0] >= 1 or w.range[1] >= 1:  # below 1: the first (last) point, as OpenSim reads it
                 first, last = (
@@ -570,15 +568,7 @@ class _Translation:
             method = w.method.lower()
             if method not in ("hybrid", "midpoint", "axial"):
                 raise self.error(f"{where}/method", f"expected hybrid, midpoint or axial, got {w.method!r}")
-            lo, hi = rng or (1, len(path))
-            for other, (a, b) in spans:
-                if lo < b and a < hi:  # they share a segment
-                    raise self.error(
-                        f"{where}/range",
-                        f"PathWrap {other} may wrap a segment of its range: one PathWrap a segment (yet)",
-                    )
-            spans.append((w.name, (lo, hi)))
-            wraps.append(PathWrap(surface=self.surface(o, frame), range=rng, method=method))
+            wraps.append(PathWrap(surface=self.surface(o, frame), range=rng, method=method, active=o.active))
         hill = Hill(
             F_max=mu.max_isometric_force,
             l_opt=mu.optimal_fiber_length,
@@ -586,7 +576,15 @@ class _Translation:
             alpha_opt=mu.pennation_angle_at_optimal,
             v_max=mu.max_contraction_velocity,
         )
-        return Muscle(name=mu.name, path=path, wraps=wraps, hill=hill)
+        muscle = Muscle(name=mu.name, path=path, wraps=wraps, hill=hill)
+        from body.paths import shares_segments
+
+        if shares_segments(muscle) and any(p.moving is not None for p in path):
+            raise self.error(
+                f"ForceSet/{mu.type}[{mu.name}]/GeometryPath",
+                "moving points on a path whose wraps share segments are not supported yet",
+            )
+        return muscle
 
     def moving_point(self, mu: t.Muscle, p: t.MovingPathPoint, bone: str, X_: _Frame) -> PathPoint:
         """A MovingPathPoint: its three curves of its coordinate in the frame it is given in (the

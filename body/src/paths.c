@@ -51,6 +51,7 @@ typedef struct {
     const double *w_dims;  /* an ellipsoid's semi-axes (W,3) */
     const int *w_method;   /* an ellipsoid's method: 0 hybrid, 1 midpoint, 2 axial */
     const double *axis2;   /* a universal joint's second axis (B,3), after its first turn */
+    const int *w_off;      /* an inactive OpenSim wrap: it never wraps (but counts as OpenSim counts it) */
     /* moving points: node, DOF, joint position per coordinate unit, the clamp range, the curves of
      * x, y, z (3 each) and their frame in the bone (R 9, origin 3 each), the muscle's first and
      * last node; curves: first knot, knot count, knots, coefficients (4 a piece), end slopes; per
@@ -61,6 +62,10 @@ typedef struct {
     const int *cv_start, *cv_n;
     const double *cv_knots, *cv_coef, *cv_before, *cv_after;
     const int *node_wrap;
+    /* muscles whose PathWraps share segments (iterated as OpenSim does): first node, point count,
+     * first wrap, wrap count, muscle, the start of its path in the buffer's ipath */
+    int n_iter, n_ipath;
+    const int *im_first, *im_npts, *im_wrap0, *im_nwraps, *im_muscle, *im_path0;
 } Plan;
 
 static inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -175,7 +180,7 @@ EXPORT void cp_fk(const Plan *P, const double *q, const double *qd, double *R, d
 }
 
 /* output buffer offsets */
-typedef struct { double *x, *r, *u, *length, *speed, *active, *C, *e1, *e2, *n, *th1, *phi, *h1, *h2, *arc_len, *host, *dpdq; } Out;
+typedef struct { double *x, *r, *u, *length, *speed, *active, *C, *e1, *e2, *n, *th1, *phi, *h1, *h2, *arc_len, *host, *dpdq, *ipath, *xg; } Out;
 
 static Out layout(const Plan *P, double *buf) {
     int N = P->n_nodes, S = P->n_seg, M = P->n_muscles, W = P->n_wraps;
@@ -183,12 +188,12 @@ static Out layout(const Plan *P, double *buf) {
     o.x = buf; o.r = o.x + 3 * N; o.u = o.r + 3 * N; o.length = o.u + 3 * S; o.speed = o.length + M;
     o.active = o.speed + M; o.C = o.active + W; o.e1 = o.C + 3 * W; o.e2 = o.e1 + 3 * W; o.n = o.e2 + 3 * W;
     o.th1 = o.n + 3 * W; o.phi = o.th1 + W; o.h1 = o.phi + W; o.h2 = o.h1 + W; o.arc_len = o.h2 + W;
-    o.host = o.arc_len + W; o.dpdq = o.host + N;
+    o.host = o.arc_len + W; o.dpdq = o.host + N; o.ipath = o.dpdq + 3 * P->n_move; o.xg = o.ipath + P->n_ipath;
     return o;
 }
 
 EXPORT int cp_buffer_size(const Plan *P) {
-    return 7 * P->n_nodes + 3 * P->n_seg + 2 * P->n_muscles + 18 * P->n_wraps + 3 * P->n_move;
+    return 7 * P->n_nodes + 3 * P->n_seg + 2 * P->n_muscles + 18 * P->n_wraps + 3 * P->n_move + 4 * P->n_ipath;
 }
 
 /* A curve's value (slope = 0) or slope (slope = 1) at x: its cubic piece, or straight beyond its knots. */
@@ -321,9 +326,10 @@ static void wrap_one(const Plan *P, int k, const double *R, const double *p, Out
 
 /* One candidate of an OpenSim PathWrap: whether it is valid now (its segment is one of the path's
  * and in the range), and if so OpenSim's verdict, the tangent points into T1, T2 and its arc. */
-static int osim_candidate(const Plan *P, int k, const double *R, const double *p, Out *o) {
-    int a = P->w_pa[k], b = P->w_pb[k], ha = (int)o->host[a], wb = P->w_bone[k], t1 = P->w_t1[k];
-    if ((int)o->host[b] != b || ha > a || ha < P->w_first[k] || b > P->w_last[k]) return -1;
+/* OpenSim's wrap k of the segment from node a to node b: its verdict, and (when it wraps) its
+ * tangent points into T1, T2 (world), its arc and its centre. */
+static int osim_wrap(const Plan *P, int k, int a, int b, const double *R, const double *p, Out *o, double *c1) {
+    int wb = P->w_bone[k], t1 = P->w_t1[k];
     const double *Rb = R + 9 * wb;
     double Rw[9], C[3], d[3], y1[3], y2[3], r1[3], r2[3], arc = 0.0;
     matmul(Rb, P->w_rot + 9 * k, Rw);
@@ -340,9 +346,9 @@ static int osim_candidate(const Plan *P, int k, const double *R, const double *p
     } else if (kind == 2) {
         code = osim_wrap_sphere(y1, y2, P->w_radius[k], P->w_qaxis[k], P->w_qsign[k], r1, r2, &arc);
     } else {
-        double c1[3] = {NAN, NAN, NAN};  /* OpenSim's previous wrap reaches it as NaN (osim_wrap.h) */
+        double none[3] = {NAN, NAN, NAN};  /* no previous wrap: OpenSim's reaches it as NaN (osim_wrap.h) */
         code = osim_wrap_ellipsoid(y1, y2, P->w_dims + 3 * k, P->w_qaxis[k], P->w_qsign[k], P->w_method[k],
-                                   c1, r1, r2, &arc);
+                                   c1 ? c1 : none, r1, r2, &arc);
     }
     if (code != OSIM_WRAPPED && code != OSIM_MANDATORY_WRAP) return code;
     double *T1 = o->x + 3 * t1, *T2 = T1 + 3;
@@ -355,6 +361,160 @@ static int osim_candidate(const Plan *P, int k, const double *R, const double *p
     o->arc_len[k] = arc;
     memcpy(o->C + 3 * k, C, 3 * sizeof(double));  /* the rest of the drawing frame: osim_draw_frame */
     return code;
+}
+
+/* One candidate of an OpenSim PathWrap: whether it is valid now (its segment is one of the path's
+ * and in the range), and if so OpenSim's verdict (osim_wrap). */
+static int osim_candidate(const Plan *P, int k, const double *R, const double *p, Out *o) {
+    int a = P->w_pa[k], b = P->w_pb[k], ha = (int)o->host[a];
+    if ((int)o->host[b] != b || ha > a || ha < P->w_first[k] || b > P->w_last[k]) return -1;
+    return osim_wrap(P, k, a, b, R, p, o, NULL);
+}
+
+static void osim_draw_frame(const Plan *P, int k, const double *R, Out *o);
+
+/* The node's wrap if it is a tangent point (-1: a point). */
+static int wrap_of(const Plan *P, int node) { return P->node_wrap[node]; }
+
+/* The length of an iterated path: its straight segments and the arcs between a wrap's tangent points. */
+/* A node's location as OpenSim's Point::getLocationInGround returns it: a tangent point's is
+ * cached at its first reading in the evaluation, and stays so when the wrap moves it (OpenSim's
+ * setLocation keeps that cache); a point's is its own. g (3 per node of the muscle), gv its flags. */
+static const double *ground(const Plan *P, int node, int first, double *g, int *gv, const Out *o) {
+    if (wrap_of(P, node) < 0) return o->x + 3 * node;
+    int k = node - first;
+    if (!gv[k]) {
+        memcpy(g + 3 * k, o->x + 3 * node, 3 * sizeof(double));
+        gv[k] = 1;
+    }
+    return g + 3 * k;
+}
+
+/* The length of an iterated path as OpenSim's calcLengthAfterPathComputation: straight segments
+ * between the points' ground locations (`ground`), arcs between a wrap's tangent points. */
+static double path_length(const Plan *P, const int *path, int n, int first, double *g, int *gv, const Out *o) {
+    double L = 0.0;
+    for (int k = 0; k + 1 < n; k++) {
+        int a = path[k], b = path[k + 1], w = wrap_of(P, a);
+        L += (w >= 0 && w == wrap_of(P, b)) ? o->arc_len[w]
+                                             : dist3(ground(P, a, first, g, gv, o), ground(P, b, first, g, gv, o));
+    }
+    return L;
+}
+
+/* The muscles whose PathWraps share segments, as OpenSim's GeometryPath applies its wraps: each in
+ * turn over the segments of its range in the present path (points and the others' tangent points),
+ * the first it must wrap or the one it lengthens least, up to 8 passes until the length settles
+ * within 0.5 mm; the path's order into the buffer. */
+static void osim_iterated(const Plan *P, const double *R, const double *p, Out *o) {
+    for (int m = 0; m < P->n_iter; m++) {
+        int first = P->im_first[m], np = P->im_npts[m], w0 = P->im_wrap0[m], nw = P->im_nwraps[m];
+        int cap = np + 2 * nw, path[cap], n = 0, order[nw], result[nw], gv[cap];
+        double g[3 * cap];
+        memset(gv, 0, sizeof gv);
+        for (int i = 0; i < np; i++)
+            if ((int)o->host[first + i] == first + i) path[n++] = first + i;
+        for (int w = 0; w < nw; w++) {
+            order[w] = w;
+            result[w] = OSIM_NO_WRAP;
+            o->active[w0 + w] = 0.0;
+            o->arc_len[w0 + w] = 0.0;
+        }
+        double last = INFINITY, prev[3 * nw];  /* each wrap's last chosen c1 (ellipsoids'), as OpenSim keeps */
+        for (int j = 0; j < 3 * nw; j++) prev[j] = NAN;
+        int passes = nw < 2 ? 1 : 8, done = 0;
+        for (int kk = 0; kk < passes && !done; kk++) {
+            for (int i = 0; i < nw && !done; i++) {
+                int k = w0 + order[i], t1 = P->w_t1[k];
+                for (int j = 0; j < n; j++)  /* this wrap's tangent points out of the path */
+                    if (path[j] == t1) {
+                        memmove(path + j, path + j + 2, (n - j - 2) * sizeof(int));
+                        n -= 2;
+                        break;
+                    }
+                o->active[k] = 0.0;
+                o->arc_len[k] = 0.0;
+                result[i] = OSIM_NO_WRAP;
+                if (P->w_off[k]) continue;
+                int s = -1, e = -1;  /* the range's first and last present points, in the path */
+                for (int j = 0; j < n; j++) {
+                    if (path[j] >= P->w_first[k] && path[j] <= P->w_last[k] && wrap_of(P, path[j]) < 0) {
+                        if (s < 0) s = j;
+                        e = j;
+                    }
+                }
+                if (s < 0) { done = 1; break; }  /* OpenSim stops wrapping this path */
+                int best = -1;
+                double least = INFINITY, T[6], arc = 0.0, C[3], c1[3], c1_best[3];
+                for (int j = s; j < e; j++) {
+                    int a = path[j], b = path[j + 1];
+                    if (wrap_of(P, a) >= 0 && wrap_of(P, a) == wrap_of(P, b)) continue;
+                    memcpy(c1, prev + 3 * order[i], sizeof c1);
+                    int code = osim_wrap(P, k, a, b, R, p, o, c1);
+                    result[i] = code;
+                    if (code != OSIM_WRAPPED && code != OSIM_MANDATORY_WRAP) continue;
+                    double change = 0.0;
+                    if (code == OSIM_WRAPPED) {  /* OpenSim's calcPathLengthChange, by ground locations */
+                        const double *A = ground(P, a, first, g, gv, o), *B = ground(P, b, first, g, gv, o);
+                        const double *T1 = o->x + 3 * t1, *T2 = T1 + 3;
+                        change = dist3(A, T1) + o->arc_len[k] + dist3(T2, B) - dist3(A, B);
+                    }
+                    if (code == OSIM_MANDATORY_WRAP || change < least) {
+                        least = change;
+                        best = j;
+                        memcpy(T, o->x + 3 * t1, 6 * sizeof(double));
+                        memcpy(C, o->C + 3 * k, 3 * sizeof(double));
+                        memcpy(c1_best, c1, sizeof c1);
+                        arc = o->arc_len[k];
+                    }
+                    if (code == OSIM_MANDATORY_WRAP) break;
+                }
+                if (best < 0) {
+                    o->arc_len[k] = 0.0;
+                    for (int j = 0; j < 3; j++) prev[3 * order[i] + j] = NAN;
+                    continue;
+                }
+                memcpy(prev + 3 * order[i], c1_best, sizeof c1_best);
+                memcpy(o->x + 3 * t1, T, 6 * sizeof(double));
+                memcpy(o->C + 3 * k, C, 3 * sizeof(double));
+                o->arc_len[k] = arc;
+                o->active[k] = 1.0;
+                memmove(path + best + 3, path + best + 1, (n - best - 1) * sizeof(int));
+                path[best + 1] = t1;
+                path[best + 2] = t1 + 1;
+                n += 2;
+            }
+            double L = path_length(P, path, n, first, g, gv, o);
+            if (fabs(L - last) < 0.0005) break;
+            last = L;
+            if (kk == 0 && nw > 1 && result[0] == OSIM_NO_WRAP && result[1] == OSIM_INSIDE_RADIUS) {
+                order[0] = 1;  /* as OpenSim: the first two swapped, the first's tangent points out */
+                order[1] = 0;
+                for (int j = 0; j < n; j++)
+                    if (path[j] == P->w_t1[w0]) {
+                        memmove(path + j, path + j + 2, (n - j - 2) * sizeof(int));
+                        n -= 2;
+                        o->active[w0] = 0.0;
+                        o->arc_len[w0] = 0.0;
+                        break;
+                    }
+            }
+        }
+        double *out = o->ipath + P->im_path0[m];
+        for (int j = 0; j < cap; j++) out[j] = j < n ? path[j] : -1.0;
+        path_length(P, path, n, first, g, gv, o);  /* computePath reads every point once more */
+        for (int k = 0; k < cap; k++)  /* the ground locations its length and pull go by */
+            memcpy(o->xg + 3 * (P->im_path0[m] + k), gv[k] ? g + 3 * k : o->x + 3 * (first + k), 3 * sizeof(double));
+        for (int w = 0; w < nw; w++) {
+            int k = w0 + w;
+            if (o->active[k] != 0.0) {
+                osim_draw_frame(P, k, R, o);
+            } else {  /* out of the path: on its first point, finite */
+                memcpy(o->x + 3 * P->w_t1[k], o->x + 3 * first, 3 * sizeof(double));
+                memcpy(o->x + 3 * P->w_t1[k] + 3, o->x + 3 * first, 3 * sizeof(double));
+            }
+        }
+    }
 }
 
 /* The wrap's drawing frame (C, e1, e2, n, th1, phi, h1, h2) for cp_draw's arc: about the cylinder's
@@ -388,7 +548,7 @@ static void osim_draw_frame(const Plan *P, int k, const double *R, Out *o) {
 static void osim_wraps(const Plan *P, const double *R, const double *p, Out *o) {
     for (int k0 = 0; k0 < P->n_wraps;) {
         int k1 = k0 + 1;
-        if (!P->w_osim[k0]) { k0 = k1; continue; }
+        if (!P->w_osim[k0] || P->w_group[k0] < 0) { k0 = k1; continue; }  /* platform's, or iterated */
         while (k1 < P->n_wraps && P->w_osim[k1] && P->w_group[k1] == P->w_group[k0]) k1++;
         int best = -1;
         double least = INFINITY;
@@ -449,6 +609,7 @@ static void evaluate(const Plan *P, const double *q, const double *qd, const dou
     for (int k = 0; k < P->n_wraps; k++)
         if (!P->w_osim[k]) wrap_one(P, k, R, p, &o);
     osim_wraps(P, R, p, &o);
+    osim_iterated(P, R, p, &o);
     double *xd = P->work;
     for (int i = 0; i < P->n_nodes; i++) {
         int b = nb[i];
@@ -482,6 +643,23 @@ static void evaluate(const Plan *P, const double *q, const double *qd, const dou
         o.speed[m] += dot3(dv, u);
     }
     for (int k = 0; k < P->n_wraps; k++) o.length[P->w_muscle[k]] += o.arc_len[k];
+    for (int m = 0; m < P->n_iter; m++) {  /* an iterated path's straight segments */
+        const double *path = o.ipath + P->im_path0[m];
+        int cap = P->im_npts[m] + 2 * P->im_nwraps[m], mu = P->im_muscle[m];
+        for (int j = 0; j + 1 < cap && path[j + 1] >= 0; j++) {
+            int a = (int)path[j], b = (int)path[j + 1], w = wrap_of(P, a);
+            if (w >= 0 && w == wrap_of(P, b)) continue;
+            double d[3], u[3], dv[3];
+            const double *ga = o.xg + 3 * (P->im_path0[m] + a - P->im_first[m]);
+            const double *gb = o.xg + 3 * (P->im_path0[m] + b - P->im_first[m]);
+            for (int i = 0; i < 3; i++) {
+                d[i] = gb[i] - ga[i];  /* OpenSim's ground locations (ground()) */
+                dv[i] = xd[3 * b + i] - xd[3 * a + i];
+            }
+            o.length[mu] += unit3(d, u);
+            o.speed[mu] += dot3(dv, u);
+        }
+    }
 }
 
 EXPORT void cp_wrench(const Plan *P, const double *tension, const double *buf, double *force, double *torque) {
@@ -506,6 +684,27 @@ EXPORT void cp_wrench(const Plan *P, const double *tension, const double *buf, d
         for (int j = 0; j < 3; j++) {
             fp[3 * a + j] += fp[3 * t1 + j] + fp[3 * (t1 + 1) + j];
             fp[3 * t1 + j] = fp[3 * (t1 + 1) + j] = 0.0;
+        }
+    }
+    for (int m = 0; m < P->n_iter; m++) {  /* an iterated path's segments pull their ends together */
+        const double *path = o.ipath + P->im_path0[m];
+        int cap = P->im_npts[m] + 2 * P->im_nwraps[m];
+        double T = tension[P->im_muscle[m]];
+        if (T < 0) T = 0;
+        if (T == 0) continue;
+        for (int j = 0; j + 1 < cap && path[j + 1] >= 0; j++) {
+            int a = (int)path[j], b = (int)path[j + 1];
+            /* OpenSim's pull: none between two points of one body (by stale locations it would not cancel) */
+            if (P->node_bone[a] == P->node_bone[b]) continue;
+            double d[3], u[3];
+            const double *ga = o.xg + 3 * (P->im_path0[m] + a - P->im_first[m]);
+            const double *gb = o.xg + 3 * (P->im_path0[m] + b - P->im_first[m]);
+            for (int i = 0; i < 3; i++) d[i] = gb[i] - ga[i];
+            unit3(d, u);
+            for (int i = 0; i < 3; i++) {
+                fp[3 * a + i] += T * u[i];
+                fp[3 * b + i] -= T * u[i];
+            }
         }
     }
     for (int c = P->n_cond - 1; c >= 0; c--) {  /* an absent point's force is its host's */
@@ -584,6 +783,27 @@ EXPORT void cp_draw(const Plan *P, const double *buf, double *out) {
             double th = o.th1[k] + o.phi[k] * f, h = o.h1[k] + (o.h2[k] - o.h1[k]) * f, c = cos(th), sn = sin(th);
             for (int j = 0; j < 3; j++) dst[3 * s + j] = C[j] + rad * (c * e1[j] + sn * e2[j]) + h * n[j];
         }
+    }
+    for (int m = 0; m < P->n_iter; m++) {  /* an iterated path: its points and arcs in its order */
+        const double *path = o.ipath + P->im_path0[m];
+        int cap = P->im_npts[m] + 2 * P->im_nwraps[m], slot = P->draw_index[P->im_first[m]];
+        int end = slot + P->im_npts[m] + P->im_nwraps[m] * S;
+        for (int j = 0; j < cap && path[j] >= 0; j++) {
+            int a = (int)path[j], w = P->node_wrap[a];
+            if (w >= 0 && j + 1 < cap && P->node_wrap[(int)path[j + 1]] == w) {
+                const double *C = o.C + 3 * w, *e1 = o.e1 + 3 * w, *e2 = o.e2 + 3 * w, *n = o.n + 3 * w;
+                for (int s = 0; s < S; s++, slot++) {
+                    double f = S > 1 ? (double)s / (S - 1) : 0.0, th = o.th1[w] + o.phi[w] * f;
+                    double h = o.h1[w] + (o.h2[w] - o.h1[w]) * f, c = cos(th), sn = sin(th);
+                    for (int i = 0; i < 3; i++) out[3 * slot + i] = C[i] + P->w_radius[w] * (c * e1[i] + sn * e2[i]) + h * n[i];
+                }
+                j++;
+                continue;
+            }
+            memcpy(out + 3 * slot, o.x + 3 * a, 3 * sizeof(double));
+            slot++;
+        }
+        for (; slot < end; slot++) memcpy(out + 3 * slot, out + 3 * (slot - 1), 3 * sizeof(double));
     }
 }
 

@@ -628,6 +628,45 @@ def spline_knee_model() -> osim.Model:
     )
 
 
+def shared_wraps_model() -> osim.Model:
+    """Two PathWraps over one muscle's whole path, as arm26's long triceps has them: a cylinder on the
+    ground at the shoulder and an ellipsoid on the humeral head, which at some poses wrap the same
+    segment one after the other (OpenSim then iterates them)."""
+    m = pin_arm("shared_wraps")
+    for joint, lo, hi in (("shoulder", -1.0, 1.0), ("elbow", -0.3, 2.3)):
+        c = m.getJointSet().get(joint).upd_coordinates(0)
+        c.setRangeMin(lo)
+        c.setRangeMax(hi)
+    cylinder = osim.WrapCylinder()
+    cylinder.setName("glenoid")
+    cylinder.set_translation(v3(-0.0246, 1.0124, 0.0))
+    cylinder.set_radius(0.0175)
+    cylinder.set_length(0.05)
+    m.getGround().addWrapObject(cylinder)
+    head = osim.WrapEllipsoid()
+    head.setName("humeral_head")
+    head.set_translation(v3(0.0, 0.2, 0.0))
+    head.set_dimensions(v3(0.0235, 0.0288, 0.0181))
+    m.getBodySet().get("upper").addWrapObject(head)
+    mus = osim.DeGrooteFregly2016Muscle()
+    mus.setName("capsular")
+    path = mus.updGeometryPath()
+    points = (
+        ("/ground", (-0.026, 1.0301, 0.0093)),
+        ("/bodyset/upper", (0.0074, 0.0728, 0.0094)),
+        ("/bodyset/lower", (0.0, 0.1, 0.0)),
+    )
+    for k, (frame, at) in enumerate(points):
+        point = osim.PathPoint()
+        point.setName(f"capsular_{k}")
+        point.set_location(v3(*at))
+        _append(path, point, frame, {})
+    m.addForce(mus)
+    path.addPathWrap(cylinder)
+    path.addPathWrap(head)
+    return m
+
+
 def moving_points_model() -> osim.Model:
     """Moving points: one whose next point is on its own bone (OpenSim then takes no pull along its
     coordinate from that segment), one on a turned offset frame, curves of each kind (a SimmSpline,

@@ -193,7 +193,6 @@ def polynomial_point(m):
 @pytest.mark.parametrize(
     "builder, element",
     (
-        (om.wrap_model, "PathWrap[deltoid_over_cyl_z]/range: PathWrap deltoid_over_egg may wrap a segment"),
         (
             lambda: polynomial_point(om.path_points_model()),
             "MovingPathPoint[moving]/x_location: supported functions",
@@ -392,3 +391,31 @@ def test_a_spline_knee_and_a_coupled_patella_agree_with_opensim(tmp_path):
                 np.abs(q[:, model.dof_index(c)] / c.scale - np.interp(t, times, want[name])).max()
             )
             assert err < tol, (h, name, err)
+
+
+@pytest.mark.parametrize("builder", (om.shared_wraps_model, om.wrap_model))
+def test_wraps_that_share_segments_agree_with_opensim(tmp_path, builder):
+    """PathWraps whose ranges share segments, iterated as OpenSim's GeometryPath does (shared_wraps_model:
+    two of them on one segment at some poses; wrap_model: a whole-path wrap beside a one-segment one,
+    and an inactive wrap that still makes OpenSim treat the path as one of several wraps): lengths
+    and moment arms at 200 poses are OpenSim's to 1e-10 m, OpenSim's stale ground locations of
+    tangent points included (it keeps a tangent point's first reading while the wraps move it)."""
+    path = om.save(builder(), tmp_path / "shared.osim")
+    oracle = Oracle(path)
+    poses = oracle.random_poses(200, seed=23)
+    want = oracle.evaluate(poses)["poses"]
+    got = path_geometry(load_model(path), poses)["poses"]
+    for w, g in zip(want, got):
+        for m, L in w["lengths"].items():
+            assert abs(g["lengths"][m] - L) < 1e-10, m
+            for c, r in w["moment_arms"][m].items():
+                assert abs(g["moment_arms"][m][c] - r) < 1e-10, (m, c)
+    if builder is om.shared_wraps_model:  # the case OpenSim iterates for: two wraps met in one segment
+        met = 0
+        for pose in poses:
+            oracle.set_pose(pose)
+            cp = oracle.muscles["capsular"].getGeometryPath().getCurrentPath(oracle.state)
+            objects = [osim.PathWrapPoint.safeDownCast(cp.get(i)) for i in range(cp.getSize())]
+            names = [p.getWrapObject().getName() if p else None for p in objects]
+            met += any(a and b and a != b for a, b in zip(names, names[1:]))
+        assert 20 < met < 180, met

@@ -271,9 +271,8 @@ def test_cosim_body_check(files, tmp_path):
     s = json.loads(out.read_text())
     assert s["joints"] == {"PinJoint": 2} and s["muscles"] == {"Thelen2003Muscle": 2}
     assert s["coordinates"]["dof"] == 2 and s["bodies"] == ["upper", "lower"]
-    # what the platform cannot import yet: the report, the JSON, then one line and exit 2
-    assert r.returncode == 2 and "platform: cannot import it" in r.stdout and not s["platform"]["ok"]
-    assert len(r.stderr.strip().splitlines()) == 1 and "one PathWrap a segment (yet)" in r.stderr
+    assert r.returncode == 0, r.stderr
+    assert s["platform"]["ok"] and s["platform"]["wraps"] == 4  # the inactive one counted, as OpenSim counts it
 
 
 def test_cosim_body_check_says_what_the_platform_imports(tmp_path):
