@@ -272,7 +272,7 @@ def test_cosim_body_check(files, tmp_path):
     assert s["joints"] == {"PinJoint": 2} and s["muscles"] == {"Thelen2003Muscle": 2}
     assert s["coordinates"]["dof"] == 2 and s["bodies"] == ["upper", "lower"]
     assert r.returncode == 0, r.stderr
-    assert s["platform"]["ok"] and s["platform"]["wraps"] == 4  # the inactive one counted, as OpenSim counts it
+    assert s["platform"]["ok"] and s["platform"]["wraps"] == 4  # the inactive one counted, as OpenSim does
 
 
 def test_cosim_body_check_says_what_the_platform_imports(tmp_path):
