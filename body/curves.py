@@ -15,9 +15,10 @@ TINY = 1e-7  # OpenSim's TINY_NUMBER: the least interval between knots
 
 
 def table(curve) -> tuple[np.ndarray, np.ndarray, float, float]:
-    """(knots (n), coefficients (n-1, 4), slope before, slope after); not of a composite."""
-    if curve.type == "composite":
-        raise ValueError("a composite curve has no table of cubic pieces")
+    """(knots (n), coefficients (n-1, 4), slope before, slope after); not of a composite or a
+    polynomial (which go on as themselves beyond any knots)."""
+    if curve.type in ("composite", "polynomial"):
+        raise ValueError(f"a {curve.type} curve has no table of cubic pieces")
     if curve.type == "constant":
         return np.array([0.0, 1.0]), np.array([[curve.value, 0.0, 0.0, 0.0]]), 0.0, 0.0
     if curve.type == "linear":
@@ -81,6 +82,9 @@ def evaluate(curve, x: float) -> tuple[float, float]:
         y, dy = evaluate(curve.inner, x)
         z, dz = evaluate(curve.outer, y)
         return z, dz * dy
+    if curve.type == "polynomial":
+        c = np.asarray(curve.coefficients, dtype=float)
+        return float(np.polyval(c, x)), float(np.polyval(np.polyder(c), x)) if len(c) > 1 else 0.0
     knots, coefs, before, after = table(curve)
     if x < knots[0]:
         return float(coefs[0, 0] + (x - knots[0]) * before), float(before)

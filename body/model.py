@@ -201,14 +201,16 @@ class Condition(Strict):
 class Curve(Strict):
     """A function of one coordinate, as OpenSim's: `constant` (value), `linear` (slope, intercept),
     `piecewise_linear` or `spline` (OpenSim's SimmSpline, a cubic through the knots x, y); beyond
-    the knots each goes on straight with its end slope. `composite`: `outer` of `inner`."""
+    the knots each goes on straight with its end slope. `polynomial`: `coefficients` from the highest
+    power down. `composite`: `outer` of `inner`."""
 
-    type: Literal["constant", "linear", "piecewise_linear", "spline", "composite"]
+    type: Literal["constant", "linear", "piecewise_linear", "spline", "polynomial", "composite"]
     value: Finite = 0.0
     slope: Finite = 0.0
     intercept: Finite = 0.0
     x: list[Finite] = Field(default_factory=list)
     y: list[Finite] = Field(default_factory=list)
+    coefficients: list[Finite] = Field(default_factory=list)
     outer: Curve | None = None
     inner: Curve | None = None
 
@@ -216,6 +218,8 @@ class Curve(Strict):
     def _knots(self):
         if self.type == "composite" and (self.outer is None or self.inner is None):
             raise ValueError("a composite needs 'outer' and 'inner'")
+        if self.type == "polynomial" and not self.coefficients:
+            raise ValueError("a polynomial needs 'coefficients'")
         if self.type in ("piecewise_linear", "spline"):
             if len(self.x) < 2 or len(self.x) != len(self.y):
                 raise ValueError("expected at least two knots, as many x as y")
@@ -503,13 +507,9 @@ class BodyModel(Strict):
                     raise ValueError(
                         f"couplers[{k}].{field_}: a ball or free joint's rotation cannot be coupled"
                     )
-            if (
-                c.dependent in seen
-                or c.dependent == c.independent
-                or c.independent in {x.dependent for x in self.couplers}
-            ):
+            if c.dependent in seen or c.independent in {x.dependent for x in self.couplers[k:]}:
                 raise ValueError(
-                    f"couplers[{k}].dependent: expected a coordinate coupled once, to a free one"
+                    f"couplers[{k}].dependent: expected one coupler per coordinate, in order"
                 )
             seen.add(c.dependent)
         for k, f in enumerate(self.limit_forces):

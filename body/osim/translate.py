@@ -596,7 +596,7 @@ class _Translation:
         if len(names) > 1:
             raise self.error(where, "expected one coordinate for x, y and z, as OpenSim does")
         curves = [
-            self.curve(f, f"{where}/{axis}_location", bool(c))
+            self.curve(f, f"{where}/{axis}_location", bool(c), moving=True)
             for f, c, axis in zip(
                 (p.x_location, p.y_location, p.z_location),
                 (p.x_coordinate, p.y_coordinate, p.z_coordinate),
@@ -619,7 +619,7 @@ class _Translation:
         )
         return PathPoint(bone=bone, moving=moving)
 
-    def curve(self, f, where: str, of_coordinate: bool) -> Curve:
+    def curve(self, f, where: str, of_coordinate: bool, moving: bool = False) -> Curve:
         """An OpenSim function as a Curve (without a coordinate: its value at 0, as OpenSim takes it)."""
         from body.curves import evaluate
 
@@ -633,8 +633,11 @@ class _Translation:
         elif isinstance(f, (t.SimmSpline, t.PiecewiseLinearFunction)):
             kind = "piecewise_linear" if isinstance(f, t.PiecewiseLinearFunction) else "spline"
             c = Curve(type=kind, x=list(f.x), y=[scale * v for v in f.y])
+        elif isinstance(f, t.PolynomialFunction) and not moving:
+            c = Curve(type="polynomial", coefficients=[scale * v for v in f.coefficients])
         else:
             supported = "Constant, LinearFunction, SimmSpline, NaturalCubicSpline, PiecewiseLinearFunction"
+            supported += "" if moving else ", PolynomialFunction"
             raise self.error(where, f"supported functions: {supported} (and MultiplierFunctions of them)")
         return c if of_coordinate else Curve(type="constant", value=evaluate(c, 0.0)[0])
 

@@ -198,10 +198,6 @@ def polynomial_point(m):
             "MovingPathPoint[moving]/x_location: supported functions",
         ),
         (
-            om.custom_joint_model,
-            "CustomJoint[knee]/SpatialTransform/translation3/function: supported functions",
-        ),
-        (
             lambda: om.joint_model("BallJoint"),
             "Coordinate[elbow_q1]/locked: a locked rotation of a BallJoint",
         ),
@@ -419,3 +415,27 @@ def test_wraps_that_share_segments_agree_with_opensim(tmp_path, builder):
             names = [p.getWrapObject().getName() if p else None for p in objects]
             met += any(a and b and a != b for a, b in zip(names, names[1:]))
         assert 20 < met < 180, met
+
+
+def test_a_knee_of_splines_and_a_polynomial_agrees_with_opensim(tmp_path):
+    """custom_joint_model: a knee's translations a spline, a scaled spline and a polynomial of its
+    angle; a patella coupled by a line, one of its translations piecewise linear in its angle (a
+    coupler of a coupled coordinate): two muscles over them agree with OpenSim at 100 poses."""
+    muscles = {
+        "quadriceps": [
+            ("/bodyset/thigh", (0.03, -0.2, 0.0)),
+            ("/bodyset/patella", (0.01, 0.02, 0.0)),
+            ("/bodyset/shank", (0.04, -0.1, 0.0)),
+        ],
+        "hamstring": [("/ground", (-0.05, 1.0, 0.0)), ("/bodyset/shank", (-0.03, -0.2, 0.0))],
+    }
+    path = om.save(om.with_muscles(om.custom_joint_model(), muscles), tmp_path / "custom.osim")
+    oracle = Oracle(path)
+    poses = oracle.random_poses(100, seed=29)
+    want = oracle.evaluate(poses)["poses"]
+    got = path_geometry(load_model(path), poses)["poses"]
+    for w, g in zip(want, got):
+        for m, L in w["lengths"].items():
+            assert abs(g["lengths"][m] - L) < 1e-10, m
+            for c, r in w["moment_arms"][m].items():
+                assert abs(g["moment_arms"][m][c] - r) < 1e-10, (m, c)

@@ -295,7 +295,7 @@ def test_cosim_body_check_says_what_the_platform_imports(tmp_path):
 def test_cosim_body_check_counts_locked_and_coupled(files, tmp_path):
     r = cosim("body", "check", str(files["custom"]))
     assert "coordinates 2 (rotational 2): 1 DOF free; locked: none; coupled: beta" in r.stdout
-    assert r.returncode == 2 and "translation3/function: supported functions" in r.stderr
+    assert r.returncode == 0 and "platform: " in r.stdout, r.stderr
 
 
 def test_cosim_body_check_exits_2_with_one_line(files, tmp_path):
