@@ -107,6 +107,7 @@ class _Plan(Structure):
                 "mv_first",
                 "mv_last",
                 "mv_muscle",
+                "mv_iter",
                 "mv_scale",
                 "mv_lo",
                 "mv_hi",

@@ -508,9 +508,7 @@ class BodyModel(Strict):
                         f"couplers[{k}].{field_}: a ball or free joint's rotation cannot be coupled"
                     )
             if c.dependent in seen or c.independent in {x.dependent for x in self.couplers[k:]}:
-                raise ValueError(
-                    f"couplers[{k}].dependent: expected one coupler per coordinate, in order"
-                )
+                raise ValueError(f"couplers[{k}].dependent: expected one coupler per coordinate, in order")
             seen.add(c.dependent)
         for k, f in enumerate(self.limit_forces):
             if f.coordinate not in coords:

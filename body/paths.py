@@ -183,7 +183,10 @@ class _Imported:
         node_wrap = np.full(n_nodes, -1, dtype=np.int32)
         for k, t1 in enumerate(w_t1):
             node_wrap[t1] = node_wrap[t1 + 1] = k
-        ints = {k: [] for k in ("mv_node", "mv_dof", "mv_curve", "mv_first", "mv_last", "mv_muscle")}
+        ints = {
+            k: [] for k in ("mv_node", "mv_dof", "mv_curve", "mv_first", "mv_last", "mv_muscle", "mv_iter")
+        }
+        iterated = {muscle: k for k, (muscle, *_) in enumerate(self.iter)}
         reals = {k: [] for k in ("mv_scale", "mv_lo", "mv_hi", "mv_R", "mv_o")}
         curves = {k: [] for k in ("cv_start", "cv_n", "cv_knots", "cv_coef", "cv_before", "cv_after")}
         for node, muscle, mv in self.moving:
@@ -194,6 +197,7 @@ class _Imported:
             ints["mv_first"].append(starts[muscle])
             ints["mv_last"].append(starts[muscle + 1] - 1)
             ints["mv_muscle"].append(muscle)
+            ints["mv_iter"].append(iterated.get(muscle, -1))
             reals["mv_scale"].append(c.scale)
             reals["mv_lo"].append(lo)
             reals["mv_hi"].append(hi)

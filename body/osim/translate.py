@@ -576,15 +576,7 @@ class _Translation:
             alpha_opt=mu.pennation_angle_at_optimal,
             v_max=mu.max_contraction_velocity,
         )
-        muscle = Muscle(name=mu.name, path=path, wraps=wraps, hill=hill)
-        from body.paths import shares_segments
-
-        if shares_segments(muscle) and any(p.moving is not None for p in path):
-            raise self.error(
-                f"ForceSet/{mu.type}[{mu.name}]/GeometryPath",
-                "moving points on a path whose wraps share segments are not supported yet",
-            )
-        return muscle
+        return Muscle(name=mu.name, path=path, wraps=wraps, hill=hill)
 
     def moving_point(self, mu: t.Muscle, p: t.MovingPathPoint, bone: str, X_: _Frame) -> PathPoint:
         """A MovingPathPoint: its three curves of its coordinate in the frame it is given in (the

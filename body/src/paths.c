@@ -57,7 +57,7 @@ typedef struct {
      * last node; curves: first knot, knot count, knots, coefficients (4 a piece), end slopes; per
      * node its wrap (-1: a point) */
     int n_move;
-    const int *mv_node, *mv_dof, *mv_curve, *mv_first, *mv_last, *mv_muscle;
+    const int *mv_node, *mv_dof, *mv_curve, *mv_first, *mv_last, *mv_muscle, *mv_iter;
     const double *mv_scale, *mv_lo, *mv_hi, *mv_R, *mv_o;
     const int *cv_start, *cv_n;
     const double *cv_knots, *cv_coef, *cv_before, *cv_after;
@@ -833,11 +833,26 @@ static void moving_forces(const Plan *P, const double *tension, const double *bu
         int i = P->mv_node[m], b = P->node_bone[i];
         double T = tension[P->mv_muscle[m]], f[3] = {0, 0, 0}, u[3];
         if (!(T > 0)) continue;
+        int it = P->mv_iter[m], at = -1;  /* an iterated muscle: the neighbours in its path's order */
+        const double *path = it >= 0 ? o.ipath + P->im_path0[it] : NULL;
+        int cap = it >= 0 ? P->im_npts[it] + 2 * P->im_nwraps[it] : 0;
+        for (int j = 0; j < cap && path[j] >= 0; j++)
+            if ((int)path[j] == i) at = j;
         for (int side = -1; side <= 1; side += 2) {
-            int j = i + side;
-            while (j >= P->mv_first[m] && j <= P->mv_last[m] && !present(P, &o, j)) j += side;
-            if (j < P->mv_first[m] || j > P->mv_last[m] || P->node_bone[j] == b) continue;
-            double d[3] = {o.x[3 * j] - o.x[3 * i], o.x[3 * j + 1] - o.x[3 * i + 1], o.x[3 * j + 2] - o.x[3 * i + 2]};
+            int j;
+            const double *xj;
+            if (it >= 0) {
+                if (at + side < 0 || at + side >= cap || path[at + side] < 0) continue;
+                j = (int)path[at + side];
+                xj = o.xg + 3 * (P->im_path0[it] + j - P->im_first[it]);  /* OpenSim's ground reading */
+            } else {
+                j = i + side;
+                while (j >= P->mv_first[m] && j <= P->mv_last[m] && !present(P, &o, j)) j += side;
+                if (j < P->mv_first[m] || j > P->mv_last[m]) continue;
+                xj = o.x + 3 * j;
+            }
+            if (P->node_bone[j] == b) continue;
+            double d[3] = {xj[0] - o.x[3 * i], xj[1] - o.x[3 * i + 1], xj[2] - o.x[3 * i + 2]};
             unit3(d, u);
             for (int k = 0; k < 3; k++) f[k] += T * u[k];  /* towards either neighbour */
         }

@@ -631,7 +631,8 @@ def spline_knee_model() -> osim.Model:
 def shared_wraps_model() -> osim.Model:
     """Two PathWraps over one muscle's whole path, as arm26's long triceps has them: a cylinder on the
     ground at the shoulder and an ellipsoid on the humeral head, which at some poses wrap the same
-    segment one after the other (OpenSim then iterates them)."""
+    segment one after the other (OpenSim then iterates them); and the same muscle over a moving
+    point."""
     m = pin_arm("shared_wraps")
     for joint, lo, hi in (("shoulder", -1.0, 1.0), ("elbow", -0.3, 2.3)):
         c = m.getJointSet().get(joint).upd_coordinates(0)
@@ -661,6 +662,24 @@ def shared_wraps_model() -> osim.Model:
         point.setName(f"capsular_{k}")
         point.set_location(v3(*at))
         _append(path, point, frame, {})
+    m.addForce(mus)
+    path.addPathWrap(cylinder)
+    path.addPathWrap(head)
+    mus = osim.DeGrooteFregly2016Muscle()  # the same over a moving point
+    mus.setName("capsular_moving")
+    path = mus.updGeometryPath()
+    for k, (frame, at) in enumerate(points):
+        if k == 1:
+            point = osim.MovingPathPoint()
+            point.set_x_location(spline((-1.0, 0.0, 1.0), (0.005, 0.0074, 0.01)))
+            point.set_y_location(osim.Constant(at[1]))
+            point.set_z_location(osim.Constant(at[2]))
+            coords = {f"{a}_coordinate": "/jointset/shoulder/q" for a in "xyz"}
+        else:
+            point, coords = osim.PathPoint(), {}
+            point.set_location(v3(*at))
+        point.setName(f"capsular_moving_{k}")
+        _append(path, point, frame, coords)
     m.addForce(mus)
     path.addPathWrap(cylinder)
     path.addPathWrap(head)
