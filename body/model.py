@@ -104,6 +104,8 @@ class Joint(Strict):
             raise ValueError("only a universal joint takes 'axis2'")
         if self.lower is not None and self.upper is not None and self.lower >= self.upper:
             raise ValueError(f"expected lower < upper, got lower={self.lower}, upper={self.upper}")
+        if isinstance(self.q0, tuple) and len(self.q0) != self.dofs:
+            raise ValueError(f"expected q0 of {self.dofs} values for a {self.type} joint, got {len(self.q0)}")
         return self
 
     @property
