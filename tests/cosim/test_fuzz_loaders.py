@@ -62,8 +62,11 @@ def check(loader, tmp_path, doc_or_text, name):
         assert "\n" not in str(e) and str(f) in str(e)
 
 
-SETTINGS = settings(
-    max_examples=120, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+SETTINGS = settings(  # derandomized: the same examples every run
+    max_examples=120,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
 )
 
 
