@@ -146,8 +146,7 @@ class Bone(Strict):
 
         if self.inertia is None or len(self.inertia) == 3:
             return np.diag(self.moments())
-        xx, yy, zz, xy, xz, yz = self.inertia
-        return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]], dtype=float)
+        return inertia_tensor(self.inertia)
 
     def moments(self) -> tuple[float, float, float]:
         """Principal moments: given, or those of the shape as a solid of the bone's mass."""
@@ -644,6 +643,14 @@ def rpy_matrix(rpy) -> np.ndarray:
             [-sp, cp * sr, cp * cr],
         ]
     )
+
+
+def inertia_tensor(six) -> np.ndarray:
+    """The 3x3 inertia of (Ixx, Iyy, Izz, Ixy, Ixz, Iyz), OpenSim's order too."""
+    import numpy as np
+
+    xx, yy, zz, xy, xz, yz = six
+    return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]], dtype=float)
 
 
 def matrix_rpy(R) -> tuple[float, float, float]:

@@ -39,6 +39,7 @@ from body.model import (
     PathWrap,
     Shape,
     Surface,
+    inertia_tensor,
     matrix_rpy,
 )
 from common.errors import InputError
@@ -430,9 +431,7 @@ class _Translation:
         j = next(j for j in self.m.joints if self.m.base_of(j.child_frame).path == body.path)
         X_bone_body = rest @ self.on_base(j.child_frame).inverse()
         self.bone_of[body.path] = (body.name, X_bone_body)
-        xx, yy, zz, xy, xz, yz = body.inertia
-        I_body = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
-        I_ = X_bone_body.R @ I_body @ X_bone_body.R.T
+        I_ = X_bone_body.R @ inertia_tensor(body.inertia) @ X_bone_body.R.T
         mass = body.mass
         self.bones.append(
             Bone(

@@ -29,6 +29,23 @@ def _within(got: float, want: float, tol: float) -> bool:
     return abs(got - want) <= max(tol, 0.01 * abs(want))
 
 
+def agrees_with_opensim(path, n: int, seed: int, tol: float = 1e-10):
+    """Every muscle's length and moment arms at `n` seeded random poses are OpenSim's to `tol` (m);
+    returns the oracle, the poses, the model and the platform's figures."""
+    oracle = Oracle(path)
+    poses = oracle.random_poses(n, seed=seed)
+    want = oracle.evaluate(poses)["poses"]
+    model = load_model(path)
+    got = path_geometry(model, poses)["poses"]
+    for w, g in zip(want, got):
+        assert set(g["lengths"]) == set(w["lengths"])
+        for m, L in w["lengths"].items():
+            assert abs(g["lengths"][m] - L) < tol, (m, g["lengths"][m], L)
+            for c, r in w["moment_arms"][m].items():
+                assert abs(g["moment_arms"][m][c] - r) < tol, (m, c, g["moment_arms"][m][c], r)
+    return oracle, poses, model, got
+
+
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
     d = tmp_path_factory.mktemp("osim")
@@ -221,16 +238,7 @@ def test_wraps_and_conditional_points_agree_with_opensim(tmp_path):
     from body.dart_body import DartBody
 
     path = om.save(om.wrapped_arm_model(), tmp_path / "wrapped.osim")
-    oracle = Oracle(path)
-    poses = oracle.random_poses(300, seed=11)
-    want = oracle.evaluate(poses)["poses"]
-    model = load_model(path)
-    got = path_geometry(model, poses)["poses"]
-    for w, g in zip(want, got):
-        for m, L in w["lengths"].items():
-            assert abs(g["lengths"][m] - L) < 1e-10, m
-            for c, r in w["moment_arms"][m].items():
-                assert abs(g["moment_arms"][m][c] - r) < 1e-10, (m, c)
+    oracle, poses, model, got = agrees_with_opensim(path, 300, 11)
     body = DartBody(model)
     active, absent = np.zeros(body.paths.n_wraps), 0
     for pose in poses:
@@ -354,16 +362,7 @@ def test_a_spline_knee_and_a_coupled_patella_agree_with_opensim(tmp_path):
     from body.dart_body import DartBody
 
     path = om.save(om.spline_knee_model(), tmp_path / "knee.osim")
-    oracle = Oracle(path)
-    poses = oracle.random_poses(100, seed=19)
-    want = oracle.evaluate(poses)["poses"]
-    model = load_model(path)
-    got = path_geometry(model, poses)["poses"]
-    for w, g in zip(want, got):
-        for m, L in w["lengths"].items():
-            assert abs(g["lengths"][m] - L) < 1e-10, m
-            for c, r in w["moment_arms"][m].items():
-                assert abs(g["moment_arms"][m][c] - r) < 1e-10, (m, c)
+    oracle, poses, model, got = agrees_with_opensim(path, 100, 19)
     assert {c.name for c in model.free_coordinates()} == {"hip_flexion", "knee_angle"}
     m = om.spline_knee_model()
     while m.getForceSet().getSize():
@@ -397,15 +396,7 @@ def test_wraps_that_share_segments_agree_with_opensim(tmp_path, builder):
     and moment arms at 200 poses are OpenSim's to 1e-10 m, OpenSim's stale ground locations of
     tangent points included (it keeps a tangent point's first reading while the wraps move it)."""
     path = om.save(builder(), tmp_path / "shared.osim")
-    oracle = Oracle(path)
-    poses = oracle.random_poses(200, seed=23)
-    want = oracle.evaluate(poses)["poses"]
-    got = path_geometry(load_model(path), poses)["poses"]
-    for w, g in zip(want, got):
-        for m, L in w["lengths"].items():
-            assert abs(g["lengths"][m] - L) < 1e-10, m
-            for c, r in w["moment_arms"][m].items():
-                assert abs(g["moment_arms"][m][c] - r) < 1e-10, (m, c)
+    oracle, poses, model, got = agrees_with_opensim(path, 200, 23)
     if builder is om.shared_wraps_model:  # the case OpenSim iterates for: two wraps met in one segment
         met = 0
         for pose in poses:
@@ -430,12 +421,22 @@ def test_a_knee_of_splines_and_a_polynomial_agrees_with_opensim(tmp_path):
         "hamstring": [("/ground", (-0.05, 1.0, 0.0)), ("/bodyset/shank", (-0.03, -0.2, 0.0))],
     }
     path = om.save(om.with_muscles(om.custom_joint_model(), muscles), tmp_path / "custom.osim")
+    oracle, poses, model, got = agrees_with_opensim(path, 100, 29)
+
+
+def test_moving_points_agree_with_opensim(tmp_path):
+    """Moving points (moving_points_model: a spline, a piecewise linear function, a MultiplierFunction
+    and a constant of a coordinate, on a body and on a turned offset frame, beside a conditional
+    point; and path_points_model): lengths and moment arms at 200 poses are OpenSim's to 1e-10 m.
+    Where a moving point's next point is on its own bone OpenSim takes no pull along its coordinate
+    from that segment, so its moment arm is not -dL/dq; the platform's is OpenSim's."""
+    for builder in (om.moving_points_model, om.path_points_model):
+        path = om.save(builder(), tmp_path / f"{builder.__name__}.osim")
+        oracle, poses, model, got = agrees_with_opensim(path, 200, 13)
+    path = tmp_path / "moving_points_model.osim"
     oracle = Oracle(path)
-    poses = oracle.random_poses(100, seed=29)
-    want = oracle.evaluate(poses)["poses"]
-    got = path_geometry(load_model(path), poses)["poses"]
-    for w, g in zip(want, got):
-        for m, L in w["lengths"].items():
-            assert abs(g["lengths"][m] - L) < 1e-10, m
-            for c, r in w["moment_arms"][m].items():
-                assert abs(g["moment_arms"][m][c] - r) < 1e-10, (m, c)
+    pose, h = oracle.random_poses(1, seed=13)[0], 1e-6
+    up, down = dict(pose, r=pose["r"] + h), dict(pose, r=pose["r"] - h)
+    Lu, Ld = (p["lengths"]["patellar"] for p in oracle.evaluate([up, down], moment_arms=False)["poses"])
+    arm = path_geometry(load_model(path), [pose])["poses"][0]["moment_arms"]["patellar"]["r"]
+    assert abs(arm + (Lu - Ld) / (2 * h)) > 1e-3  # not -dL/dq, as OpenSim's is not
