@@ -192,6 +192,14 @@ def pin_arm(name: str) -> osim.Model:
     return m
 
 
+def pin_arm_ranges(m: osim.Model) -> None:
+    """pin_arm's coordinates over the ranges the path tests sample: q in [-1, 1], r in [-0.3, 2.3]."""
+    for joint, lo, hi in (("shoulder", -1.0, 1.0), ("elbow", -0.3, 2.3)):
+        c = m.getJointSet().get(joint).upd_coordinates(0)
+        c.setRangeMin(lo)
+        c.setRangeMax(hi)
+
+
 def _append(path: osim.GeometryPath, point, frame: str, coords: dict[str, str]) -> None:
     """Append a path point whose sockets name `frame` and the coordinates `coords` by path."""
     point.updSocket("parent_frame").setConnecteePath(frame)
@@ -452,10 +460,7 @@ def wrapped_arm_model() -> osim.Model:
     shoulder, and muscles over them: one wrap over a whole path of two segments, a conditional point
     inside a wrap's range, and two wraps over two segments of one path."""
     m = pin_arm("wrapped_arm")
-    for joint, name, lo, hi in (("shoulder", "q", -1.0, 1.0), ("elbow", "r", -0.3, 2.3)):
-        c = m.getJointSet().get(joint).upd_coordinates(0)
-        c.setRangeMin(lo)
-        c.setRangeMax(hi)
+    pin_arm_ranges(m)
     upper = m.getBodySet().get("upper")
     for cls, name, at, rot, size, quadrant in (
         ("WrapCylinder", "elbow_back", (-0.005, -0.3, 0.0), (0.0, 0.0, 0.1), (0.025, 0.12), "-x"),
@@ -525,10 +530,7 @@ def coupled_model() -> osim.Model:
     """pin_arm with a finger on the lower body, its PinJoint's angle `f` coupled to the elbow's by a
     line (a scaled LinearFunction), and a muscle over the elbow and the finger."""
     m = pin_arm("coupled")
-    for joint, lo, hi in (("shoulder", -1.0, 1.0), ("elbow", -0.3, 2.3)):
-        c = m.getJointSet().get(joint).upd_coordinates(0)
-        c.setRangeMin(lo)
-        c.setRangeMax(hi)
+    pin_arm_ranges(m)
     lower = m.getBodySet().get("lower")
     finger = body("finger", 0.3, (0.0, -0.04, 0.0), (0.001, 0.0005, 0.001, 0.0, 0.0, 0.0))
     m.addBody(finger)
@@ -634,10 +636,7 @@ def shared_wraps_model() -> osim.Model:
     segment one after the other (OpenSim then iterates them); and the same muscle over a moving
     point."""
     m = pin_arm("shared_wraps")
-    for joint, lo, hi in (("shoulder", -1.0, 1.0), ("elbow", -0.3, 2.3)):
-        c = m.getJointSet().get(joint).upd_coordinates(0)
-        c.setRangeMin(lo)
-        c.setRangeMax(hi)
+    pin_arm_ranges(m)
     cylinder = osim.WrapCylinder()
     cylinder.setName("glenoid")
     cylinder.set_translation(v3(-0.0246, 1.0124, 0.0))
@@ -692,10 +691,7 @@ def moving_points_model() -> osim.Model:
     a piecewise linear function, a MultiplierFunction of a line, a constant), and a conditional
     point beside one."""
     m = pin_arm("moving_points")
-    for joint, lo, hi in (("shoulder", -1.0, 1.0), ("elbow", -0.3, 2.3)):
-        c = m.getJointSet().get(joint).upd_coordinates(0)
-        c.setRangeMin(lo)
-        c.setRangeMax(hi)
+    pin_arm_ranges(m)
     upper = m.getBodySet().get("upper")
     site = osim.PhysicalOffsetFrame("site", upper, osim.Transform(v3(0.02, -0.2, 0.01)))
     site.set_orientation(v3(0.3, -0.2, 0.5))
