@@ -55,17 +55,21 @@ def load_body(
     friction: str = "solve",
     task=None,
     collide=(),
+    substeps: int = 1,
 ) -> Body:
     """Read a model file and build it in the named engine ('dart' or 'pymunk'); a target
     (body.model.Target; default: the model's own `target` block) is placed by the seed.
     `friction` picks DART's joint friction solver ('solve': body.joint_friction, or 'dart');
-    `task` (body.model.Task) replaces the model's, the bones named in `collide` collide too."""
+    `task` (body.model.Task) replaces the model's, the bones named in `collide` collide too;
+    `substeps`: DART steps per step (the tensions held)."""
     model = with_task(load_model(Path(model_path)), task, collide)
     target = target if target is not None else model.target
     if engine == "dart":
         from body.dart_body import DartBody
 
-        return DartBody(model, target=target, seed=seed, friction=friction)
+        return DartBody(model, target=target, seed=seed, friction=friction, substeps=substeps)
+    if substeps != 1:
+        raise ValueError("substeps are DART's: the pymunk engine takes none")
     if engine == "pymunk":
         from body.pymunk_body import PymunkBody
 

@@ -85,9 +85,15 @@ class DartBody(Body):
     engine = "dart"
 
     def __init__(
-        self, model: BodyModel, target: Target | None = None, seed: int = 0, friction: str = "solve"
+        self,
+        model: BodyModel,
+        target: Target | None = None,
+        seed: int = 0,
+        friction: str = "solve",
+        substeps: int = 1,
     ):
         super().__init__(model)
+        self.substeps = int(substeps)
         if friction not in ("solve", "dart"):
             raise ValueError(f"friction must be 'solve' or 'dart', not {friction!r}")
         self.joint_friction = None
@@ -278,6 +284,15 @@ class DartBody(Body):
         return self._finite
 
     def step(self, tension, h):
+        """One step of h, or `substeps` DART steps of h / substeps with the tensions held (the paths
+        and their pulls follow the pose at each)."""
+        if self.substeps > 1:
+            for _ in range(self.substeps):
+                self._step(tension, h / self.substeps)
+            return
+        self._step(tension, h)
+
+    def _step(self, tension, h):
         k = self.paths.kernel
         if k is None or not self.joint_forces:
             return super().step(tension, h)

@@ -24,6 +24,7 @@ class BodyHost(Participant):
             friction=scenario.body.joint_friction,
             task=scenario.body.task,
             collide=scenario.body.collide,
+            substeps=scenario.body.substeps,
         )
         self.h = scenario.step
 

@@ -93,6 +93,9 @@ class BodySpec(Strict):
     task: Task | None = None
     #: Bones that collide besides the model's own (e.g. an imported model's hand, for the bottle)
     collide: list[str] = Field(default_factory=list)
+    #: DART steps per communication step, the tensions held (DART only): a smaller integration
+    #: error of the skeleton at the same coupling (docs/results/2026-12-24-bring-your-own-body.md)
+    substeps: Annotated[int, Field(ge=1, le=100)] = 1
 
     @field_validator("model", mode="before")
     @classmethod
@@ -245,6 +248,8 @@ def load_scenario(path: Path, physics: bool = True, schema: type[Scenario] = Sce
         from body.pymunk_body import PymunkBody
 
         PymunkBody.check_planar(model, sc.body.model)
+        if sc.body.substeps != 1:
+            raise InputError(path, "body.substeps", "expected 1 for the pymunk engine (substeps are DART's)")
     bones = [b.name for b in model.bones]
     named = [("body.task.head", sc.body.task.head)] if sc.body.task else []
     named += [(f"body.task.hands[{k}]", h) for k, h in enumerate(sc.body.task.hands if sc.body.task else ())]

@@ -35,9 +35,9 @@ ACTIVATION = 0.05
 DURATION = 1.0
 
 
-def platform(step: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def platform(step: float, substeps: int = 1) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """The master's loop in one process: the FMUs step from t_n with the body's lengths and speeds
-    at t_n, then the body steps with their tensions."""
+    at t_n, then the body steps with their tensions (in `substeps` DART steps)."""
     sc = load_scenario(scenario_path("upper_limb_hill"))
     sc = sc.model_copy(
         update={
@@ -45,7 +45,7 @@ def platform(step: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:
             "muscles": sc.muscles.model_copy(update={"parameters": {"muscle": {"a_start": ACTIVATION}}}),
         }
     )
-    body = load_body(sc.body.model)
+    body = load_body(sc.body.model, substeps=substeps)
     model = body.model
     body.set_positions(model.positions(POSE))
     host = FmuHost(sc, body.muscle_names)
@@ -70,9 +70,9 @@ def opensim():
     return forward(model, POSE, EXCITATION, ACTIVATION, DURATION)
 
 
-def _worst(opensim, step: float) -> dict[str, float]:
+def _worst(opensim, step: float, substeps: int = 1) -> dict[str, float]:
     times, want = opensim
-    t, got = platform(step)
+    t, got = platform(step, substeps)
     return {c: math.degrees(np.max(np.abs(got[c] - np.interp(t, times, want[c])))) for c in want}
 
 
@@ -87,6 +87,14 @@ def test_joint_angles_agree_with_opensim_and_converge(opensim):
     assert all(e < 2.0 for e in fine.values()), fine
     ratio = max(coarse.values()) / max(fine.values())
     assert 2.0 < ratio < 4.5, (coarse, fine)
+
+
+def test_dart_substeps_halve_the_error_at_the_communication_step(opensim):
+    """body.substeps 3 at the 3 ms step: within 2 degrees of OpenSim (1.5 at most) where one DART
+    step gives 2.7, the rest being the tensions held over each step."""
+    plain, sub = _worst(opensim, 0.003), _worst(opensim, 0.003, substeps=3)
+    assert all(e < 2.0 for e in sub.values()), sub
+    assert max(sub.values()) < 0.7 * max(plain.values()), (sub, plain)
 
 
 def test_the_robot_chain_drives_an_imported_model(tmp_path, scenario_file):
