@@ -5,17 +5,19 @@ factor of the shipped upper limb against its hand-written twin.
   here with the `opensim` API: the shipped upper limb with its muscles copied until there are
   `--muscles` of them (each copy's points shifted a little).
 * real time: the shipped upper limb (upper_limb.osim: its three-axis shoulder a universal and a
-  revolute DART joint with a massless bone between) and its twin written in the platform's own
-  YAML: the same bones, paths, Hill muscle FMUs and elbow limit, a ball for the shoulder. Both are
-  stepped in one process for `--duration` s, back to back, `--repeat` times; also the body's step
-  alone, at a fixed tension.
+  revolute DART joint with a massless bone between) against two twins written in the platform's
+  own YAML: the same bones, paths, Hill muscle FMUs and elbow limit with a ball for the shoulder
+  (no coordinates, so no shoulder limits), and the imported model itself written out as YAML (the
+  same joints, coordinates and limits: what the import costs). All are stepped in one process for
+  `--duration` s, back to back, `--repeat` times; also the body's step alone, at a fixed tension.
 
     python bench/osim_body.py [--muscles 50] [--duration 3] [--repeat 5] [--json out.json]
 
 JSON: `import_s` (median), `import_all_s`, `build_s`, `muscles`, `rtf_osim`, `rtf_yaml` (medians),
 `rtf_ratio` (osim / yaml, the median of the runs' ratios, each pair run back to back),
-`body_step_us_osim`, `body_step_us_yaml`, `body_step_ratio` (yaml µs / osim µs), `repeat`,
-`duration_s`.
+`body_step_us_osim`, `body_step_us_yaml`, `body_step_ratio` (yaml µs / osim µs); the same with
+`_same` for the YAML of the same joints (`rtf_same`, `rtf_ratio_same`, `body_step_us_same`,
+`body_step_ratio_same`); `repeat`, `duration_s`.
 """
 
 from __future__ import annotations
@@ -105,6 +107,16 @@ def yaml_twin(out: Path) -> Path:
     return out
 
 
+def same_joints(out: Path) -> Path:
+    """The imported upper limb written out as the platform's YAML: the same joints, coordinates,
+    limits and paths."""
+    import yaml
+
+    data = load_model(OSIM).model_dump(mode="json", exclude_defaults=True)
+    out.write_text(yaml.safe_dump(data, sort_keys=False))
+    return out
+
+
 def rtf(model: Path, duration: float) -> float:
     """Real-time factor of the upper_limb_hill scenario's chain on `model`, in one process."""
     sc = load_scenario(scenario_path("upper_limb_hill"))
@@ -146,16 +158,21 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         big = many_muscles(a.muscles, Path(tmp) / "many.osim")
         times, build_s, n = timed_import(big, a.repeat)
-        twin = yaml_twin(Path(tmp) / "upper_limb.yaml")
-        ratios, rtf_o, rtf_y, body_o, body_y = [], [], [], [], []
+        models = {
+            "osim": OSIM,
+            "yaml": yaml_twin(Path(tmp) / "upper_limb.yaml"),
+            "same": same_joints(Path(tmp) / "same_joints.yaml"),
+        }
+        rt = {k: [] for k in models}
+        body = {k: [] for k in models}
         steps = max(1, int(round(a.duration / 0.003)))
         for _ in range(a.repeat):
-            o, y = rtf(OSIM, a.duration), rtf(twin, a.duration)
-            rtf_o.append(o)
-            rtf_y.append(y)
-            ratios.append(o / y)
-            body_o.append(body_step_us(OSIM, steps))
-            body_y.append(body_step_us(twin, steps))
+            for k, path in models.items():
+                rt[k].append(rtf(path, a.duration))
+            for k, path in models.items():
+                body[k].append(body_step_us(path, steps))
+    rtf_o, rtf_y, body_o, body_y = rt["osim"], rt["yaml"], body["osim"], body["yaml"]
+    ratios = [o / y for o, y in zip(rtf_o, rtf_y)]
     out = {
         "muscles": n,
         "import_s": statistics.median(times),
@@ -167,14 +184,24 @@ def main() -> None:
         "body_step_us_osim": statistics.median(body_o),
         "body_step_us_yaml": statistics.median(body_y),
         "body_step_ratio": statistics.median([y / o for o, y in zip(body_o, body_y)]),
+        "rtf_same": statistics.median(rt["same"]),
+        "rtf_ratio_same": statistics.median([o / y for o, y in zip(rtf_o, rt["same"])]),
+        "body_step_us_same": statistics.median(body["same"]),
+        "body_step_ratio_same": statistics.median([y / o for o, y in zip(body_o, body["same"])]),
         "repeat": a.repeat,
         "duration_s": a.duration,
     }
     print(f"import of {n} muscles: {out['import_s']:.3f} s (median of {a.repeat}); DART body {build_s:.3f} s")
-    rtfs = f"upper_limb.osim x{out['rtf_osim']:.1f}, its YAML twin x{out['rtf_yaml']:.1f}"
-    print(f"real time: {rtfs}, ratio {out['rtf_ratio']:.2f}")
-    bodies = f"{out['body_step_us_osim']:.1f} µs against {out['body_step_us_yaml']:.1f}"
-    print(f"a body step alone: {bodies} (speed ratio {out['body_step_ratio']:.2f})")
+    print(
+        f"real time: upper_limb.osim x{out['rtf_osim']:.1f}; the ball twin x{out['rtf_yaml']:.1f} "
+        f"(ratio {out['rtf_ratio']:.2f}); the same joints in YAML x{out['rtf_same']:.1f} "
+        f"(ratio {out['rtf_ratio_same']:.2f})"
+    )
+    print(
+        f"a body step alone: {out['body_step_us_osim']:.1f} µs; the ball twin "
+        f"{out['body_step_us_yaml']:.1f} (speed ratio {out['body_step_ratio']:.2f}); the same joints "
+        f"{out['body_step_us_same']:.1f} (speed ratio {out['body_step_ratio_same']:.2f})"
+    )
     if a.json:
         write_json(a.json, out)
 

@@ -124,6 +124,7 @@ class _Plan(Structure):
         ]
         + [("n_iter", c_int), ("n_ipath", c_int)]
         + [(k, c_void_p) for k in ("im_first", "im_npts", "im_wrap0", "im_nwraps", "im_muscle", "im_path0")]
+        + [("n_lim", c_int), ("lim_dof", c_void_p), ("lim_par", c_void_p)]
     )
 
 
@@ -139,7 +140,8 @@ def library() -> ctypes.CDLL:
                 ("cp_wrench", [vp] * 5),
                 ("cp_joint_forces", [vp] * 6),
                 ("cp_draw", [vp] * 3),
-                ("cp_generalized", [vp] * 8),
+                ("cp_generalized", [vp] * 10),
+                ("cp_limit_forces", [vp] * 4),
             ):
                 getattr(lib, fn).argtypes = args
                 getattr(lib, fn).restype = None
@@ -241,11 +243,16 @@ class Kernel:
             work=np.zeros(3 * max(len(paths.bone), 1)),
             **{k: i32(a) if a.dtype.kind in "iub" else f64(a) for k, a in paths.imported.items()},
         )
-        self.n_dofs = 0
+        self.n_dofs = n_lim = 0
         if model is not None:
+            from body.limits import limit_table
+
             tree = joint_tree(model)
             self.n_dofs = tree.pop("n_dofs")
             arrays.update(tree)
+            lim_dof, lim_par = limit_table(model)
+            arrays.update(lim_dof=lim_dof, lim_par=f64(lim_par))
+            n_lim = len(lim_dof)
         self._arrays = {k: a if len(a) else np.zeros(1, a.dtype) for k, a in arrays.items()}
         ptr = {k: a.ctypes.data for k, a in self._arrays.items()}
         self.plan = _Plan(
@@ -261,6 +268,7 @@ class Kernel:
             n_move=len(paths.imported["mv_node"]),
             n_iter=len(paths.imported["im_first"]),
             n_ipath=self.n_ipath(paths),
+            n_lim=n_lim,
             **ptr,
         )
         self.ref = ctypes.addressof(self.plan)
@@ -295,7 +303,7 @@ class Kernel:
         self.B = B
         self._fk, self._eval, self._wrench = self.lib.cp_fk, self.lib.cp_evaluate, self.lib.cp_wrench
         self._jf, self._draw, self._gen = self.lib.cp_joint_forces, self.lib.cp_draw, self.lib.cp_generalized
-        self._state = self.lib.cp_state
+        self._state, self._limits = self.lib.cp_state, self.lib.cp_limit_forces
         self._scratch = np.empty((2, max(B, 1), 3))
         self._scratch_addr = _addr(self._scratch)
         self._wrenches_at = (
@@ -380,15 +388,17 @@ class Kernel:
         return self.state_at(q, qd)[:3]
 
     def state_at(self, q: np.ndarray, qd: np.ndarray):
-        """`state` and `at`, the data addresses of its R, p and buffer, taken as it makes them: derived
-        once a pose for the step's calls that take them, instead of again each call."""
+        """`state` and `at`, the data addresses of its R, p, buffer, q and qd, taken as it makes them:
+        derived once a pose for the step's calls that take them, instead of again each call (q and qd
+        are held, as float64, until the next state)."""
         n = self.n_dofs
         if len(q) != n or len(qd) != n:
             raise ValueError(f"expected q and qd of {n} DOFs")
+        self._held = q, qd = _f64(q), _f64(qd)
         kin, buf = np.empty(18 * self.B), np.empty(max(self.size, 1))
-        a, a_buf = _addr(kin), _addr(buf)
-        ok = self._state(self.ref, n, _addr(_f64(q)), _addr(_f64(qd)), a, a_buf)
-        return kin, buf, bool(ok), (a, a + 72 * self.B, a_buf)
+        a, a_buf, a_q, a_qd = _addr(kin), _addr(buf), _addr(q), _addr(qd)
+        ok = self._state(self.ref, n, a_q, a_qd, a, a_buf)
+        return kin, buf, bool(ok), (a, a + 72 * self.B, a_buf, a_q, a_qd)
 
     def kinematics(self, kin: np.ndarray):
         """The views R (B,3,3), p, v, w (B,3) of a flat kinematics array (fk's and state's layout)."""
@@ -422,18 +432,31 @@ class Kernel:
         self._jf(self.ref, _addr(R), _addr(p), _addr(f), _addr(t), _addr(tau))
         return tau[: self.n_dofs]
 
-    def generalized_forces(self, tension: np.ndarray, buf: np.ndarray, R, p, at=None) -> np.ndarray:
+    def generalized_forces(
+        self, tension: np.ndarray, buf: np.ndarray, R, p, at=None, limits=False
+    ) -> np.ndarray:
         """joint_forces(R, p, *wrench(tension, buf)) in one C call (the wrenches stay internal);
-        `at`: the data addresses of the state R, p and buf are from (`state_at`)."""
+        `at`: the data addresses of the state R, p and buf are from (`state_at`); `limits`: plus the
+        limit forces at that state's q and qd (needs `at`)."""
         if "parent" not in self._arrays:
             raise ValueError("generalized_forces needs the kernel built with the model")
         t = _f64(tension)
         if t.shape != (self.plan.n_muscles,):
             raise ValueError(f"expected {self.plan.n_muscles} tensions, got shape {t.shape}")
-        a_R, a_p, a_buf = at or (_addr(_f64(R)), _addr(_f64(p)), _addr(buf))
+        a_R, a_p, a_buf = at[:3] if at else (_addr(_f64(R)), _addr(_f64(p)), _addr(buf))
+        a_q, a_qd = at[3:] if limits and self.plan.n_lim else (None, None)
         tau = np.empty(max(self.n_dofs, 1))
-        self._gen(self.ref, _addr(t), a_buf, a_R, a_p, *self._wrenches_at, _addr(tau))
+        self._gen(self.ref, _addr(t), a_buf, a_R, a_p, a_q, a_qd, *self._wrenches_at, _addr(tau))
         return tau[: self.n_dofs]
+
+    def add_limit_forces(self, tau: np.ndarray, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """`tau` plus the model's limit forces at joint positions q and velocities qd, in place."""
+        n = self.n_dofs
+        if len(q) != n or len(qd) != n or tau.shape != (n,) or _f64(tau) is not tau:
+            raise ValueError(f"expected q, qd and a float64 tau of {n} DOFs")
+        if self.plan.n_lim:
+            self._limits(self.ref, _addr(_f64(q)), _addr(_f64(qd)), _addr(tau))
+        return tau
 
     def draw(self, buf: np.ndarray, n_draw: int) -> np.ndarray:
         out = np.empty((max(n_draw, 1), 3))

@@ -300,9 +300,10 @@ class DartBody(Body):
         # clears it, like external forces, after the step)
         buf = self._now()
         self._set_time_step(h)
-        tau = k.generalized_forces(np.asarray(tension, dtype=float), buf, None, None, self._at)
-        if self.limits is not None:  # the coordinates' limit springs, at the state the step starts from
-            self.limits.add_to(tau, self._q, self._qd)
+        # with the coordinates' limit springs, at the state the step starts from
+        tau = k.generalized_forces(
+            np.asarray(tension, dtype=float), buf, None, None, self._at, limits=self.limits is not None
+        )
         if self.couplers is not None:
             tau = self.couplers.forces(self.skel, tau, h)
         self.skel.setForces(tau)
@@ -336,9 +337,11 @@ class DartBody(Body):
         self._advance(h)
 
     def _with_limits(self, tau: np.ndarray) -> np.ndarray:
-        if self.limits is not None:
-            self.limits.add_to(tau, self.skel.getPositions(), self.skel.getVelocities())
-        return tau
+        if self.limits is None:
+            return tau
+        q, qd = self.skel.getPositions(), self.skel.getVelocities()
+        k = self.paths.kernel
+        return self.limits.add_to(tau, q, qd) if k is None else k.add_limit_forces(tau, q, qd)
 
     def _advance(self, h, tau=None):
         """DART's step, after the joint friction impulses (for the velocities the step would reach

@@ -20,15 +20,25 @@ def smooth_step(t: float) -> float:
     return t * t * t * (10.0 + t * (6.0 * t - 15.0))
 
 
+def limit_table(model: BodyModel) -> tuple[np.ndarray, np.ndarray]:
+    """The model's limit forces as the path kernel takes them: each one's DOF (the skeleton's), and its
+    scale, lower, upper, k_lower, k_upper, damping, transition (L, 7)."""
+    coords = {c.name: c for c in model.implied_coordinates()}
+    dof, par = [], []
+    for f in model.limit_forces:
+        c = coords[f.coordinate]
+        dof.append(model.dof_index(c))
+        par.append((c.scale, f.lower, f.upper, f.k_lower, f.k_upper, f.damping, f.transition))
+    return np.array(dof, dtype=np.int32), np.array(par, dtype=np.float64).reshape(-1, 7)
+
+
 class CoordinateLimits:
-    """The model's limit forces, evaluated from the skeleton's positions and velocities (a plain loop:
-    a model has a few, and a step evaluates them once)."""
+    """The model's limit forces in plain Python: the reference of the path kernel's (a body steps
+    with the kernel's, `Kernel.add_limit_forces`)."""
 
     def __init__(self, model: BodyModel):
-        coords = {c.name: c for c in model.implied_coordinates()}
-        self.limits = [
-            (model.dof_index(coords[f.coordinate]), coords[f.coordinate].scale, f) for f in model.limit_forces
-        ]
+        dof, par = limit_table(model)
+        self.limits = [(int(d), tuple(map(float, c))) for d, c in zip(dof, par)]
 
     def forces(self, positions: np.ndarray, velocities: np.ndarray) -> np.ndarray:
         """Generalized forces (the skeleton's DOF) at joint positions and velocities."""
@@ -36,14 +46,14 @@ class CoordinateLimits:
 
     def add_to(self, tau: np.ndarray, positions, velocities) -> np.ndarray:
         """`tau` (the skeleton's DOF) plus the limit forces, in place; within every limit, untouched."""
-        for dof, scale, f in self.limits:
+        for dof, (scale, lower, upper, k_lower, k_upper, damping, transition) in self.limits:
             q = positions[dof] / scale
-            if f.lower < q < f.upper:
+            if lower < q < upper:
                 continue  # no stiffness, no damping
             qd = velocities[dof] / scale
-            k_up = f.k_upper * smooth_step((q - f.upper) / f.transition)
-            k_low = f.k_lower * (1.0 - smooth_step((q - f.lower + f.transition) / f.transition))
-            force = -k_up * (q - f.upper) + k_low * (f.lower - q)
-            force -= f.damping * (k_up / f.k_upper + k_low / f.k_lower) * qd
+            k_up = k_upper * smooth_step((q - upper) / transition)
+            k_low = k_lower * (1.0 - smooth_step((q - lower + transition) / transition))
+            force = -k_up * (q - upper) + k_low * (lower - q)
+            force -= damping * (k_up / k_upper + k_low / k_lower) * qd
             tau[dof] += force / scale
         return tau

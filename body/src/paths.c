@@ -66,6 +66,10 @@ typedef struct {
      * first wrap, wrap count, muscle, the start of its path in the buffer's ipath */
     int n_iter, n_ipath;
     const int *im_first, *im_npts, *im_wrap0, *im_nwraps, *im_muscle, *im_path0;
+    /* CoordinateLimitForces: DOF; scale, lower, upper, k_lower, k_upper, damping, transition (7 each) */
+    int n_lim;
+    const int *lim_dof;
+    const double *lim_par;
 } Plan;
 
 static inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -860,10 +864,36 @@ static void moving_forces(const Plan *P, const double *tension, const double *bu
     }
 }
 
-/* cp_wrench then cp_joint_forces in one call: tau (n_dofs) from tensions; force/torque are scratch (B,3). */
+/* Simbody's step: 0 below 0, 1 above 1, 10 t^3 - 15 t^4 + 6 t^5 between. */
+static inline double smooth_step(double t) {
+    t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
+    return t * t * t * (10.0 + t * (6.0 * t - 15.0));
+}
+
+/* The coordinates' limit springs and dampers at joint positions q and velocities qd, added to tau
+ * (OpenSim's CoordinateLimitForce; body/limits.py gives the formula). */
+EXPORT void cp_limit_forces(const Plan *P, const double *q, const double *qd, double *tau) {
+    for (int l = 0; l < P->n_lim; l++) {
+        const double *c = P->lim_par + 7 * l;
+        double scale = c[0], lower = c[1], upper = c[2], k_lower = c[3], k_upper = c[4], damping = c[5], tr = c[6];
+        int d = P->lim_dof[l];
+        double x = q[d] / scale;
+        if (lower < x && x < upper) continue;  /* no stiffness, no damping */
+        double xd = qd[d] / scale;
+        double k_up = k_upper * smooth_step((x - upper) / tr);
+        double k_low = k_lower * (1.0 - smooth_step((x - lower + tr) / tr));
+        double f = -k_up * (x - upper) + k_low * (lower - x);
+        f -= damping * (k_up / k_upper + k_low / k_lower) * xd;
+        tau[d] += f / scale;
+    }
+}
+
+/* cp_wrench then cp_joint_forces in one call: tau (n_dofs) from tensions; force/torque are scratch (B,3);
+ * q, qd (NULL: none) add the limit forces at that state. */
 EXPORT void cp_generalized(const Plan *P, const double *tension, const double *buf, const double *R, const double *p,
-                           double *force, double *torque, double *tau) {
+                           const double *q, const double *qd, double *force, double *torque, double *tau) {
     cp_wrench(P, tension, buf, force, torque);
     cp_joint_forces(P, R, p, force, torque, tau);
     moving_forces(P, tension, buf, tau);
+    if (q != NULL) cp_limit_forces(P, q, qd, tau);
 }

@@ -257,10 +257,12 @@ def test_wraps_and_conditional_points_agree_with_opensim(tmp_path):
 def test_coordinate_limit_forces_are_opensims(tmp_path):
     """CoordinateLimitForce on a rotational coordinate (degrees in the file) and on a translational
     one: the platform's generalized force at 200 random positions and speeds, through and beyond
-    both limits' transitions, is OpenSim's calcLimitForce to 1e-9 relative."""
+    both limits' transitions, is OpenSim's calcLimitForce to 1e-9 relative; the path kernel's (a
+    body's step) is the Python reference's to the bit."""
     import numpy as np
 
     from body.limits import CoordinateLimits
+    from body.paths import MusclePaths
 
     m = om.muscled_joint_model("SliderJoint")
     for coord, lo, hi, k_lo, k_hi, c, trans in (
@@ -273,6 +275,7 @@ def test_coordinate_limit_forces_are_opensims(tmp_path):
     path = om.save(m, tmp_path / "limits.osim")
     model = load_model(path)
     limits = CoordinateLimits(model)
+    kernel = MusclePaths(model, compiled=True).kernel
     oracle = osim.Model(str(path))
     state = oracle.initSystem()
     forces = [
@@ -296,6 +299,7 @@ def test_coordinate_limit_forces_are_opensims(tmp_path):
             c = next(k for k in model.coordinates if k.name == name)
             velocities[model.dof_index(c)] = w * c.scale
         tau = limits.forces(positions, velocities)
+        assert np.array_equal(kernel.add_limit_forces(np.zeros(len(tau)), positions, velocities), tau)
         for f, name in zip(forces, pose):
             c = next(k for k in model.coordinates if k.name == name)
             want = f.calcLimitForce(state)
