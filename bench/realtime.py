@@ -8,12 +8,19 @@ then once more in one process with timers around each part of a step (exclusive 
 body kinematics, muscle paths, applying the muscle forces, the joint friction solve, DART's
 world.step, task trackers, the rerun log, the master's own loop).
 
+The floor: one run in one process records the skeleton's generalized forces before each
+`world.step` and the FMU host's inputs; then DART alone replays the forces from the same start (the
+same skeleton, contacts and collision set, no muscles: one `setForces` and one `world.step` a step,
+checked to end where the run ended), and a fresh FMU host's compiled batch alone replays the inputs.
+`floor_us` is the sum of the two; `ratio_to_floor` the in-process step over it.
+
 `--unoptimised` repeats all of it with DART's own joint friction LCP (`body.joint_friction:
 dart`), the DC motors' RK4 at h_int = 1e-4 s and split processes free. `--reference` repeats it
 with the numpy reference paths (`body.paths.COMPILED = False`: DART's per-bone readings, numpy
 paths, per-bone external forces). Prints tables; `--json FILE` writes `rtf_in_process`,
-`rtf_split`, `rtf_split_free`, `breakdown_us` (and the same under `unoptimised` for `--unoptimised`,
-under `reference` for `--reference`). Figures: docs/results/2026-12-13-platform-figures.md.
+`rtf_split`, `rtf_split_free`, `breakdown_us`, `floor_us`, `floor_dart_us`, `floor_fmus_us`,
+`floor_replay_exact`, `step_us`, `ratio_to_floor` (and the same under `unoptimised` for
+`--unoptimised`, under `reference` for `--reference`). Figures: docs/results/2026-12-13-platform-figures.md.
 """
 
 from __future__ import annotations
@@ -25,6 +32,8 @@ import tempfile
 import time
 from contextlib import contextmanager
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -126,6 +135,104 @@ def _instrumented(timers: _Timers):
             setattr(cls, name, fn)
 
 
+@contextmanager
+def _recorded(rec: dict):
+    """One run's FMU host inputs and the skeleton's generalized forces before each world.step, with
+    the world's state before the first (class attributes patched, then restored)."""
+    from cosim import body_host, fmu_host
+
+    rec.update(inputs=[], forces=[])
+    init, fmu_init, fmu_step = body_host.BodyHost.__init__, fmu_host.FmuHost.init, fmu_host.FmuHost.step
+
+    def host_init(self, *a, **k):
+        init(self, *a, **k)
+        world, skel = self.body.world, self.body.skel
+        rec["body"] = self.body
+
+        def step():
+            if not rec["forces"]:
+                rec["start"] = _world_state(world)
+            rec["forces"].append(skel.getForces().copy())
+            world.step()
+
+        self.body.world = _Stepping(world, step)
+
+    def init_fmus(self, info):
+        rec["info"] = info
+        return fmu_init(self, info)
+
+    def step_fmus(self, n, inputs, flags=0):
+        rec["inputs"].append((n, np.array(inputs, dtype=float)))
+        return fmu_step(self, n, inputs, flags)
+
+    body_host.BodyHost.__init__, fmu_host.FmuHost.init = host_init, init_fmus
+    fmu_host.FmuHost.step = step_fmus
+    try:
+        yield
+    finally:
+        body_host.BodyHost.__init__, fmu_host.FmuHost.init, fmu_host.FmuHost.step = init, fmu_init, fmu_step
+
+
+class _Stepping(_World):
+    """A dartpy World whose step() is another function (everything else passes through)."""
+
+    def __init__(self, world, step):
+        self._w, self.step = world, step
+
+
+def _world_state(world) -> list:
+    """Positions and velocities of every skeleton in the world, and its time."""
+    skels = [world.getSkeleton(i) for i in range(world.getNumSkeletons())]
+    return [(k, k.getPositions().copy(), k.getVelocities().copy()) for k in skels] + [world.getTime()]
+
+
+def _set_world_state(world, state: list) -> None:
+    for k, q, v in state[:-1]:
+        k.setPositions(q)
+        k.setVelocities(v)
+    world.setTime(state[-1])
+
+
+def floor(sc) -> dict:
+    """DART's world.step and the FMUs' batch alone, each replaying one in-process run (µs a step)."""
+    from cosim.fmu_host import FmuHost
+
+    rec: dict = {}
+    with _recorded(rec), tempfile.TemporaryDirectory() as d:
+        run(sc, Path(d), processes=[], progress=False, rrd=False)
+    body = rec["body"]
+    world, skel = body.world._w, body.skel
+    end = _world_state(world)
+    _set_world_state(world, rec["start"])
+    t0 = time.perf_counter()
+    for tau in rec["forces"]:
+        skel.setForces(tau)
+        world.step()
+    dart_us = (time.perf_counter() - t0) / len(rec["forces"]) * 1e6
+    exact = all(
+        np.array_equal(q, k.getPositions()) and np.array_equal(v, k.getVelocities()) for k, q, v in end[:-1]
+    )
+    host = FmuHost(sc, body.muscle_names)
+    host.init(rec["info"])
+    if host._batch is None:
+        raise SystemExit(f"the FMU host is not compiled: {host.stepper}")
+    vals, rows, M = host.values, host._rows, len(body.muscle_names)
+    t0 = time.perf_counter()
+    for n, x in rec["inputs"]:  # the host's own rows: voltage (excitation), length, speed
+        vals[rows[0]], vals[rows[1]], vals[rows[2]] = x[:M], x[M : 2 * M], x[2 * M :]
+        if host._excitation is not None:
+            np.clip(x[:M] / sc.drive.supply_V, 0.0, 1.0, out=vals[host._excitation])
+        host._batch.step(vals, host.t0 + n * host.h, host.h, host._values_addr)
+    fmus_us = (time.perf_counter() - t0) / len(rec["inputs"]) * 1e6
+    host.close()
+    return {
+        "floor_dart_us": dart_us,
+        "floor_fmus_us": fmus_us,
+        "floor_us": dart_us + fmus_us,
+        "floor_replay_exact": exact,
+    }
+
+
 def _breakdown(timers: _Timers, summary: dict) -> dict:
     s, n = timers.s, summary["steps"]
     inner = sum(v for k, v in s.items() if k != "master loop rest")
@@ -158,6 +265,11 @@ def measure(sc, repeat: int = 1) -> dict:
                 s = run(sc, Path(d), processes=[], progress=False, rrd=True)
             b = _breakdown(timers, s)
             out["breakdown_us"] = {k: min(v, out.get("breakdown_us", b)[k]) for k, v in b.items()}
+            f = floor(sc)
+            if f["floor_us"] < out.get("floor_us", float("inf")):
+                out.update(f)
+    out["step_us"] = sc.step / out["rtf_in_process"] * 1e6
+    out["ratio_to_floor"] = out["step_us"] / out["floor_us"]
     return out
 
 
@@ -205,6 +317,10 @@ def main() -> None:
     print("µs per step (in process, rrd on; each part and the total: the best of the runs):")
     for part in PARTS + ["total"]:
         print(f"  {part:<20}" + "".join(f"{res[m]['breakdown_us'][part]:>14.1f}" for m in res))
+    print("the floor (µs a step; the replays alone, the best of the runs):")
+    for key in ("floor_dart_us", "floor_fmus_us", "floor_us", "step_us", "ratio_to_floor"):
+        print(f"  {key:<20}" + "".join(f"{res[m][key]:>14.2f}" for m in res))
+    print(f"  {'replay exact':<20}" + "".join(f"{str(res[m]['floor_replay_exact']):>14}" for m in res))
     if args.json:
         args.json.write_text(json.dumps(out, indent=2) + "\n")
 

@@ -27,7 +27,15 @@ BENCHES = [
     (
         "realtime.py",
         ["--duration", "0.03", "--unoptimised"],
-        ["rtf_in_process", "rtf_split", "rtf_split_free", "breakdown_us", "unoptimised"],
+        [
+            "rtf_in_process",
+            "rtf_split",
+            "rtf_split_free",
+            "breakdown_us",
+            "floor_us",
+            "ratio_to_floor",
+            "unoptimised",
+        ],
     ),
     (
         "bus_latency.py",
@@ -99,6 +107,8 @@ def test_bench_runs_and_writes_its_json(script, args, keys, tmp_path):
     assert not missing, (missing, sorted(data))
     if script == "master_overhead.py":
         assert all(data["checks"].values()), data["checks"]
+    if script == "realtime.py":  # DART alone, given the run's forces, ends where the run ended
+        assert data["floor_replay_exact"] and data["unoptimised"]["floor_replay_exact"]
     if script == "learning_throughput.py":
         assert set(data["trials_per_s"]) == {"1", "2"} and all(v > 0 for v in data["trials_per_s"].values())
     if script == "soak.py":
