@@ -8,6 +8,7 @@ seed: 0
 body:
   engine: dart
   model: upper_limb     # body/models/upper_limb.osim
+  substeps: 3           # three DART steps a communication step: within 2° of OpenSim's forward run
 muscles:
   chain:
     muscle: HillMuscle

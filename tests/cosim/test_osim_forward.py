@@ -90,9 +90,11 @@ def test_joint_angles_agree_with_opensim_and_converge(opensim):
 
 
 def test_dart_substeps_halve_the_error_at_the_communication_step(opensim):
-    """body.substeps 3 at the 3 ms step: within 2 degrees of OpenSim (1.5 at most) where one DART
-    step gives 2.7, the rest being the tensions held over each step."""
-    plain, sub = _worst(opensim, 0.003), _worst(opensim, 0.003, substeps=3)
+    """body.substeps 3 at the 3 ms step, as the scenario ships: within 2 degrees of OpenSim (1.5 at
+    most) where one DART step gives 2.7, the rest being the tensions held over each step."""
+    sc = load_scenario(scenario_path("upper_limb_hill"))
+    assert (sc.step, sc.body.substeps) == (0.003, 3)
+    plain, sub = _worst(opensim, 0.003), _worst(opensim, sc.step, substeps=sc.body.substeps)
     assert all(e < 2.0 for e in sub.values()), sub
     assert max(sub.values()) < 0.7 * max(plain.values()), (sub, plain)
 
