@@ -329,10 +329,6 @@ def test_coupled_pendulum_moves_as_opensims(tmp_path):
     """Under gravity alone, the arm with its coupled finger swings as OpenSim's forward simulation
     (accuracy 1e-9) to 0.25 degrees over 1 s at a 3 ms step and 0.08 at 1 ms, the finger held on
     its line to 1e-12 at every step."""
-    import numpy as np
-
-    from body.dart_body import DartBody
-
     m = om.coupled_model()
     m.updForceSet().remove(0)  # no muscle: gravity and the coupler
     path = om.save(m, tmp_path / "pendulum.osim")
@@ -340,19 +336,30 @@ def test_coupled_pendulum_moves_as_opensims(tmp_path):
     times, want = forward(path, dict(pose, f=0.8 * (0.6 * 0.5 + 0.1)), {}, 0.0, 1.0)
     model = load_model(path)
     for h, tol in ((0.003, 0.25), (0.001, 0.08)):
-        body = DartBody(model)
-        body.set_positions(model.positions(pose))
-        q = [body.positions().copy()]
-        for _ in range(int(round(1.0 / h))):
-            body.step(np.zeros(0), h)
-            q.append(body.positions().copy())
-        q, t = np.array(q), np.arange(len(q)) * h
-        assert max(abs(body.couplers.violation(x)).max() for x in q) < 1e-12
-        for c in model.coordinates:
-            err = np.degrees(
-                np.abs(q[:, model.dof_index(c)] / c.scale - np.interp(t, times, want[c.name])).max()
-            )
-            assert err < tol, (h, c.name, err)
+        swings_as_in_opensim(model, pose, (times, want), [c.name for c in model.coordinates], h, tol, 1e-12)
+
+
+def swings_as_in_opensim(model, pose, opensim, names, h: float, tol: float, held: float) -> None:
+    """The model without muscle forces, from `pose`, for 1 s at steps of h: each named coordinate
+    within `tol` degrees of OpenSim's run (`opensim`: times and values by name), every coupler held
+    to `held`."""
+    import numpy as np
+
+    from body.dart_body import DartBody
+
+    times, want = opensim
+    body = DartBody(model)
+    body.set_positions(model.positions(pose))
+    q = [body.positions().copy()]
+    for _ in range(int(round(1.0 / h))):
+        body.step(np.zeros(0), h)
+        q.append(body.positions().copy())
+    q, t = np.array(q), np.arange(len(q)) * h
+    assert max(abs(body.couplers.violation(x)).max() for x in q) < held
+    for name in names:
+        c = next(k for k in model.coordinates if k.name == name)
+        err = np.degrees(np.abs(q[:, model.dof_index(c)] / c.scale - np.interp(t, times, want[name])).max())
+        assert err < tol, (h, name, err)
 
 
 def test_a_spline_knee_and_a_coupled_patella_agree_with_opensim(tmp_path):
@@ -361,10 +368,6 @@ def test_a_spline_knee_and_a_coupled_patella_agree_with_opensim(tmp_path):
     100 poses is OpenSim's to 1e-10 m, and, without muscles, the leg swings under gravity as in
     OpenSim's forward simulation, to 0.5 degrees over 1 s at 3 ms and 0.15 at 1 ms, every function
     held to 1e-4 (m or rad)."""
-    import numpy as np
-
-    from body.dart_body import DartBody
-
     path = om.save(om.spline_knee_model(), tmp_path / "knee.osim")
     oracle, poses, model, got = agrees_with_opensim(path, 100, 19)
     assert {c.name for c in model.free_coordinates()} == {"hip_flexion", "knee_angle"}
@@ -376,20 +379,7 @@ def test_a_spline_knee_and_a_coupled_patella_agree_with_opensim(tmp_path):
     times, want = forward(path, pose, {}, 0.0, 1.0)
     model = load_model(path)
     for h, tol in ((0.003, 0.5), (0.001, 0.15)):
-        body = DartBody(model)
-        body.set_positions(model.positions(pose))
-        q = [body.positions().copy()]
-        for _ in range(int(round(1.0 / h))):
-            body.step(np.zeros(0), h)
-            q.append(body.positions().copy())
-        q, t = np.array(q), np.arange(len(q)) * h
-        assert max(abs(body.couplers.violation(x)).max() for x in q) < 1e-4
-        for name in pose:
-            c = next(k for k in model.coordinates if k.name == name)
-            err = np.degrees(
-                np.abs(q[:, model.dof_index(c)] / c.scale - np.interp(t, times, want[name])).max()
-            )
-            assert err < tol, (h, name, err)
+        swings_as_in_opensim(model, pose, (times, want), list(pose), h, tol, 1e-4)
 
 
 @pytest.mark.parametrize("builder", (om.shared_wraps_model, om.wrap_model))
