@@ -8,6 +8,7 @@ import pytest
 
 from body.model import load_model
 from common.errors import InputError
+from tests.body.edits import edited_copy
 
 ROOT = Path(__file__).resolve().parents[2]
 TORSO = ROOT / "body" / "models" / "torso.yaml"
@@ -28,11 +29,7 @@ CASES = {
 
 
 def broken(tmp_path, old, new):
-    text = TORSO.read_text()
-    assert old in text
-    p = tmp_path / "torso.yaml"
-    p.write_text(text.replace(old, new, 1))
-    return p
+    return edited_copy(TORSO, tmp_path / "torso.yaml", old, new)
 
 
 @pytest.mark.parametrize("case", CASES)

@@ -18,6 +18,7 @@ from body.osim import read_osim  # noqa: E402
 from body.osim import types as t  # noqa: E402
 from common.errors import InputError  # noqa: E402
 from tests.body import osim_models as om  # noqa: E402
+from tests.body.edits import edited_copy  # noqa: E402
 
 BUILDERS = {
     "custom": om.custom_joint_model,
@@ -163,11 +164,7 @@ def test_muscle_classes_and_dropped_forces(files):
 
 
 def edited(files, tmp_path, name, old, new, count=1):
-    text = files[name].read_text()
-    assert old in text, old
-    p = tmp_path / f"bad_{name}.osim"
-    p.write_text(text.replace(old, new, count))
-    return p
+    return edited_copy(files[name], tmp_path / f"bad_{name}.osim", old, new, count)
 
 
 def one_line_error(path, element, words):

@@ -18,6 +18,7 @@ from body.dart_body import DartBody, _quiet_stderr
 from body.geometry import path_geometry
 from body.urdf import read_urdf
 from common.errors import InputError
+from tests.body.edits import edited_copy
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = Path(__file__).resolve().parent / "data"
@@ -306,11 +307,7 @@ URDF_CASES = {
 
 
 def broken(tmp_path: Path, old: str, new: str) -> Path:
-    text = ARM.read_text()
-    assert old in text
-    p = tmp_path / "arm.urdf"
-    p.write_text(text.replace(old, new, 1))
-    return p
+    return edited_copy(ARM, tmp_path / "arm.urdf", old, new)
 
 
 @pytest.mark.parametrize("case", URDF_CASES)
@@ -337,12 +334,8 @@ MUSCLE_CASES = {
 
 
 def broken_muscles(tmp_path: Path, old: str, new: str) -> Path:
-    text = MUSCLES.read_text()
-    assert old in text
     (tmp_path / "arm.urdf").write_text(ARM.read_text())
-    p = tmp_path / "arm.muscles.yaml"
-    p.write_text(text.replace(old, new, 1))
-    return p
+    return edited_copy(MUSCLES, tmp_path / "arm.muscles.yaml", old, new)
 
 
 @pytest.mark.parametrize("case", MUSCLE_CASES)
