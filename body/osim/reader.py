@@ -658,18 +658,10 @@ class _Reader:
         if name not in coords:
             raise self.error(f"{where}/coordinate", f"expected a coordinate of the model, got {name!r}")
         defaults = t.CoordinateLimitForce("", "")
-        numbers = (
-            "upper_stiffness",
-            "upper_limit",
-            "lower_stiffness",
-            "lower_limit",
-            "damping",
-            "transition",
-        )
         return t.CoordinateLimitForce(
             name=el.get("name", ""),
             coordinate=name,
-            **{k: self.number(el, k, where, getattr(defaults, k)) for k in numbers},
+            **{k: self.number(el, k, where, getattr(defaults, k)) for k in t.CoordinateLimitForce.NUMBERS},
             applies_force=self.flag(el, "appliesForce", where, True),
         )
 

@@ -312,6 +312,9 @@ class CoordinateLimitForce:
     transition: float = 0.1
     applies_force: bool = True
 
+    # its numeric properties, by their XML names (a class attribute, not a field)
+    NUMBERS = ("upper_stiffness", "upper_limit", "lower_stiffness", "lower_limit", "damping", "transition")
+
 
 # -- the model --------------------------------------------------------------------------------------
 

@@ -987,17 +987,7 @@ def from_api(path: Path):
                 t.CoordinateLimitForce(
                     name=f.getName(),
                     coordinate=osim.PropertyHelper.getValueString(f.getPropertyByName("coordinate")),
-                    **{
-                        k: prop(k)
-                        for k in (
-                            "upper_stiffness",
-                            "upper_limit",
-                            "lower_stiffness",
-                            "lower_limit",
-                            "damping",
-                            "transition",
-                        )
-                    },
+                    **{k: prop(k) for k in t.CoordinateLimitForce.NUMBERS},
                     applies_force=f.get_appliesForce(),
                 )
             )
