@@ -15,6 +15,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from body.model import Shape
 from cosim.scenario import SIGNALS
 
 
@@ -69,11 +70,8 @@ class RrdLogger:
                 continue
             c, color = np.array(shape["center"]), [shape["color"]]
             if shape["type"] in ("capsule", "cylinder"):
-                a = shape["axis"]
-                axis = np.array(
-                    {"x": [1, 0, 0], "y": [0, 1, 0], "z": [0, 0, 1]}[a] if isinstance(a, str) else a, float
-                )
-                axis /= np.linalg.norm(axis)
+                geometry = {k: v for k, v in shape.items() if k != "color"}
+                axis = np.array(Shape.model_validate(geometry).direction())
                 start = c - axis * shape["length"] / 2
                 q = _quat_z_to(axis)
                 arch = (
