@@ -85,7 +85,9 @@ def evaluate(curve, x: float) -> tuple[float, float]:
     if curve.type == "polynomial":
         c = np.asarray(curve.coefficients, dtype=float)
         return float(np.polyval(c, x)), float(np.polyval(np.polyder(c), x)) if len(c) > 1 else 0.0
-    knots, coefs, before, after = table(curve)
+    if curve._pieces is None:  # a curve is frozen: its table, once
+        curve._pieces = table(curve)
+    knots, coefs, before, after = curve._pieces
     if x < knots[0]:
         return float(coefs[0, 0] + (x - knots[0]) * before), float(before)
     if x > knots[-1]:
