@@ -44,7 +44,7 @@ def load_model(path: Path) -> _schema.BodyModel:
         from body.urdf import read_muscle_file
 
         return read_muscle_file(path, data)
-    return _schema.load_model(path)
+    return yamlio.validate(path, data, _schema.BodyModel)
 
 
 def load_body(

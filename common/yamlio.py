@@ -96,7 +96,11 @@ def validation_error(path: Path, err: ValidationError) -> InputError:
 
 def load(path: Path, schema: type[M], **context) -> M:
     """Parse `path` with `schema`; pydantic context gets `file` (for relative paths) plus `context`."""
-    data = read_mapping(path)
+    return validate(path, read_mapping(path), schema, **context)
+
+
+def validate(path: Path, data: dict, schema: type[M], **context) -> M:
+    """`load` of the mapping already read from `path`."""
     try:
         return schema.model_validate(data, context={"file": Path(path), **context})
     except ValidationError as err:
