@@ -74,6 +74,24 @@ class Shape(Strict):
         return math.hypot(self.length / 2, self.radius)
 
 
+def capsule_to(ends) -> Shape:
+    """A capsule from a bone's origin to the mean of `ends` (its frame; a small sphere if they are
+    at it), for a bone its model file gives no shape."""
+    import numpy as np
+
+    end = np.mean(ends, axis=0)
+    length = float(np.linalg.norm(end))
+    if length < 1e-3:
+        return Shape(type="sphere", radius=0.02, center=tuple(end / 2))
+    return Shape(
+        type="capsule",
+        radius=min(max(0.12 * length, 0.01), 0.05),
+        length=length,
+        axis=tuple(end / length),
+        center=tuple(end / 2),
+    )
+
+
 class Joint(Strict):
     """`revolute` turns about `axis`, `prismatic` slides along it (the joint frame's); a `ball`'s
     position is a rotation vector; a `universal` turns about `axis`, then about `axis2` as that

@@ -51,6 +51,7 @@ from body.model import (
     Target,
     Task,
     Vec3,
+    capsule_to,
     rpy_matrix,
 )
 from common import yamlio
@@ -129,21 +130,6 @@ def axis_name(v: np.ndarray) -> str | tuple[float, float, float]:
 def signed_permutation(R: np.ndarray) -> bool:
     """Whether a rotation only permutes and flips the axes (it keeps a box axis-aligned)."""
     return bool(np.all((np.abs(R) < 1e-9) | (np.abs(np.abs(R) - 1.0) < 1e-9)))
-
-
-def capsule_to(ends: list[np.ndarray]) -> Shape:
-    """A capsule from the link's origin to the mean of `ends` (a small sphere if they are at it)."""
-    end = np.mean(ends, axis=0)
-    length = float(np.linalg.norm(end))
-    if length < 1e-3:
-        return Shape(type="sphere", radius=0.02, center=tuple(end / 2))
-    return Shape(
-        type="capsule",
-        radius=min(max(0.12 * length, 0.01), 0.05),
-        length=length,
-        axis=tuple(end / length),
-        center=tuple(end / 2),
-    )
 
 
 class _Urdf:

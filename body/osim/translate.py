@@ -37,8 +37,8 @@ from body.model import (
     Muscle,
     PathPoint,
     PathWrap,
-    Shape,
     Surface,
+    capsule_to,
     inertia_tensor,
     matrix_rpy,
 )
@@ -450,19 +450,7 @@ class _Translation:
         if (b.mass == 0 and b.name not in self.joint_origin) or b.name == self.m.ground.name:
             return b
         ends = self.joint_origin.get(b.name) or [2 * np.asarray(b.com)]
-        end = np.mean(ends, axis=0)
-        length = float(np.linalg.norm(end))
-        if length < 1e-3:
-            shape = Shape(type="sphere", radius=0.02, center=tuple(end / 2))
-        else:
-            shape = Shape(
-                type="capsule",
-                radius=min(max(0.12 * length, 0.01), 0.05),
-                length=length,
-                axis=tuple(end / length),
-                center=tuple(end / 2),
-            )
-        return b.model_copy(update={"shape": shape})
+        return b.model_copy(update={"shape": capsule_to(ends)})
 
     def couplers(self) -> list[Coupler]:
         """The enforced CoordinateCouplerConstraints (a curve, scaled, of one free coordinate), then
