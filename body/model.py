@@ -601,21 +601,24 @@ class BodyModel(Strict):
         held = {c.dependent for c in self.couplers}
         return [c for c in self.implied_coordinates() if c.name not in held]
 
+    def not_free(self, name: str) -> str | None:
+        """Why a pose may not set coordinate `name` ("is locked", "is coupled to x", "is not a
+        coordinate of the model"), or None if it may."""
+        held = {c.dependent: c.independent for c in self.couplers}
+        if name in {c.name for c in self.implied_coordinates()} and name not in held:
+            return None
+        if name in self.locked:
+            return "is locked"
+        return f"is coupled to {held[name]}" if name in held else "is not a coordinate of the model"
+
     def positions(self, pose: dict[str, float]) -> list[float]:
         """The skeleton's joint positions at a pose: coordinate values by name (others at their
         defaults, a coupled one at its coupler's line; a clamped one clamped to its range, as
         OpenSim sets it). Raises ValueError on a name that is not a free coordinate."""
         coords = {c.name: c for c in self.implied_coordinates()}
-        held = {c.dependent: c for c in self.couplers}
         for name in pose:
-            if name not in coords or name in held:
-                why = (
-                    "is locked"
-                    if name in self.locked
-                    else f"is coupled to {held[name].independent}"
-                    if name in held
-                    else "is not a coordinate of the model"
-                )
+            why = self.not_free(name)
+            if why is not None:
                 free = ", ".join(c.name for c in self.free_coordinates())
                 raise ValueError(f"{name} {why} (coordinates: {free})")
         pose = dict(pose)

@@ -194,17 +194,10 @@ def body_lengths(model_file, poses_file, json_out) -> None:
     model = load_model(Path(model_file))
     poses = [{}] if poses_file is None else read_poses(poses_file)
     coords = {c.name for c in model.free_coordinates()}
-    held = {c.dependent: c.independent for c in model.couplers}
     for k, pose in enumerate(poses):
         for name in pose:
-            if name not in coords:
-                why = (
-                    "is locked"
-                    if name in model.locked
-                    else f"is coupled to {held[name]}"
-                    if name in held
-                    else "is not a coordinate of the model"
-                )
+            why = model.not_free(name)
+            if why is not None:
                 raise InputError(
                     poses_file, f"[{k}].{name}", f"{why}; expected one of {', '.join(sorted(coords))}"
                 )
