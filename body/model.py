@@ -675,6 +675,12 @@ def inertia_tensor(six) -> np.ndarray:
     return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]], dtype=float)
 
 
+def rotated_inertia(R, six) -> tuple[float, ...]:
+    """The six values (`inertia_tensor`'s order) of the inertia `six` turned by rotation R: R I R^T."""
+    I_ = R @ inertia_tensor(six) @ R.T
+    return tuple(float(v) for v in (I_[0, 0], I_[1, 1], I_[2, 2], I_[0, 1], I_[0, 2], I_[1, 2]))
+
+
 def matrix_rpy(R) -> tuple[float, float, float]:
     """Roll, pitch, yaw of a rotation matrix (the inverse of rpy_matrix; roll 0 at pitch +-90 degrees)."""
     r20 = max(-1.0, min(1.0, float(R[2][0])))

@@ -52,6 +52,7 @@ from body.model import (
     Task,
     Vec3,
     capsule_to,
+    rotated_inertia,
     rpy_matrix,
 )
 from common import yamlio
@@ -350,13 +351,7 @@ class _Urdf:
         xx, xy, xz, yy, yz, zz = (
             self.number(i, a, f"{here}/inertia") for a in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
         )
-        R = rpy_matrix(rpy)
-        I_ = R @ np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]) @ R.T
-        return (
-            mass,
-            xyz,
-            tuple(float(v) for v in (I_[0, 0], I_[1, 1], I_[2, 2], I_[0, 1], I_[0, 2], I_[1, 2])),
-        )
+        return mass, xyz, rotated_inertia(rpy_matrix(rpy), (xx, yy, zz, xy, xz, yz))
 
     def shape(self, link: ET.Element, where: str, ends: list[np.ndarray]) -> Shape:
         """The first collision geometry (else visual) as a shape; a mesh, or none, as a capsule to `ends`."""

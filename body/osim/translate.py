@@ -39,8 +39,8 @@ from body.model import (
     PathWrap,
     Surface,
     capsule_to,
-    inertia_tensor,
     matrix_rpy,
+    rotated_inertia,
 )
 from common.errors import InputError
 from common.yamlio import validation_error
@@ -431,7 +431,6 @@ class _Translation:
         j = next(j for j in self.m.joints if self.m.base_of(j.child_frame).path == body.path)
         X_bone_body = rest @ self.on_base(j.child_frame).inverse()
         self.bone_of[body.path] = (body.name, X_bone_body)
-        I_ = X_bone_body.R @ inertia_tensor(body.inertia) @ X_bone_body.R.T
         mass = body.mass
         self.bones.append(
             Bone(
@@ -440,7 +439,7 @@ class _Translation:
                 joint=joint,
                 mass=mass,
                 com=X_bone_body.point(body.mass_center),
-                inertia=None if mass == 0 else (I_[0, 0], I_[1, 1], I_[2, 2], I_[0, 1], I_[0, 2], I_[1, 2]),
+                inertia=None if mass == 0 else rotated_inertia(X_bone_body.R, body.inertia),
             )
         )
 
