@@ -254,6 +254,7 @@ class Kernel:
             arrays.update(lim_dof=lim_dof, lim_par=f64(lim_par))
             n_lim = len(lim_dof)
         self._arrays = {k: a if len(a) else np.zeros(1, a.dtype) for k, a in arrays.items()}
+        I = self.n_ipath(paths)  # noqa: E741
         ptr = {k: a.ctypes.data for k, a in self._arrays.items()}
         self.plan = _Plan(
             B,
@@ -267,14 +268,14 @@ class Kernel:
             n_cond=len(paths.imported["c_node"]),
             n_move=len(paths.imported["mv_node"]),
             n_iter=len(paths.imported["im_first"]),
-            n_ipath=self.n_ipath(paths),
+            n_ipath=I,
             n_lim=n_lim,
             **ptr,
         )
         self.ref = ctypes.addressof(self.plan)
         self.size = self.lib.cp_buffer_size(self.ref)
         N, S, M, W = len(paths.bone), len(paths.seg_a), paths.n_muscles, paths.n_wraps
-        V, I = len(paths.imported["mv_node"]), self.n_ipath(paths)  # noqa: E741
+        V = len(paths.imported["mv_node"])
         offs = np.cumsum(
             [0, 3 * N, 3 * N, 3 * S, M, M, W, 3 * W, 3 * W, 3 * W, 3 * W, W, W, W, W, W, N, 3 * V, I, 3 * I]
         )

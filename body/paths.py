@@ -351,7 +351,7 @@ class MusclePaths:
         """The kernel's buffer of a state (packed from its arrays if numpy made it)."""
         if s.buf is not None:
             return s.buf
-        W = self.n_wraps
+        W, I = self.n_wraps, self.kernel.n_ipath(self)  # noqa: E741
         arc = s.arc if W else (np.zeros((0, 3)),) * 4 + (None,) + (np.zeros(0),) * 4
         C, e1, e2, n, _, th1, phi, h1, h2 = arc
         parts = [
@@ -372,8 +372,8 @@ class MusclePaths:
             np.zeros(W),
             np.arange(len(s.x), dtype=float),
             np.zeros(3 * len(self.imported["mv_node"])),
-            np.full(int(sum(self.imported["im_npts"]) + 2 * sum(self.imported["im_nwraps"])), -1.0),
-            np.zeros(3 * int(sum(self.imported["im_npts"]) + 2 * sum(self.imported["im_nwraps"]))),
+            np.full(I, -1.0),
+            np.zeros(3 * I),
         ]
         return np.concatenate(
             [np.ravel(a) for a in parts] + [np.zeros(max(self.kernel.size, 1) - self.kernel.size)]

@@ -195,8 +195,7 @@ class FmuHost(Participant):
             slot[("body", "speed")],
             slot[w.to_master["tension"]],
         )
-        used = ("drive", "excitation") in w.source.values()
-        self._excitation = slot[("drive", "excitation")] if used else None
+        self._excitation = slot.get(("drive", "excitation"))  # a slot only where the chain uses it
         self._batch = None
         self.stepper = "python"
         if self.compiled:
