@@ -24,7 +24,8 @@ def path_geometry(model: BodyModel, poses: list[dict[str, float]]) -> dict:
     index = [model.dof_index(c) for c in coords]
     scale = np.array([c.scale for c in coords])
     column = {c.name: k for k, c in enumerate(coords)}
-    free = [k for k, c in enumerate(coords) if c.name not in {x.dependent for x in model.couplers}]
+    held = {x.dependent for x in model.couplers}
+    free = [k for k, c in enumerate(coords) if c.name not in held]
     names = body.muscle_names
     out = []
     for k, pose in enumerate(poses):

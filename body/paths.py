@@ -72,11 +72,11 @@ def _wrap_entry(w):
     return PathPoint(wrap=Wrap(bone=s.bone, type=kind, center=s.center, radius=s.size(), axis=axis))
 
 
-def _entries(m):
+def _entries(m, iterated: bool):
     """A muscle's path entries, each OpenSim path wrap's candidate (entry, wrap, segment's points)
     before the second point of each segment of its range; an iterated muscle's points alone."""
     for k, p in enumerate(m.path):
-        for i, w in enumerate(m.wraps if not shares_segments(m) else ()):
+        for i, w in enumerate(m.wraps if not iterated else ()):
             lo, hi = w.range or (1, len(m.path))
             if k and lo <= k <= hi - 1 and w.active:
                 yield (_wrap_entry(w), i, k - 1, k)
@@ -235,7 +235,7 @@ class MusclePaths:
         for m_i, m in enumerate(model.muscles):
             starts.append(len(node_bone))
             iterated = shares_segments(m)
-            entries = list(_entries(m))
+            entries = list(_entries(m, iterated))
             if iterated:  # its wraps' tangent nodes after its points, its segments the kernel's to find
                 imp.iterated(m_i, len(node_bone), len(m.path), len(w_node))
                 entries += [(_wrap_entry(w), i, None, None) for i, w in enumerate(m.wraps)]
