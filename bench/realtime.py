@@ -12,14 +12,17 @@ The floor: one run in one process records the skeleton's generalized forces befo
 `world.step` and the FMU host's inputs; then DART alone replays the forces from the same start (the
 same skeleton, contacts and collision set, no muscles: one `setForces` and one `world.step` a step,
 checked to end where the run ended), and a fresh FMU host's compiled batch alone replays the inputs.
-`floor_us` is the sum of the two; `ratio_to_floor` the in-process step over it.
+`floor_us` is the sum of the two; `ratio_to_floor` the in-process step over it. `--mujoco`: the
+body's MuJoCo twin (bench/mujoco_twin.py: the same skeleton, contacts and muscle paths as tendons)
+replays the run's tensions from its start.
 
 `--unoptimised` repeats all of it with DART's own joint friction LCP (`body.joint_friction:
 dart`), the DC motors' RK4 at h_int = 1e-4 s and split processes free. `--reference` repeats it
 with the numpy reference paths (`body.paths.COMPILED = False`: DART's per-bone readings, numpy
 paths, per-bone external forces). Prints tables; `--json FILE` writes `rtf_in_process`,
 `rtf_split`, `rtf_split_free`, `breakdown_us`, `floor_us`, `floor_dart_us`, `floor_fmus_us`,
-`floor_replay_exact`, `step_us`, `ratio_to_floor` (and the same under `unoptimised` for
+`floor_replay_exact`, `step_us`, `ratio_to_floor`; with `--mujoco` `mujoco_step_us`,
+`step_over_mujoco`, `mujoco_hand_apart_m` (and the same under `unoptimised` for
 `--unoptimised`, under `reference` for `--reference`). Figures: docs/results/2026-12-13-platform-figures.md.
 """
 
@@ -141,7 +144,7 @@ def _recorded(rec: dict):
     the world's state before the first (class attributes patched, then restored)."""
     from cosim import body_host, fmu_host
 
-    rec.update(inputs=[], forces=[])
+    rec.update(inputs=[], forces=[], tensions=[])
     init, fmu_init, fmu_step = body_host.BodyHost.__init__, fmu_host.FmuHost.init, fmu_host.FmuHost.step
 
     def host_init(self, *a, **k):
@@ -163,7 +166,9 @@ def _recorded(rec: dict):
 
     def step_fmus(self, n, inputs, flags=0):
         rec["inputs"].append((n, np.array(inputs, dtype=float)))
-        return fmu_step(self, n, inputs, flags)
+        out = fmu_step(self, n, inputs, flags)
+        rec["tensions"].append(out[: len(self.muscles)].copy())
+        return out
 
     body_host.BodyHost.__init__, fmu_host.FmuHost.init = host_init, init_fmus
     fmu_host.FmuHost.step = step_fmus
@@ -193,8 +198,9 @@ def _set_world_state(world, state: list) -> None:
     world.setTime(state[-1])
 
 
-def floor(sc) -> dict:
-    """DART's world.step and the FMUs' batch alone, each replaying one in-process run (µs a step)."""
+def floor(sc, mujoco: bool = False) -> dict:
+    """DART's world.step and the FMUs' batch alone, each replaying one in-process run (µs a step);
+    `mujoco`: also MuJoCo's step of the body's twin, replaying the run's tensions."""
     from cosim.fmu_host import FmuHost
 
     rec: dict = {}
@@ -225,12 +231,34 @@ def floor(sc) -> dict:
         host._batch.step(vals, host.t0 + n * host.h, host.h, host._values_addr)
     fmus_us = (time.perf_counter() - t0) / len(rec["inputs"]) * 1e6
     host.close()
-    return {
+    out = {
         "floor_dart_us": dart_us,
         "floor_fmus_us": fmus_us,
         "floor_us": dart_us + fmus_us,
         "floor_replay_exact": exact,
     }
+    if mujoco:
+        out.update(mujoco_step(body, rec, sc.step))
+    return out
+
+
+def mujoco_step(body, rec: dict, step: float) -> dict:
+    """µs a MuJoCo step of the body's twin (bench.mujoco_twin) takes from the run's start with the
+    run's tensions, and how far its hands end from the run's (m)."""
+    from bench.mujoco_twin import MujocoTwin
+
+    ends = {h: body.bone_com(h).copy() for h in body.tracker.hands}
+    _set_world_state(body.world._w, rec["start"])
+    twin = MujocoTwin(body, step)
+    t0 = time.perf_counter()
+    for T in rec["tensions"]:
+        twin.step(T)
+    us = (time.perf_counter() - t0) / len(rec["tensions"]) * 1e6
+    apart = max(
+        float(np.linalg.norm(twin.data.xipos[twin.model.body(body.bone_names[h]).id] - c))
+        for h, c in ends.items()
+    )
+    return {"mujoco_step_us": us, "mujoco_hand_apart_m": apart}
 
 
 def _breakdown(timers: _Timers, summary: dict) -> dict:
@@ -242,7 +270,7 @@ def _breakdown(timers: _Timers, summary: dict) -> dict:
     return out
 
 
-def measure(sc, repeat: int = 1) -> dict:
+def measure(sc, repeat: int = 1, mujoco: bool = False) -> dict:
     """Best of `repeat` runs: the highest real-time factors, per part the lowest time per step
     (a shared machine preempts runs now and then: one 100 ms pause is 100 µs a step over 1000)."""
     out: dict = {}
@@ -265,11 +293,15 @@ def measure(sc, repeat: int = 1) -> dict:
                 s = run(sc, Path(d), processes=[], progress=False, rrd=True)
             b = _breakdown(timers, s)
             out["breakdown_us"] = {k: min(v, out.get("breakdown_us", b)[k]) for k, v in b.items()}
-            f = floor(sc)
+            f = floor(sc, mujoco)
             if f["floor_us"] < out.get("floor_us", float("inf")):
-                out.update(f)
+                out.update({k: v for k, v in f.items() if not k.startswith("mujoco")})
+            if mujoco and f["mujoco_step_us"] < out.get("mujoco_step_us", float("inf")):
+                out.update({k: v for k, v in f.items() if k.startswith("mujoco")})
     out["step_us"] = sc.step / out["rtf_in_process"] * 1e6
     out["ratio_to_floor"] = out["step_us"] / out["floor_us"]
+    if mujoco:
+        out["step_over_mujoco"] = out["step_us"] / out["mujoco_step_us"]
     return out
 
 
@@ -283,9 +315,19 @@ def main() -> None:
         help="also run with DART's joint friction LCP, RK4 motors (h_int = 1e-4 s) and split processes free",
     )
     ap.add_argument("--reference", action="store_true", help="also run the numpy reference paths")
+    ap.add_argument(
+        "--mujoco",
+        action="store_true",
+        help="also step the body's MuJoCo twin (needs mujoco: the bench extra)",
+    )
     ap.add_argument("--repeat", type=int, default=1, help="runs per mode; the best of them is reported")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
+    if args.mujoco:
+        try:
+            import mujoco  # noqa: F401
+        except ImportError:
+            ap.error("--mujoco needs the mujoco package: pip install -e '.[bench]'")
     path = Path(args.scenario)
     if not path.is_file():
         path = ROOT / "scenarios" / "torso_ready_hold.yaml"
@@ -294,7 +336,7 @@ def main() -> None:
     sc = sc.model_copy(update={"duration": steps * sc.step})
     out = {"scenario": sc.name, "step_s": sc.step, "sim_time_s": steps * sc.step, "repeat": args.repeat}
     res = {}
-    res["default"] = measure(sc, args.repeat)
+    res["default"] = measure(sc, args.repeat, args.mujoco)
     if args.unoptimised:
         with scenario_variant(sc.source, UNOPTIMISED, "unoptimised") as variant:
             res["unoptimised"] = measure(
@@ -321,6 +363,12 @@ def main() -> None:
     for key in ("floor_dart_us", "floor_fmus_us", "floor_us", "step_us", "ratio_to_floor"):
         print(f"  {key:<20}" + "".join(f"{res[m][key]:>14.2f}" for m in res))
     print(f"  {'replay exact':<20}" + "".join(f"{str(res[m]['floor_replay_exact']):>14}" for m in res))
+    if args.mujoco:
+        d = res["default"]
+        print(
+            f"MuJoCo's twin: {d['mujoco_step_us']:.1f} µs a step; ours over it {d['step_over_mujoco']:.2f}; "
+            f"its hands end {d['mujoco_hand_apart_m']:.3f} m from ours"
+        )
     if args.json:
         args.json.write_text(json.dumps(out, indent=2) + "\n")
 

@@ -26,7 +26,7 @@ BENCHES = [
     ),
     (
         "realtime.py",
-        ["--duration", "0.03", "--unoptimised"],
+        ["--duration", "0.03", "--unoptimised", "--mujoco"],
         [
             "rtf_in_process",
             "rtf_split",
