@@ -17,7 +17,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-CFLAGS = ["-O2", "-fPIC", "-shared", "-std=c99", "-Wall", "-fvisibility=hidden"]
+CFLAGS = ["-O3", "-fPIC", "-shared", "-std=c99", "-Wall", "-fvisibility=hidden"]
 LIBS = ["-lm"]
 
 
