@@ -9,9 +9,21 @@ cubic spline, its end conditions from third divided differences).
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 
 TINY = 1e-7  # OpenSim's TINY_NUMBER: the least interval between knots
+_TABLES: dict[int, tuple] = {}  # id of a (frozen) curve -> its table, while the curve lives
+
+
+def _table_of(curve) -> tuple:
+    """`table(curve)`, made once per curve (a curve is frozen)."""
+    t = _TABLES.get(id(curve))
+    if t is None:
+        t = _TABLES[id(curve)] = table(curve)
+        weakref.finalize(curve, _TABLES.pop, id(curve), None)
+    return t
 
 
 def table(curve) -> tuple[np.ndarray, np.ndarray, float, float]:
@@ -85,9 +97,7 @@ def evaluate(curve, x: float) -> tuple[float, float]:
     if curve.type == "polynomial":
         c = np.asarray(curve.coefficients, dtype=float)
         return float(np.polyval(c, x)), float(np.polyval(np.polyder(c), x)) if len(c) > 1 else 0.0
-    if curve._pieces is None:  # a curve is frozen: its table, once
-        curve._pieces = table(curve)
-    knots, coefs, before, after = curve._pieces
+    knots, coefs, before, after = _table_of(curve)
     if x < knots[0]:
         return float(coefs[0, 0] + (x - knots[0]) * before), float(before)
     if x > knots[-1]:

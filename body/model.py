@@ -14,7 +14,7 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from common import yamlio
 
@@ -232,7 +232,6 @@ class Curve(Strict):
     coefficients: list[Finite] = Field(default_factory=list)
     outer: Curve | None = None
     inner: Curve | None = None
-    _pieces: tuple | None = PrivateAttr(default=None)  # body.curves.table, made on first use
 
     @model_validator(mode="after")
     def _knots(self):
