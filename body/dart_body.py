@@ -122,12 +122,13 @@ class DartBody(Body):
             from body.couplers import Couplers
 
             self.couplers = Couplers(model)
-        self._filter = dart.collision.BodyNodeCollisionFilter()
+        # the solver's own filter (getCollisionOption hands back a copy of the option: a filter set
+        # on that copy would never be used)
+        self._filter = solver.getCollisionOption().collisionFilter
         for a, b in model.no_collide:
             self._filter.addBodyNodePairToBlackList(
                 self.nodes[self.bone_names.index(a)], self.nodes[self.bone_names.index(b)]
             )
-        solver.getCollisionOption().collisionFilter = self._filter
         self.world.addSkeleton(self.skel)
         self.target_spec = target
         self.bottle = None

@@ -6,15 +6,16 @@
 # Shoulder girdle: clavicles on the ribcage, scapulae hung from the clavicles (sprung joints),
 # held by trapezius, serratus and rhomboid; ball shoulders, hinge elbows, ball wrists, rigid hands.
 # Left and right are mirror images (y -> -y). Collisions: pelvis, ribcage, arms and hands (and
-# the target); parents/children never collide, nor the `no_collide` pairs (overlapping shoulders).
+# the target); parents/children never collide, nor pelvis and ribcage. Each humerus's capsule starts
+# inside the ribcage and collides with it: the contact props the shoulders, and the posture's
+# pretensions and the scripted reach rely on it (without it the head drifts twice as far,
+# docs/decisions/torso-shoulder-contact.md).
 # Ball joints' positions are rotation vectors (DART), their limits apply to each component.
 name: torso
 gravity: [0.0, 0.0, -9.81]
 task: {head: head, hands: [hand_l, hand_r]}
 no_collide:
 - [pelvis, ribcage]
-- [humerus_l, ribcage]
-- [humerus_r, ribcage]
 bones:
 - name: pelvis
   parent: world

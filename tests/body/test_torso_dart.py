@@ -82,3 +82,25 @@ def test_target_placed_in_zone_by_seed():
 def test_model_loads():
     m = load_model(TORSO)
     assert m.task.head == "head" and m.task.hands == ["hand_l", "hand_r"]
+
+
+def test_no_collide_pairs_never_touch():
+    """Under 20 N in every muscle for 0.6 s the humeri press into the ribcage their capsules start
+    in: named as `no_collide` pairs, they never touch; as the model ships, they do."""
+    from body.dart_body import DartBody
+
+    model = load_model(TORSO)
+    shoulders = [("humerus_l", "ribcage"), ("humerus_r", "ribcage")]
+
+    def touching(m) -> set:
+        b = DartBody(m)
+        b.reset()
+        seen = set()
+        for _ in range(200):
+            b.step(np.full(b.n_muscles, 20.0), 0.003)
+            seen |= {tuple(sorted(c)) for c in b.contacts()}
+        return seen
+
+    apart = model.model_copy(update={"no_collide": model.no_collide + shoulders})
+    assert not touching(apart) & {tuple(sorted(p)) for p in apart.no_collide}
+    assert touching(model) & set(shoulders)
