@@ -21,7 +21,9 @@ dart`), the DC motors' RK4 at h_int = 1e-4 s and split processes free. `--refere
 with the numpy reference paths (`body.paths.COMPILED = False`: DART's per-bone readings, numpy
 paths, per-bone external forces). Prints tables; `--json FILE` writes `rtf_in_process`,
 `rtf_split`, `rtf_split_free`, `breakdown_us`, `floor_us`, `floor_dart_us`, `floor_fmus_us`,
-`floor_replay_exact`, `step_us`, `ratio_to_floor`; with `--mujoco` `mujoco_step_us`,
+`floor_replay_exact`, `step_us`, `ratio_to_floor`, `dart_no_self_collision_us` and
+`dart_bottle_immobile_us` (the replay without the skeleton's self-collisions, with the bottle
+immobile: what those contacts cost); with `--mujoco` `mujoco_step_us`,
 `step_over_mujoco`, `mujoco_hand_apart_m` (and the same under `unoptimised` for
 `--unoptimised`, under `reference` for `--reference`). Figures: docs/results/2026-12-13-platform-figures.md.
 """
@@ -209,15 +211,20 @@ def floor(sc, mujoco: bool = False) -> dict:
     body = rec["body"]
     world, skel = body.world._w, body.skel
     end = _world_state(world)
-    _set_world_state(world, rec["start"])
-    t0 = time.perf_counter()
-    for tau in rec["forces"]:
-        skel.setForces(tau)
-        world.step()
-    dart_us = (time.perf_counter() - t0) / len(rec["forces"]) * 1e6
+    dart_us = _replay(world, skel, rec)
     exact = all(
         np.array_equal(q, k.getPositions()) and np.array_equal(v, k.getVelocities()) for k, q, v in end[:-1]
     )
+    # what DART's step costs without the skeleton's self-collisions, and with the bottle immobile
+    # (neither the same physics: the cost of those contacts, not a floor)
+    skel.setSelfCollisionCheck(False)
+    no_self = _replay(world, skel, rec)
+    skel.setSelfCollisionCheck(True)
+    immobile = None
+    if body.bottle is not None:
+        body.bottle.setMobile(False)
+        immobile = _replay(world, skel, rec)
+        body.bottle.setMobile(True)
     host = FmuHost(sc, body.muscle_names)
     host.init(rec["info"])
     if host._batch is None:
@@ -236,10 +243,22 @@ def floor(sc, mujoco: bool = False) -> dict:
         "floor_fmus_us": fmus_us,
         "floor_us": dart_us + fmus_us,
         "floor_replay_exact": exact,
+        "dart_no_self_collision_us": no_self,
+        "dart_bottle_immobile_us": immobile,
     }
     if mujoco:
         out.update(mujoco_step(body, rec, sc.step))
     return out
+
+
+def _replay(world, skel, rec: dict) -> float:
+    """µs a DART step takes replaying the run's generalized forces from the run's start."""
+    _set_world_state(world, rec["start"])
+    t0 = time.perf_counter()
+    for tau in rec["forces"]:
+        skel.setForces(tau)
+        world.step()
+    return (time.perf_counter() - t0) / len(rec["forces"]) * 1e6
 
 
 def mujoco_step(body, rec: dict, step: float) -> dict:
@@ -360,9 +379,11 @@ def main() -> None:
     for part in PARTS + ["total"]:
         print(f"  {part:<20}" + "".join(f"{res[m]['breakdown_us'][part]:>14.1f}" for m in res))
     print("the floor (µs a step; the replays alone, the best of the runs):")
-    for key in ("floor_dart_us", "floor_fmus_us", "floor_us", "step_us", "ratio_to_floor"):
-        print(f"  {key:<20}" + "".join(f"{res[m][key]:>14.2f}" for m in res))
-    print(f"  {'replay exact':<20}" + "".join(f"{str(res[m]['floor_replay_exact']):>14}" for m in res))
+    keys = ["floor_dart_us", "floor_fmus_us", "floor_us", "step_us", "ratio_to_floor"]
+    for key in keys + ["dart_no_self_collision_us", "dart_bottle_immobile_us"]:
+        cells = [f"{'-':>14}" if res[m][key] is None else f"{res[m][key]:>14.2f}" for m in res]
+        print(f"  {key:<26}" + "".join(cells))
+    print(f"  {'replay exact':<26}" + "".join(f"{str(res[m]['floor_replay_exact']):>14}" for m in res))
     if args.mujoco:
         d = res["default"]
         print(
